@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.13.4)
+
+# Programs are built in Release unless asked otherwise (deal.II would pick Debug).
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE "Release" CACHE STRING "Debug or Release" FORCE)
+endif()
+
+find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR})
+deal_ii_initialize_cached_variables()
+
+project(clbc VERSION 0.1.0 LANGUAGES CXX)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+option(CLBC_NATIVE "Compile for this machine's CPU (-march=native)" ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Program version and git revision for summary.json.
+execute_process(COMMAND git describe --always --dirty
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE CLBC_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
+  ERROR_QUIET)
+if(NOT CLBC_GIT_REVISION)
+  set(CLBC_GIT_REVISION "unknown")
+endif()
+configure_file(include/clbc/version.h.in ${CMAKE_BINARY_DIR}/include/clbc/version.h)
+
+# The model: physics without deal.II, small and fast to compile.
+file(GLOB CLBC_MODEL_SOURCES CONFIGURE_DEPENDS source/model/*.cc)
+add_library(clbc_model STATIC ${CLBC_MODEL_SOURCES})
+target_include_directories(clbc_model PUBLIC include)
+target_compile_features(clbc_model PUBLIC cxx_std_17)
+set_target_properties(clbc_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(CLBC_NATIVE)
+  target_compile_options(clbc_model PUBLIC -march=native)
+endif()
+target_compile_options(clbc_model PRIVATE -Wall -Wextra)
+
+# The deal.II layer: mesh, lattice, solvers, problems, io.
+file(GLOB CLBC_SOURCES CONFIGURE_DEPENDS
+  source/mesh/*.cc source/lattice/*.cc source/solvers/*.cc
+  source/problems/*.cc source/io/*.cc)
+add_library(clbc_lib SHARED ${CLBC_SOURCES})
+target_include_directories(clbc_lib PUBLIC include ${CMAKE_BINARY_DIR}/include)
+target_link_libraries(clbc_lib PUBLIC clbc_model)
+deal_ii_setup_target(clbc_lib)
+
+add_executable(clbc applications/clbc/main.cc)
+target_link_libraries(clbc clbc_lib)
+deal_ii_setup_target(clbc)
+
+enable_testing()
+add_subdirectory(tests)
+
+option(CLBC_BENCHMARKS "Build the benchmarks (Google Benchmark)" ON)
+if(CLBC_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

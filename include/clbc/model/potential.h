@@ -1,0 +1,282 @@
+// The modified Stillinger-Weber potentials of the CLBC model (paper Eqs. 3, 4).
+//
+// Both potentials are written in the factorised form the cell kernel uses:
+//
+//   Phi2(rt)          = a * P(rt)
+//   Phi3(rI, rJ, c)   = b * F(c, c0) * G(rI) * G(rJ)
+//
+// with rt a bond length divided by that bond's reference length and c the cosine
+// of the bond angle. a and b are the per-cell calibrated constants (calibration.h).
+// For the nonlinear potential the large exponential factors exp(1/h0), exp(2g/h0)
+// are folded into a and b, so P and G carry only the shifted exponentials
+// exp(1/h - 1/h0) and exp(g/h - g/h0), which stay O(1) near the reference state.
+//
+// This header is free of deal.II on purpose: it is the inner loop of every run.
+#ifndef clbc_model_potential_h
+#define clbc_model_potential_h
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace clbc::model
+{
+  /// Value and first two derivatives of a scalar function of one variable.
+  struct Derivs2
+  {
+    double v  = 0.;
+    double d1 = 0.;
+    double d2 = 0.;
+  };
+
+  /// The paper's shape parameters of the nonlinear potential (Eq. 3).
+  struct NonlinearShape
+  {
+    double p     = 12.;   ///< repulsive exponent, p > q
+    double q     = 6.;    ///< attractive exponent, q > 0
+    double r0    = 1.05;  ///< normalised cut-off, r0 > 1
+    double gamma = 0.8;   ///< angle-term decay, gamma > 0
+  };
+
+  /// Throws std::invalid_argument naming the constant and the valid range.
+  void
+  validate(const NonlinearShape &shape);
+
+  /// Nonlinear modified Stillinger-Weber potential (paper Eq. 3).
+  class NonlinearSW
+  {
+  public:
+    static constexpr bool has_radial_factor = true;
+
+    explicit NonlinearSW(const NonlinearShape &shape);
+
+    const NonlinearShape &
+    shape() const
+    {
+      return s;
+    }
+
+    /// Bonds at or beyond this normalised length carry nothing.
+    double
+    cutoff() const
+    {
+      return s.r0;
+    }
+
+    /// B = (h0^-2 + q) / (h0^-2 + p), which makes P'(1) = 0.
+    double
+    B() const
+    {
+      return B_;
+    }
+
+    /// c1 = P''(1) (the paper's c1 = Phi2''(1) / (A exp(1/h0))).
+    double
+    c1() const
+    {
+      return c1_;
+    }
+
+    /// P(rt) = (B rt^-p - rt^-q) exp(1/(rt-r0) - 1/h0) and derivatives in rt.
+    /// Zero at and beyond the cut-off.
+    Derivs2
+    pair(const double rt) const
+    {
+      Derivs2 r;
+      if (rt >= s.r0)
+        return r;
+      const double h   = rt - s.r0;
+      const double ih  = 1. / h;
+      const double e   = std::exp(ih - ih0);
+      const double rp  = std::pow(rt, -s.p);
+      const double rq  = std::pow(rt, -s.q);
+      const double irt = 1. / rt;
+      const double f   = B_ * rp - rq;
+      const double f1  = (-s.p * B_ * rp + s.q * rq) * irt;
+      const double f2 =
+        (s.p * (s.p + 1.) * B_ * rp - s.q * (s.q + 1.) * rq) * irt * irt;
+      const double ih2 = ih * ih;
+      r.v              = f * e;
+      r.d1             = e * (f1 - f * ih2);
+      r.d2             = e * (f2 - 2. * f1 * ih2 + f * ih2 * (ih2 + 2. * ih));
+      return r;
+    }
+
+    /// G(rt) = exp(g/(rt-r0) - g/h0) and derivatives; zero beyond the cut-off.
+    Derivs2
+    radial(const double rt) const
+    {
+      Derivs2 r;
+      if (rt >= s.r0)
+        return r;
+      const double ih  = 1. / (rt - s.r0);
+      const double G   = std::exp(s.gamma * (ih - ih0));
+      const double ih2 = ih * ih;
+      r.v              = G;
+      r.d1             = -s.gamma * ih2 * G;
+      r.d2             = G * (s.gamma * s.gamma * ih2 * ih2 + 2. * s.gamma * ih2 * ih);
+      return r;
+    }
+
+    /// F(c) = (c - c0)^2 and derivatives in c.
+    static Derivs2
+    angular(const double c, const double c0)
+    {
+      const double d = c - c0;
+      return {d * d, 2. * d, 2.};
+    }
+
+    /// The force loop's per-edge terms: dP/drt, G and dG/drt in one pass, with
+    /// one exponential for both factors' shared 1/h and integer powers when p
+    /// and q are integers (the paper's 12 and 6).
+    void
+    edge_terms(const double rt, double &dP, double &G, double &dG) const
+    {
+      if (rt >= s.r0)
+        {
+          dP = G = dG = 0.;
+          return;
+        }
+      const double ih  = 1. / (rt - s.r0);
+      const double x   = ih - ih0;
+      const double e   = std::exp(x);
+      G                = std::exp(s.gamma * x);
+      const double irt = 1. / rt;
+      double       rp, rq;
+      if (p_int > 0)
+        {
+          rq = int_pow(irt, q_int);
+          rp = int_pow(irt, p_int);
+        }
+      else
+        {
+          rp = std::pow(rt, -s.p);
+          rq = std::pow(rt, -s.q);
+        }
+      const double f  = B_ * rp - rq;
+      const double f1 = (-s.p * B_ * rp + s.q * rq) * irt;
+      const double ih2 = ih * ih;
+      dP               = e * (f1 - f * ih2);
+      dG               = -s.gamma * ih2 * G;
+    }
+
+    /// d2F/dtheta2 at the reference angle: 2 sin^2(t0).
+    static double
+    angular_theta_stiffness(const double c0)
+    {
+      return 2. * (1. - c0 * c0);
+    }
+
+    /// P''(1): the bond's stiffness at rest per unit a.
+    double
+    pair_stiffness_at_rest() const
+    {
+      return c1_;
+    }
+
+    /// Per-cell a = A exp(1/h0) and b = lambda exp(2g/h0) (paper Eq. 22), for a
+    /// cell of N particles and reference volume V. Never forms A or lambda alone.
+    void
+    calibrate(double  young_modulus,
+              double  poisson_ratio,
+              double  volume,
+              int     n_particles,
+              double &a,
+              double &b) const;
+
+  private:
+    static double
+    int_pow(double x, int n)
+    {
+      double r = 1.;
+      for (; n > 0; n >>= 1, x *= x)
+        if (n & 1)
+          r *= x;
+      return r;
+    }
+
+    NonlinearShape s;
+    int            p_int = -1;  // p and q when both are integers in [1, 64]
+    int            q_int = -1;
+    double         h0;
+    double         ih0;
+    double         B_;
+    double         c1_;
+  };
+
+  /// Linear modified Stillinger-Weber potential (paper Eq. 4):
+  /// Phi2 = a/2 (rt-1)^2 with a = A l0^2, Phi3 = b/2 (theta - t0)^2, no cut-off.
+  class LinearSW
+  {
+  public:
+    static constexpr bool has_radial_factor = false;
+
+    double
+    cutoff() const
+    {
+      return std::numeric_limits<double>::infinity();
+    }
+
+    static Derivs2
+    pair(const double rt)
+    {
+      const double d = rt - 1.;
+      return {0.5 * d * d, d, 1.};
+    }
+
+    static Derivs2
+    radial(double)
+    {
+      return {1., 0., 0.};
+    }
+
+    /// F(c) = 1/2 (acos c - acos c0)^2 and derivatives in c. The 1/sin(theta)
+    /// of dtheta/dc is singular for collinear bonds: sin is floored at 1e-8.
+    static Derivs2
+    angular(const double c, const double c0)
+    {
+      const double cc  = std::fmax(-1., std::fmin(1., c));
+      const double s   = std::fmax(std::sqrt(1. - cc * cc), 1e-8);
+      const double dt  = std::acos(cc) - std::acos(std::fmax(-1., std::fmin(1., c0)));
+      const double th1 = -1. / s;            // dtheta/dc
+      const double th2 = -cc / (s * s * s);  // d2theta/dc2
+      return {0.5 * dt * dt, dt * th1, th1 * th1 + dt * th2};
+    }
+
+    static void
+    edge_terms(const double rt, double &dP, double &G, double &dG)
+    {
+      dP = rt - 1.;
+      G  = 1.;
+      dG = 0.;
+    }
+
+    static double
+    angular_theta_stiffness(double)
+    {
+      return 1.;
+    }
+
+    static double
+    pair_stiffness_at_rest()
+    {
+      return 1.;
+    }
+
+    /// a = A l0^2 and b = lambda of paper Eq. 26.
+    void
+    calibrate(double  young_modulus,
+              double  poisson_ratio,
+              double  volume,
+              int     n_particles,
+              double &a,
+              double &b) const;
+  };
+
+  /// Throws std::invalid_argument unless E > 0 and -1 < nu < 1/2.
+  void
+  validate_elastic_constants(double young_modulus, double poisson_ratio);
+
+} // namespace clbc::model
+
+#endif

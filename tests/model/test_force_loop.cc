@@ -1,0 +1,127 @@
+// The edge-based hot path against the generic cell kernel summed over cells.
+#include <clbc/model/cell_kernel.h>
+#include <clbc/model/force_loop.h>
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace clbc::model;
+
+namespace
+{
+  // n^3 jittered cubes, 6 tetrahedra each (Freudenthal split), all positive.
+  void
+  make_mesh(int n, std::vector<double> &X, std::vector<int> &cells)
+  {
+    std::mt19937                           rng(3);
+    std::uniform_real_distribution<double> jitter(-0.12, 0.12);
+    auto id = [n](int i, int j, int k) { return i + (n + 1) * (j + (n + 1) * k); };
+    for (int k = 0; k <= n; ++k)
+      for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i)
+          for (int c : {i, j, k})
+            X.push_back(c + jitter(rng));
+    const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+          for (const auto &p : perms)
+            {
+              int v[3] = {i, j, k};
+              int t[4];
+              t[0] = id(v[0], v[1], v[2]);
+              for (int s = 0; s < 3; ++s)
+                {
+                  ++v[p[s]];
+                  t[s + 1] = id(v[0], v[1], v[2]);
+                }
+              double Xc[12];
+              for (int a = 0; a < 4; ++a)
+                for (int c = 0; c < 3; ++c)
+                  Xc[3 * a + c] = X[3 * t[a] + c];
+              if (tetrahedron_volume(Xc) < 0.)
+                std::swap(t[2], t[3]);
+              cells.insert(cells.end(), t, t + 4);
+            }
+  }
+
+  template <class Pot>
+  void
+  compare(const Pot &pot, double nu, double strain, double noise)
+  {
+    std::vector<double> X;
+    std::vector<int>    cells;
+    make_mesh(3, X, cells);
+    const unsigned      n_nodes = X.size() / 3, n_cells = cells.size() / 4;
+    std::vector<double> a(n_cells), b(n_cells);
+    for (unsigned c = 0; c < n_cells; ++c)
+      {
+        double Xc[12];
+        for (int v = 0; v < 4; ++v)
+          for (int k = 0; k < 3; ++k)
+            Xc[3 * v + k] = X[3 * cells[4 * c + v] + k];
+        ASSERT_GT(tetrahedron_volume(Xc), 0.);
+        pot.calibrate(1., nu, tetrahedron_volume(Xc), 4, a[c], b[c]);
+      }
+    const TetLattice lat = TetLattice::build(n_nodes, X, cells, a, b);
+    EXPECT_LT(lat.n_edges(), 6 * n_cells);
+
+    std::mt19937                           rng(5);
+    std::uniform_real_distribution<double> u(-noise, noise);
+    std::vector<double>                    x(X.size());
+    for (unsigned i = 0; i < X.size(); ++i)
+      x[i] = X[i] * (1. + (i % 3 == 2 ? strain : -0.3 * strain)) + u(rng);
+
+    std::vector<double> f(X.size(), 0.), f_ref(X.size(), 0.);
+    EdgeScratch         scratch;
+    const double W = add_internal_forces<Pot, true>(pot, lat, x.data(), f.data(), scratch);
+
+    const CellTopology &tet = CellTopology::tetrahedron();
+    double              W_ref = 0.;
+    for (unsigned c = 0; c < n_cells; ++c)
+      {
+        double xc[12], Xc[12], g[12], il[6], c0[12];
+        for (int v = 0; v < 4; ++v)
+          for (int k = 0; k < 3; ++k)
+            {
+              xc[3 * v + k] = x[3 * cells[4 * c + v] + k];
+              Xc[3 * v + k] = X[3 * cells[4 * c + v] + k];
+            }
+        compute_reference_geometry(tet, Xc, il, c0);
+        W_ref += evaluate_cell(pot, tet, xc, il, c0, a[c], b[c], g, nullptr).energy;
+        for (int v = 0; v < 4; ++v)
+          for (int k = 0; k < 3; ++k)
+            f_ref[3 * cells[4 * c + v] + k] -= g[3 * v + k];
+      }
+    double f_max = 0., err = 0.;
+    for (unsigned i = 0; i < f.size(); ++i)
+      {
+        f_max = std::max(f_max, std::abs(f_ref[i]));
+        err   = std::max(err, std::abs(f[i] - f_ref[i]));
+      }
+    EXPECT_GT(f_max, 0.);
+    EXPECT_LT(err, 1e-11 * f_max);
+    EXPECT_NEAR(W, W_ref, 1e-11 * std::abs(W_ref));
+
+    // force-only evaluation agrees with the energy-and-force evaluation
+    std::vector<double> f2(X.size(), 0.);
+    EXPECT_EQ(add_internal_forces(pot, lat, x.data(), f2.data(), scratch), 0.);
+    for (unsigned i = 0; i < f.size(); ++i)
+      EXPECT_EQ(f[i], f2[i]);
+  }
+} // namespace
+
+TEST(ForceLoop, NonlinearMatchesCellKernel)
+{
+  const NonlinearSW pot({12., 6., 1.05, 0.8});
+  compare(pot, 0.1, 0.01, 0.003);
+  compare(pot, 0.3, -0.01, 0.003);
+  // strained into the cut-off: some bonds broken
+  compare(pot, 0.2, 0.045, 0.01);
+}
+
+TEST(ForceLoop, LinearMatchesCellKernel)
+{
+  compare(LinearSW(), 0.2, 0.02, 0.005);
+}

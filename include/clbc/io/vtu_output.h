@@ -1,0 +1,32 @@
+// VTU pieces (one per rank), a PVTU record per output step and a .pvd series
+// for ParaView. Displacement is one 3-component array (Warp By Vector works).
+#ifndef clbc_io_vtu_output_h
+#define clbc_io_vtu_output_h
+
+#include <clbc/lattice/lattice.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace clbc::io
+{
+  class VtuOutput
+  {
+  public:
+    /// Files go to `directory`/vtu, the series to `directory`/solution.pvd.
+    VtuOutput(const std::string &directory, MPI_Comm comm);
+
+    /// Writes step `step` at pseudo-time `time` (load value or time).
+    void
+    write(const lattice::Lattice &lattice, const lattice::Vector &u_ghosted, unsigned int step,
+          double time);
+
+  private:
+    std::string                                 directory;
+    MPI_Comm                                    comm;
+    std::vector<std::pair<double, std::string>> series;
+  };
+} // namespace clbc::io
+
+#endif

@@ -1,0 +1,57 @@
+// The mesh of unit cells: built-in box or Gmsh file, boundary ids, cell checks,
+// and distribution over MPI ranks.
+#ifndef clbc_mesh_mesh_builder_h
+#define clbc_mesh_mesh_builder_h
+
+#include <clbc/io/parameters.h>
+
+#include <deal.II/distributed/fully_distributed_tria.h>
+#include <deal.II/grid/tria.h>
+
+#include <ostream>
+
+namespace clbc::mesh
+{
+  using dealii::Triangulation;
+
+  /// Statistics of a checked mesh.
+  struct MeshInfo
+  {
+    unsigned int     n_cells    = 0;
+    unsigned int     n_vertices = 0;
+    double           total_volume = 0.;
+    double           min_volume = 0.;
+    double           max_volume = 0.;
+    dealii::Point<3> lower, upper;  // bounding box
+    std::string      source;        // file name or "built-in box"
+  };
+
+  /// Builds the whole (serial) mesh on every rank. A .geo file is meshed by
+  /// rank 0 through the Gmsh API into `scratch_directory`. Throws
+  /// std::runtime_error naming the file and what is wrong.
+  void
+  make_serial_mesh(const io::MeshParameters &prm,
+                   Triangulation<3>         &tria,
+                   MPI_Comm                  comm,
+                   const std::string        &scratch_directory);
+
+  /// Boundary ids of the bounding-box faces: 0 x-min, 1 x-max, 2 y-min, 3 y-max,
+  /// 4 z-min, 5 z-max; any other boundary face gets 6.
+  void
+  set_bounding_box_boundary_ids(Triangulation<3> &tria);
+
+  /// Refuses cells that are not tetrahedra (by name), inverted cells (volume
+  /// of the other sign than the majority) and degenerate cells (|V| below
+  /// tolerance x mean), with their count and the location of the first.
+  MeshInfo
+  check_cells(const Triangulation<3> &tria, double tolerance, const std::string &source);
+
+  /// Partitions the serial mesh (METIS or Zoltan) and builds the fully
+  /// distributed triangulation from it.
+  void
+  distribute(Triangulation<3>                                &serial,
+             dealii::parallel::fullydistributed::Triangulation<3> &tria,
+             const std::string                               &partitioner);
+} // namespace clbc::mesh
+
+#endif

@@ -1,0 +1,221 @@
+#include <clbc/app/driver.h>
+#include <clbc/io/files.h>
+#include <clbc/io/parameters.h>
+#include <clbc/io/summary.h>
+#include <clbc/problems/simulation.h>
+#include <clbc/problems/uniaxial_test.h>
+#include <clbc/version.h>
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/utilities.h>
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace clbc::app
+{
+  using namespace dealii;
+
+  namespace
+  {
+    // The message of a deal.II exception without its source location banner.
+    std::string
+    message_of(const std::exception &e)
+    {
+      if (const auto *d = dynamic_cast<const ExceptionBase *>(&e))
+        {
+          std::ostringstream m;
+          d->print_info(m);
+          std::string s = m.str();
+          while (!s.empty() && (s.back() == '\n' || s.back() == ' '))
+            s.pop_back();
+          const auto first = s.find_first_not_of(" \n");
+          return first == std::string::npos ? std::string(e.what()) : s.substr(first);
+        }
+      return e.what();
+    }
+
+    void
+    apply_override(ParameterHandler &prm, const std::string &text)
+    {
+      const auto        eq    = text.find('=');
+      const std::string path  = Utilities::trim(text.substr(0, eq));
+      const std::string value = Utilities::trim(text.substr(eq + 1));
+      const auto        parts = Utilities::split_string_list(path, '/');
+      try
+        {
+          for (unsigned int i = 0; i + 1 < parts.size(); ++i)
+            prm.enter_subsection(parts[i]);
+          prm.set(parts.back(), value);
+          for (unsigned int i = 0; i + 1 < parts.size(); ++i)
+            prm.leave_subsection();
+        }
+      catch (const std::exception &e)
+        {
+          throw std::invalid_argument("--set \"" + text + "\": " + message_of(e) +
+                                      " (clbc --print-parameters lists every entry)");
+        }
+    }
+
+    std::string
+    now_utc()
+    {
+      const std::time_t t = std::time(nullptr);
+      char              buf[32];
+      std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+      return buf;
+    }
+  } // namespace
+
+  int
+  run(int argc, char **argv)
+  {
+    const MPI_Comm     comm = MPI_COMM_WORLD;
+    const bool         root = Utilities::MPI::this_mpi_process(comm) == 0;
+    const auto         t0   = std::chrono::steady_clock::now();
+    CommandLine        cl;
+    ParameterHandler   handler;
+    io::Parameters     prm;
+    io::Parameters::declare_parameters(handler);
+
+    try
+      {
+        cl = parse_command_line(argc, argv);
+      }
+    catch (const std::exception &e)
+      {
+        if (root)
+          std::cerr << "clbc: error: " << e.what() << "\n\n" << usage();
+        return 1;
+      }
+    if (cl.help)
+      {
+        if (root)
+          std::cout << usage();
+        return 0;
+      }
+    if (cl.version)
+      {
+        if (root)
+          std::cout << "clbc " << CLBC_VERSION << " (" << CLBC_GIT_REVISION << ")" << std::endl;
+        return 0;
+      }
+    if (cl.print_parameters)
+      {
+        if (root)
+          handler.print_parameters(std::cout, ParameterHandler::OutputStyle::PRM |
+                                                ParameterHandler::OutputStyle::KeepDeclarationOrder);
+        return 0;
+      }
+
+    // Input: file, then overrides, then validation of every entry.
+    try
+      {
+        std::string prm_directory;
+        if (!cl.input_file.empty())
+          {
+            if (!std::filesystem::is_regular_file(cl.input_file))
+              throw std::invalid_argument("cannot open input file '" + cl.input_file + "'");
+            handler.parse_input(cl.input_file);
+            prm_directory = std::filesystem::absolute(cl.input_file).parent_path().string();
+          }
+        for (const auto &o : cl.overrides)
+          apply_override(handler, o);
+        prm.parse_parameters(handler, prm_directory);
+      }
+    catch (const std::exception &e)
+      {
+        if (root)
+          std::cerr << "clbc: error in the input"
+                    << (cl.input_file.empty() ? std::string() : " '" + cl.input_file + "'") << ": "
+                    << message_of(e) << std::endl;
+        return 1;
+      }
+
+    ConditionalOStream log(std::cout, root && prm.output.verbosity > 0);
+    io::Json           summary;
+    summary.set("program", "clbc");
+    summary.set("version", CLBC_VERSION);
+    summary.set("git_revision", CLBC_GIT_REVISION);
+    summary.set("started", now_utc());
+    summary.set("input_file", cl.input_file.empty() ? std::string("(built-in defaults)") :
+                                                      std::filesystem::absolute(cl.input_file).string());
+    summary.set("overrides", cl.overrides);
+    summary.set("problem", prm.problem.type);
+    summary.set("n_ranks", Utilities::MPI::n_mpi_processes(comm));
+    auto write_summary = [&](const std::string &status) {
+      summary.set("status", status);
+      summary.set("wall_time_s",
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      if (root)
+        io::write_file_atomically(prm.output.directory + "/summary.json",
+                                  [&](std::ostream &o) { o << summary.dump() << "\n"; });
+    };
+
+    int exit_code = 0;
+    try
+      {
+        if (root)
+          {
+            io::ensure_directory(prm.output.directory, "Output/Directory");
+            io::write_file_atomically(prm.output.directory + "/parameters_used.prm", [&](std::ostream &o) {
+              handler.print_parameters(o, ParameterHandler::OutputStyle::ShortPRM);
+            });
+          }
+        MPI_Barrier(comm);
+        log << "clbc " << CLBC_VERSION << " (" << CLBC_GIT_REVISION << "), "
+            << Utilities::MPI::n_mpi_processes(comm) << " MPI rank(s); input "
+            << (cl.input_file.empty() ? std::string("built-in defaults") : cl.input_file) << std::endl;
+
+        problems::Simulation       sim(prm, comm, log);
+        problems::RegressionLines  regression;
+        sim.describe(summary);
+        io::Json &results = summary.object("results");
+        bool      ok      = true;
+        if (prm.problem.type == "calibration check")
+          problems::run_calibration_check(sim, results, regression);
+        else
+          ok = problems::run_stress_strain(sim, results, regression);
+        write_summary(ok ? "completed" : "incomplete");
+        if (!ok)
+          {
+            exit_code = 2;
+            if (root)
+              std::cerr << "clbc: the stress-strain curve did not pass its peak (see "
+                        << prm.output.directory << "/stress_strain.csv)" << std::endl;
+          }
+        if (root && !prm.output.regression_file.empty())
+          io::write_file_atomically(prm.output.regression_file, [&](std::ostream &o) {
+            for (const auto &[k, v] : regression)
+              o << k << " " << v << "\n";
+          });
+        log << "Results in " << std::filesystem::absolute(prm.output.directory).string()
+            << "/ (summary.json" << (prm.output.write_vtu ? ", solution.pvd for ParaView" : "")
+            << "); wall time "
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s"
+            << std::endl;
+      }
+    catch (const std::exception &e)
+      {
+        if (root)
+          std::cerr << "clbc: error: " << message_of(e) << std::endl;
+        summary.set("error", message_of(e));
+        try
+          {
+            if (std::filesystem::is_directory(prm.output.directory))
+              write_summary("failed");
+          }
+        catch (...)
+          {}
+        const bool input_error = dynamic_cast<const std::invalid_argument *>(&e) != nullptr;
+        return input_error ? 1 : (dynamic_cast<const std::runtime_error *>(&e) ? 1 : 2);
+      }
+    return exit_code;
+  }
+} // namespace clbc::app

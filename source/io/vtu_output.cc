@@ -1,0 +1,63 @@
+#include <clbc/io/files.h>
+#include <clbc/io/vtu_output.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/fe/fe_simplex_p.h>
+#include <deal.II/fe/mapping_fe.h>
+#include <deal.II/numerics/data_out.h>
+
+#include <cstdio>
+
+namespace clbc::io
+{
+  using namespace dealii;
+
+  VtuOutput::VtuOutput(const std::string &dir, MPI_Comm comm)
+    : directory(dir)
+    , comm(comm)
+  {
+    if (Utilities::MPI::this_mpi_process(comm) == 0)
+      ensure_directory(directory + "/vtu", "Output/Directory");
+    MPI_Barrier(comm);
+  }
+
+  void
+  VtuOutput::write(const lattice::Lattice &lat, const lattice::Vector &u, const unsigned int step,
+                   const double time)
+  {
+    const unsigned int rank    = Utilities::MPI::this_mpi_process(comm);
+    const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
+    const auto         fields  = lat.cell_fields(u);
+
+    DataOut<3> data_out;
+    data_out.attach_dof_handler(lat.dof_handler());
+    const std::vector<std::string> names(3, "displacement");
+    const std::vector<DataComponentInterpretation::DataComponentInterpretation> kinds(
+      3, DataComponentInterpretation::component_is_part_of_vector);
+    data_out.add_data_vector(u, names, DataOut<3>::type_dof_data, kinds);
+    data_out.add_data_vector(fields.energy_density, "energy_density", DataOut<3>::type_cell_data);
+    data_out.add_data_vector(fields.max_stretch, "max_bond_stretch", DataOut<3>::type_cell_data);
+    data_out.add_data_vector(fields.n_broken, "broken_bonds", DataOut<3>::type_cell_data);
+    data_out.add_data_vector(fields.material_id, "material_id", DataOut<3>::type_cell_data);
+    data_out.add_data_vector(fields.rank, "mpi_rank", DataOut<3>::type_cell_data);
+    const MappingFE<3> mapping(FE_SimplexP<3>(1));
+    data_out.build_patches(mapping, 1);
+
+    char base[64];
+    std::snprintf(base, sizeof(base), "solution_%05u", step);
+    auto piece = [&](unsigned int r) { return std::string(base) + "." + std::to_string(r) + ".vtu"; };
+    write_file_atomically(directory + "/vtu/" + piece(rank), [&](std::ostream &o) { data_out.write_vtu(o); });
+    MPI_Barrier(comm);
+    if (rank == 0)
+      {
+        std::vector<std::string> pieces;
+        for (unsigned int r = 0; r < n_ranks; ++r)
+          pieces.push_back(piece(r));
+        write_file_atomically(directory + "/vtu/" + base + ".pvtu",
+                              [&](std::ostream &o) { data_out.write_pvtu_record(o, pieces); });
+        series.emplace_back(time, std::string("vtu/") + base + ".pvtu");
+        write_file_atomically(directory + "/solution.pvd",
+                              [&](std::ostream &o) { DataOutBase::write_pvd_record(o, series); });
+      }
+  }
+} // namespace clbc::io

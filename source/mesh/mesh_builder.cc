@@ -1,0 +1,234 @@
+#include <clbc/mesh/mesh_builder.h>
+#include <clbc/model/cell_kernel.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/tria_description.h>
+
+#include <gmsh.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace clbc::mesh
+{
+  using namespace dealii;
+
+  namespace
+  {
+    // Meshes a .geo file with the Gmsh API and writes an ASCII msh 4 file.
+    void
+    mesh_geo_file(const std::string &geo, const double h, const std::string &msh)
+    {
+      gmsh::initialize();
+      try
+        {
+          gmsh::option::setNumber("General.Terminal", 0);
+          gmsh::option::setNumber("General.NumThreads", 1);
+          gmsh::open(geo);
+          gmsh::option::setNumber("Mesh.CharacteristicLengthMin", h);
+          gmsh::option::setNumber("Mesh.CharacteristicLengthMax", h);
+          gmsh::model::mesh::generate(3);
+          gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
+          gmsh::option::setNumber("Mesh.Binary", 0);
+          const std::string tmp = msh.substr(0, msh.size() - 4) + ".part.msh";
+          gmsh::write(tmp);
+          std::filesystem::rename(tmp, msh);
+        }
+      catch (...)
+        {
+          std::string err;
+          try
+            {
+              gmsh::logger::getLastError(err);
+            }
+          catch (...)
+            {}
+          gmsh::finalize();
+          throw std::runtime_error("Gmsh could not mesh '" + geo + "': " +
+                                   (err.empty() ? "unknown error" : err));
+        }
+      gmsh::finalize();
+    }
+
+    void
+    read_msh_file(const std::string &file, Triangulation<3> &tria)
+    {
+      std::ifstream in(file);
+      if (!in)
+        throw std::runtime_error("cannot open mesh file '" + file + "'");
+      GridIn<3> grid_in;
+      grid_in.attach_triangulation(tria);
+      try
+        {
+          grid_in.read_msh(in);
+        }
+      catch (const ExceptionBase &e)
+        {
+          std::ostringstream m;
+          e.print_info(m);
+          throw std::runtime_error("cannot read mesh file '" + file +
+                                   "' (Gmsh ASCII format 2 or 4 with tetrahedra expected): " +
+                                   m.str());
+        }
+      catch (const std::exception &e)
+        {
+          throw std::runtime_error("cannot read mesh file '" + file + "': " + e.what());
+        }
+      if (tria.n_active_cells() == 0)
+        throw std::runtime_error("mesh file '" + file + "' holds no 3D cells");
+    }
+  } // namespace
+
+  void
+  set_bounding_box_boundary_ids(Triangulation<3> &tria)
+  {
+    const auto   box  = GridTools::compute_bounding_box(tria);
+    const auto   lo   = box.get_boundary_points().first;
+    const auto   hi   = box.get_boundary_points().second;
+    const double tol  = 1e-8 * lo.distance(hi);
+    for (const auto &cell : tria.active_cell_iterators())
+      for (const auto f : cell->face_indices())
+        if (cell->face(f)->at_boundary())
+          {
+            types::boundary_id id = 6;
+            for (unsigned int d = 0; d < 3 && id == 6; ++d)
+              for (unsigned int side = 0; side < 2; ++side)
+                {
+                  const double plane = side == 0 ? lo[d] : hi[d];
+                  bool         on    = true;
+                  for (const auto v : cell->face(f)->vertex_indices())
+                    on = on && std::abs(cell->face(f)->vertex(v)[d] - plane) <= tol;
+                  if (on)
+                    {
+                      id = 2 * d + side;
+                      break;
+                    }
+                }
+            cell->face(f)->set_boundary_id(id);
+          }
+  }
+
+  void
+  make_serial_mesh(const io::MeshParameters &prm,
+                   Triangulation<3>         &tria,
+                   MPI_Comm                  comm,
+                   const std::string        &scratch_directory)
+  {
+    if (prm.input_file.empty())
+      {
+        GridGenerator::subdivided_hyper_rectangle_with_simplices(
+          tria, prm.box_subdivisions, prm.box_lower, prm.box_upper, false);
+        set_bounding_box_boundary_ids(tria);
+        return;
+      }
+    std::string msh = prm.input_file_resolved;
+    if (std::filesystem::path(msh).extension() == ".geo")
+      {
+        const std::string out =
+          (std::filesystem::path(scratch_directory) /
+           (std::filesystem::path(msh).stem().string() + ".msh"))
+            .string();
+        // Rank 0 meshes; the others wait and learn whether it worked.
+        std::string error;
+        if (Utilities::MPI::this_mpi_process(comm) == 0)
+          try
+            {
+              mesh_geo_file(msh, prm.characteristic_length, out);
+            }
+          catch (const std::exception &e)
+            {
+              error = e.what();
+            }
+        error = Utilities::MPI::broadcast(comm, error, 0);
+        if (!error.empty())
+          throw std::runtime_error(error);
+        msh = out;
+      }
+    read_msh_file(msh, tria);
+    if (prm.boundary_ids_from_bounding_box)
+      set_bounding_box_boundary_ids(tria);
+  }
+
+  MeshInfo
+  check_cells(const Triangulation<3> &tria, const double tolerance, const std::string &source)
+  {
+    MeshInfo info;
+    info.source     = source;
+    info.n_cells    = tria.n_active_cells();
+    info.n_vertices = tria.n_used_vertices();
+    std::vector<double> volume;
+    volume.reserve(info.n_cells);
+    for (const auto &cell : tria.active_cell_iterators())
+      {
+        if (cell->reference_cell() != ReferenceCells::Tetrahedron)
+          throw std::runtime_error(
+            source + ": cell " + std::to_string(cell->active_cell_index()) + " at " +
+            Utilities::to_string(cell->center()[0]) + ", " +
+            Utilities::to_string(cell->center()[1]) + ", " +
+            Utilities::to_string(cell->center()[2]) + " is a " + cell->reference_cell().to_string() +
+            ": only tetrahedral unit cells are supported so far");
+        double X[12];
+        for (unsigned int v = 0; v < 4; ++v)
+          for (unsigned int d = 0; d < 3; ++d)
+            X[3 * v + d] = cell->vertex(v)[d];
+        volume.push_back(model::tetrahedron_volume(X));
+      }
+    double sum_abs = 0., sum = 0.;
+    for (double v : volume)
+      sum_abs += std::abs(v), sum += v;
+    const double mean = sum_abs / volume.size();
+    const double sign = sum >= 0. ? 1. : -1.;
+    unsigned int n_bad = 0, first_bad = 0, n_inverted = 0;
+    for (unsigned int c = 0; c < volume.size(); ++c)
+      {
+        const bool inverted   = sign * volume[c] < 0.;
+        const bool degenerate = std::abs(volume[c]) < tolerance * mean;
+        if (inverted || degenerate)
+          {
+            if (n_bad == 0)
+              first_bad = c;
+            ++n_bad;
+            n_inverted += inverted;
+          }
+      }
+    if (n_bad > 0)
+      {
+        auto cell = tria.begin_active();
+        std::advance(cell, first_bad);
+        std::ostringstream m;
+        m << source << ": " << n_bad << " of " << volume.size()
+          << " cells are degenerate or inverted (" << n_inverted
+          << " inverted; degenerate means |volume| < " << tolerance
+          << " x mean volume " << mean << " m^3, see Mesh/Degenerate cell tolerance); the first is cell "
+          << first_bad << " with volume " << volume[first_bad] << " m^3 at " << cell->center();
+        throw std::runtime_error(m.str());
+      }
+    info.total_volume = sum_abs;
+    info.min_volume   = std::abs(*std::min_element(volume.begin(), volume.end(), [](double a, double b) { return std::abs(a) < std::abs(b); }));
+    info.max_volume   = std::abs(*std::max_element(volume.begin(), volume.end(), [](double a, double b) { return std::abs(a) < std::abs(b); }));
+    const auto box    = GridTools::compute_bounding_box(tria);
+    info.lower        = box.get_boundary_points().first;
+    info.upper        = box.get_boundary_points().second;
+    return info;
+  }
+
+  void
+  distribute(Triangulation<3>                                     &serial,
+             dealii::parallel::fullydistributed::Triangulation<3> &tria,
+             const std::string                                    &partitioner)
+  {
+    const MPI_Comm     comm    = tria.get_communicator();
+    const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
+    GridTools::partition_triangulation(n_ranks, serial,
+                                       partitioner == "zoltan" ?
+                                         SparsityTools::Partitioner::zoltan :
+                                         SparsityTools::Partitioner::metis);
+    const auto description =
+      TriangulationDescription::Utilities::create_description_from_triangulation(serial, comm);
+    tria.create_triangulation(description);
+  }
+} // namespace clbc::mesh

@@ -1,0 +1,114 @@
+#include <clbc/problems/simulation.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <algorithm>
+#include <limits>
+#include <sstream>
+
+namespace clbc::problems
+{
+  using namespace dealii;
+
+  Simulation::Simulation(const io::Parameters &prm, MPI_Comm comm, ConditionalOStream &log)
+    : prm(prm)
+    , comm(comm)
+    , log(log)
+    , tria(comm)
+  {
+    {
+      Triangulation<3> serial;
+      const std::string source =
+        prm.mesh.input_file.empty() ? std::string("built-in box") : prm.mesh.input_file_resolved;
+      log << "Mesh: " << source << std::endl;
+      mesh::make_serial_mesh(prm.mesh, serial, comm, prm.output.directory);
+      mesh_info = mesh::check_cells(serial, prm.mesh.degenerate_tolerance, source);
+      log << "  " << mesh_info.n_cells << " tetrahedra, " << mesh_info.n_vertices
+          << " vertices, volume " << mesh_info.total_volume << " m^3, bounding box "
+          << mesh_info.lower << " to " << mesh_info.upper << std::endl;
+      mesh::distribute(serial, tria, prm.mesh.partitioner);
+    }
+    lattice = std::make_unique<lattice::Lattice>(tria, prm);
+    log << "  " << lattice->dof_handler().n_dofs() << " degrees of freedom on "
+        << Utilities::MPI::n_mpi_processes(comm) << " MPI rank(s); "
+        << lattice->arrays().n_edges() << " bonds on rank 0" << std::endl;
+  }
+
+  std::vector<global_dof_index>
+  Simulation::boundary_dofs(const unsigned int boundary_id,
+                            const unsigned int component,
+                            const std::string &entry) const
+  {
+    std::vector<global_dof_index> d;
+    for (const auto &cell : lattice->dof_handler().active_cell_iterators())
+      if (!cell->is_artificial())
+        for (const auto f : cell->face_indices())
+          if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == boundary_id)
+            for (const auto v : cell->face(f)->vertex_indices())
+              d.push_back(cell->face(f)->vertex_dof_index(v, component));
+    std::sort(d.begin(), d.end());
+    d.erase(std::unique(d.begin(), d.end()), d.end());
+    if (Utilities::MPI::sum(d.size(), comm) == 0)
+      throw std::runtime_error("entry '" + entry + "': the mesh has no boundary face with id " +
+                               std::to_string(boundary_id) +
+                               " (the built-in box and 'Mesh/Boundary ids = bounding box' "
+                               "number the faces 0 x-min, 1 x-max, 2 y-min, 3 y-max, 4 z-min, 5 z-max)");
+    return d;
+  }
+
+  std::vector<global_dof_index>
+  Simulation::vertex_dofs(const Point<3> &p, const std::vector<unsigned int> &components,
+                          const std::string &entry) const
+  {
+    const double tol     = 1e-6 * mesh_info.lower.distance(mesh_info.upper);
+    double       nearest = std::numeric_limits<double>::max();
+    Point<3>     nearest_point;
+    std::vector<global_dof_index> d;
+    for (const auto &cell : lattice->dof_handler().active_cell_iterators())
+      if (!cell->is_artificial())
+        for (const auto v : cell->vertex_indices())
+          {
+            const double dist = cell->vertex(v).distance(p);
+            if (dist < nearest)
+              nearest = dist, nearest_point = cell->vertex(v);
+            if (dist <= tol)
+              for (const auto c : components)
+                d.push_back(cell->vertex_dof_index(v, c));
+          }
+    std::sort(d.begin(), d.end());
+    d.erase(std::unique(d.begin(), d.end()), d.end());
+    const double global_nearest = Utilities::MPI::min(nearest, comm);
+    if (global_nearest > tol)
+      {
+        std::ostringstream m;
+        m << "entry '" << entry << "': no mesh vertex at (" << p << "); the nearest is "
+          << global_nearest << " m away";
+        if (nearest == global_nearest)
+          m << " at (" << nearest_point << ")";
+        throw std::runtime_error(m.str());
+      }
+    return d;
+  }
+
+  double
+  Simulation::mean(const lattice::Vector &u, const std::vector<global_dof_index> &dofs) const
+  {
+    double       sum = 0.;
+    unsigned int n   = 0;
+    for (const auto d : dofs)
+      if (lattice->locally_owned_dofs().is_element(d))
+        sum += u(d), ++n;
+    return Utilities::MPI::sum(sum, comm) / Utilities::MPI::sum(n, comm);
+  }
+
+  void
+  Simulation::describe(io::Json &s) const
+  {
+    s.set("n_cells", mesh_info.n_cells);
+    s.set("n_vertices", mesh_info.n_vertices);
+    s.set("n_dofs", static_cast<double>(lattice->dof_handler().n_dofs()));
+    s.set("n_ranks", Utilities::MPI::n_mpi_processes(comm));
+    s.set("mesh_source", mesh_info.source);
+    s.set("mesh_volume", mesh_info.total_volume);
+  }
+} // namespace clbc::problems

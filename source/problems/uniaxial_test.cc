@@ -1,0 +1,200 @@
+#include <clbc/io/files.h>
+#include <clbc/io/vtu_output.h>
+#include <clbc/problems/uniaxial_test.h>
+#include <clbc/solvers/static_solver.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <cstdio>
+#include <iomanip>
+#include <sstream>
+
+namespace clbc::problems
+{
+  using namespace dealii;
+
+  namespace
+  {
+    std::string
+    fixed_format(const char *format, double v)
+    {
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), format, v);
+      return buf;
+    }
+
+    solvers::DirichletDofs
+    dirichlet_dofs(const Simulation &sim)
+    {
+      const auto            &bc = sim.prm.boundary_conditions;
+      solvers::DirichletDofs d;
+      for (const auto &f : bc.fixed)
+        for (const auto c : f.components)
+          {
+            const auto dofs = sim.boundary_dofs(f.boundary_id, c, "Boundary conditions/Fixed");
+            d.fixed.insert(d.fixed.end(), dofs.begin(), dofs.end());
+          }
+      for (const auto &p : bc.pinned)
+        {
+          const auto dofs = sim.vertex_dofs(p.location, p.components, "Boundary conditions/Pinned points");
+          d.fixed.insert(d.fixed.end(), dofs.begin(), dofs.end());
+        }
+      d.loaded = sim.boundary_dofs(bc.loaded_boundary, bc.loaded_component,
+                                   "Boundary conditions/Loaded boundary");
+      return d;
+    }
+
+    // Specimen dimensions from the bounding box: length along the load, and
+    // the cross-section area.
+    void
+    specimen(const Simulation &sim, double &length, double &area)
+    {
+      const unsigned int k = sim.prm.boundary_conditions.loaded_component;
+      length               = sim.mesh_info.upper[k] - sim.mesh_info.lower[k];
+      area                 = 1.;
+      for (unsigned int d = 0; d < 3; ++d)
+        if (d != k)
+          area *= sim.mesh_info.upper[d] - sim.mesh_info.lower[d];
+    }
+
+    void
+    record_path(io::Json &results, const solvers::PathStatistics &s, const solvers::StaticSolver &solver)
+    {
+      results.set("load_steps", s.steps);
+      results.set("cutbacks", s.cutbacks);
+      results.set("newton_iterations", s.newton_iterations);
+      results.set("linear_iterations", s.linear_iterations);
+      results.set("last_newton_residual_history", solver.residual_history());
+    }
+  } // namespace
+
+  void
+  run_calibration_check(Simulation &sim, io::Json &results, RegressionLines &regression)
+  {
+    const auto &prm   = sim.prm;
+    const auto &bc    = prm.boundary_conditions;
+    const auto  dofs  = dirichlet_dofs(sim);
+    solvers::StaticSolver solver(*sim.lattice, prm.solver, dofs, sim.log, prm.output.verbosity);
+    auto        u     = sim.lattice->make_vector();
+    solvers::PathStatistics stats;
+    sim.log << "Calibration check: displacement " << bc.prescribed_displacement << " m on boundary "
+            << bc.loaded_boundary << " along " << char('x' + bc.loaded_component) << std::endl;
+    if (!solver.follow_load_path(bc.prescribed_displacement, prm.solver.load_steps, u,
+                                 [](double, const lattice::Vector &) { return true; }, stats))
+      throw std::runtime_error("the calibration check did not converge; see the Newton report above "
+                               "(Solver/Max Newton iterations, Solver/Linear solver)");
+
+    double length, area;
+    specimen(sim, length, area);
+    const double strain = bc.prescribed_displacement / length;
+    const double force  = solver.reaction(u);
+    const double E      = force / area / strain;
+    results.set("apparent_young_modulus", E);
+    regression.emplace_back("apparent_young_modulus_GPa", fixed_format("%.4f", E / 1e9));
+    std::vector<double> nus;
+    const unsigned int  k = bc.loaded_component;
+    for (unsigned int l = 0; l < 3; ++l)
+      if (l != k)
+        {
+          const std::string entry = "Problem/Type = calibration check (lateral faces)";
+          const double      lo    = sim.mean(u, sim.boundary_dofs(2 * l, l, entry));
+          const double      hi    = sim.mean(u, sim.boundary_dofs(2 * l + 1, l, entry));
+          const double      width = sim.mesh_info.upper[l] - sim.mesh_info.lower[l];
+          const double      nu    = -(hi - lo) / width / strain;
+          const std::string name  = std::string("apparent_poisson_ratio_") + char('x' + l);
+          results.set(name, nu);
+          regression.emplace_back(name, fixed_format("%.5f", nu));
+          nus.push_back(nu);
+        }
+    results.set("apparent_poisson_ratio", 0.5 * (nus[0] + nus[1]));
+    results.set("n_cells", sim.mesh_info.n_cells);
+    results.set("reaction_force", force);
+    record_path(results, stats, solver);
+    regression.emplace_back("n_cells", std::to_string(sim.mesh_info.n_cells));
+    sim.log << "  E* = " << E / 1e9 << " GPa (input " << prm.material.young_modulus / 1e9
+            << "), nu_" << char('x' + (k == 0 ? 1 : 0)) << "* = " << nus[0] << ", nu_"
+            << char('x' + (k == 2 ? 1 : 2)) << "* = " << nus[1] << " (input "
+            << prm.material.poisson_ratio << ")" << std::endl;
+
+    if (prm.output.write_vtu)
+      {
+        io::VtuOutput vtu(prm.output.directory, sim.comm);
+        auto          ug = sim.lattice->make_ghosted_vector();
+        ug               = u;
+        vtu.write(*sim.lattice, ug, 1, bc.prescribed_displacement);
+      }
+  }
+
+  bool
+  run_stress_strain(Simulation &sim, io::Json &results, RegressionLines &regression)
+  {
+    const auto &prm  = sim.prm;
+    const auto &bc   = prm.boundary_conditions;
+    const auto  dofs = dirichlet_dofs(sim);
+    solvers::StaticSolver solver(*sim.lattice, prm.solver, dofs, sim.log, prm.output.verbosity);
+    auto        u    = sim.lattice->make_vector();
+    auto        ug   = sim.lattice->make_ghosted_vector();
+    double      length, area;
+    specimen(sim, length, area);
+
+    std::unique_ptr<io::VtuOutput> vtu;
+    if (prm.output.write_vtu)
+      vtu = std::make_unique<io::VtuOutput>(prm.output.directory, sim.comm);
+    std::vector<std::pair<double, double>> curve{{0., 0.}};
+    double       peak = 0., strain_at_peak = 0.;
+    bool         past_peak = false;
+    unsigned int step      = 0;
+    const bool   root      = Utilities::MPI::this_mpi_process(sim.comm) == 0;
+    auto write_curve = [&]() {
+      if (root)
+        io::write_file_atomically(prm.output.directory + "/stress_strain.csv", [&](std::ostream &o) {
+          o << "nominal_strain,nominal_stress_Pa\n" << std::setprecision(10);
+          for (const auto &p : curve)
+            o << p.first << ',' << p.second << '\n';
+        });
+    };
+    sim.log << "Stress-strain: up to " << bc.prescribed_displacement / length << " strain in "
+            << prm.solver.load_steps << " steps" << std::endl;
+    if (vtu)
+      {
+        ug = u;
+        vtu->write(*sim.lattice, ug, 0, 0.);
+      }
+    solvers::PathStatistics stats;
+    const bool followed = solver.follow_load_path(
+      bc.prescribed_displacement, prm.solver.load_steps, u,
+      [&](const double value, const lattice::Vector &uu) {
+        ++step;
+        const double strain = value / length;
+        const double stress = solver.reaction(uu) / area;
+        curve.emplace_back(strain, stress);
+        if (stress > peak)
+          peak = stress, strain_at_peak = strain;
+        else if (stress < peak)
+          past_peak = true;
+        sim.log << "    strain " << std::setprecision(5) << strain << "  stress " << stress / 1e6
+                << " MPa" << std::endl;
+        write_curve();
+        if (vtu && step % prm.output.vtu_interval == 0)
+          {
+            ug = uu;
+            vtu->write(*sim.lattice, ug, step, strain);
+          }
+        return !(past_peak && stress < prm.problem.stop_fraction_after_peak * peak);
+      },
+      stats);
+    write_curve();
+    results.set("peak_stress", peak);
+    results.set("strain_at_peak", strain_at_peak);
+    results.set("past_peak", past_peak);
+    results.set("load_path_completed", followed);
+    results.set("n_cells", sim.mesh_info.n_cells);
+    record_path(results, stats, solver);
+    regression.emplace_back("peak_stress_MPa", fixed_format("%.3f", peak / 1e6));
+    regression.emplace_back("strain_at_peak_1e-3", fixed_format("%.3f", strain_at_peak * 1e3));
+    regression.emplace_back("past_peak", past_peak ? "yes" : "no");
+    sim.log << "  peak stress " << peak / 1e6 << " MPa at strain " << strain_at_peak
+            << (past_peak ? "" : " (the peak was not passed)") << std::endl;
+    return past_peak;
+  }
+} // namespace clbc::problems

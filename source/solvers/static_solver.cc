@@ -1,0 +1,265 @@
+#include <clbc/solvers/static_solver.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_solver.h>
+
+#include <ml_MultiLevelPreconditioner.h>
+
+#include <cmath>
+#include <iomanip>
+
+namespace clbc::solvers
+{
+  using namespace dealii;
+
+  StaticSolver::StaticSolver(lattice::Lattice           &lattice,
+                             const io::SolverParameters &prm,
+                             const DirichletDofs        &dirichlet,
+                             const ConditionalOStream   &log,
+                             const unsigned int          verbosity)
+    : lat(lattice)
+    , prm(prm)
+    , dirichlet(dirichlet)
+    , log(log)
+    , verbosity(verbosity)
+  {
+    const auto n_dofs = lat.dof_handler().n_dofs();
+    use_direct        = prm.linear_solver == "direct" ||
+                 (prm.linear_solver == "auto" && n_dofs <= prm.direct_solver_max_dofs);
+    ghosted = lat.make_ghosted_vector();
+    g       = lat.make_vector();
+    rhs     = lat.make_vector();
+    du      = lat.make_vector();
+    make_constraints(0., ghosted, constraints);
+    lat.reinit_matrix(constraints, K);
+    if (!use_direct)
+      rigid_modes = lat.rigid_body_modes();
+  }
+
+  double
+  StaticSolver::make_constraints(const double                 load_value,
+                                 const Vector                &u,
+                                 AffineConstraints<double>   &c) const
+  {
+    c.clear();
+    c.reinit(lat.locally_relevant_dofs());
+    double max_inh = 0.;
+    auto   add     = [&](global_dof_index d, double target) {
+      if (c.is_constrained(d))
+        return;
+      c.add_line(d);
+      const double inh = target - u(d);
+      c.set_inhomogeneity(d, inh);
+      max_inh = std::max(max_inh, std::abs(inh));
+    };
+    // a DoF both fixed and loaded is fixed
+    for (const auto d : dirichlet.fixed)
+      add(d, 0.);
+    for (const auto d : dirichlet.loaded)
+      add(d, load_value);
+    c.close();
+    return Utilities::MPI::max(max_inh, lat.communicator());
+  }
+
+  double
+  StaticSolver::free_residual(const Vector &u, double &internal_force_norm)
+  {
+    lat.gradient(u, g);
+    internal_force_norm = g.l2_norm();
+    constraints.set_zero(g);
+    return g.l2_norm();
+  }
+
+  unsigned int
+  StaticSolver::solve_linear(Vector &x, const Vector &b)
+  {
+    x = 0.;
+    if (use_direct)
+      {
+        SolverControl                                  control(1, 0.);
+        TrilinosWrappers::SolverDirect::AdditionalData data(false, "Amesos_Klu");
+        TrilinosWrappers::SolverDirect                 solver(control, data);
+        solver.solve(K, x, b);
+        return 1;
+      }
+    Teuchos::ParameterList ml;
+    ML_Epetra::SetDefaults("SA", ml);
+    ml.set("ML output", verbosity >= 3 ? 10 : 0);
+    ml.set("max levels", 10);
+    ml.set("aggregation: type", "Uncoupled");
+    ml.set("aggregation: threshold", 0.);
+    ml.set("smoother: type", "Chebyshev");
+    ml.set("smoother: sweeps", 2);
+    ml.set("coarse: type", "Amesos-KLU");
+    ml.set("coarse: max size", 2000);
+    ml.set("null space: type", "pre-computed");
+    ml.set("null space: dimension", 6);
+    ml.set("null space: vectors", rigid_modes.data());
+    TrilinosWrappers::PreconditionAMG amg;
+    amg.initialize(K, ml);
+    SolverControl    control(prm.max_linear_iterations, prm.linear_tolerance * b.l2_norm());
+    SolverCG<Vector> cg(control);
+    cg.solve(K, x, b, amg);
+    if (verbosity >= 3)
+      log << "        CG: " << control.last_step() << " iterations" << std::endl;
+    return control.last_step();
+  }
+
+  bool
+  StaticSolver::equilibrate(const double load_value, Vector &u, StepStatistics &stats)
+  {
+    history.clear();
+    const Vector u_start = u;
+    for (unsigned int it = 0; it <= prm.max_newton_iterations; ++it)
+      {
+        ghosted               = u;
+        const double max_inh  = make_constraints(load_value, ghosted, constraints);
+        double       fnorm    = 0.;
+        const double rnorm    = free_residual(ghosted, fnorm);
+        const double ratio    = fnorm > 0. ? rnorm / fnorm : 0.;
+        history.push_back(ratio);
+        if (verbosity >= 2)
+          log << "      Newton " << std::setw(2) << it << ": |R_free|/|f_int| = " << std::scientific
+              << std::setprecision(3) << ratio << "  boundary gap " << max_inh << std::defaultfloat
+              << std::endl;
+        if (!std::isfinite(rnorm))
+          break;
+        if (max_inh == 0. && ratio <= prm.residual_tolerance)
+          {
+            stats.newton_iterations = it;
+            stats.residual_ratio    = ratio;
+            current_load            = load_value;
+            return true;
+          }
+        if (it == prm.max_newton_iterations)
+          break;
+
+        lat.assemble(ghosted, constraints, K, rhs);
+        try
+          {
+            stats.linear_iterations += solve_linear(du, rhs);
+          }
+        catch (const std::exception &e)
+          {
+            if (verbosity >= 2)
+              log << "      linear solver failed: " << e.what() << std::endl;
+            break;
+          }
+        constraints.distribute(du);
+        // The round-off floor: positions X + u carry u to about 1e-16 |X|, so
+        // at small strains the residual stagnates; a correction this small
+        // relative to u ends the iteration.
+        if (max_inh == 0.)
+          {
+            const double unorm = u.l2_norm();
+            const double ratio_du = unorm > 0. ? du.l2_norm() / unorm : 0.;
+            if (verbosity >= 2)
+              log << "               |du|/|u| = " << std::scientific << std::setprecision(3)
+                  << ratio_du << std::defaultfloat << std::endl;
+            if (ratio_du <= prm.displacement_tolerance)
+              {
+                u.add(1., du);
+                stats.newton_iterations = it + 1;
+                stats.residual_ratio    = ratio;
+                current_load            = load_value;
+                return true;
+              }
+          }
+
+        // Backtracking on the out-of-balance force; the step that closes the
+        // boundary gap is taken whole.
+        double alpha    = 1.;
+        bool   accepted = false;
+        Vector trial    = u;
+        for (unsigned int ls = 0; ls <= prm.max_line_search_steps; ++ls, alpha *= 0.5)
+          {
+            trial = u;
+            trial.add(alpha, du);
+            if (max_inh > 0.)
+              {
+                accepted = true;
+                break;
+              }
+            ghosted           = trial;
+            double       fn   = 0.;
+            const double rn   = free_residual(ghosted, fn);
+            if (std::isfinite(rn) && rn < (1. - 1e-4 * alpha) * rnorm)
+              {
+                accepted = true;
+                break;
+              }
+          }
+        if (!accepted)
+          break;
+        u = trial;
+      }
+    u = u_start;
+    return false;
+  }
+
+  bool
+  StaticSolver::follow_load_path(const double                                         final_value,
+                                 const unsigned int                                   n_steps,
+                                 Vector                                              &u,
+                                 const std::function<bool(double, const Vector &)> &on_step,
+                                 PathStatistics                                      &stats)
+  {
+    const double start   = current_load;
+    const double nominal = (final_value - start) / n_steps;
+    double       step    = nominal;
+    unsigned int halvings = 0;
+    while (std::abs(final_value - current_load) > 1e-12 * std::abs(final_value - start))
+      {
+        double target = current_load + step;
+        if ((final_value - target) * (final_value - start) < 0.)
+          target = final_value;
+        StepStatistics s;
+        if (equilibrate(target, u, s))
+          {
+            ++stats.steps;
+            stats.newton_iterations += s.newton_iterations;
+            stats.linear_iterations += s.linear_iterations;
+            stats.newton_per_step.push_back(s.newton_iterations);
+            if (verbosity >= 1)
+              log << "    load " << std::setprecision(6) << target << " m: " << s.newton_iterations
+                  << " Newton, " << s.linear_iterations << " linear iterations" << std::endl;
+            if (!on_step(target, u))
+              return true;
+            // grow back toward the nominal step after a successful cut-back
+            if (halvings > 0)
+              {
+                step *= 2.;
+                --halvings;
+              }
+            continue;
+          }
+        if (halvings == prm.max_cutbacks)
+          {
+            log << "    load step to " << target << " m failed after " << halvings
+                << " cut-backs" << std::endl;
+            return false;
+          }
+        step *= 0.5;
+        ++halvings;
+        ++stats.cutbacks;
+        if (verbosity >= 1)
+          log << "    cut back: step " << step << " m" << std::endl;
+      }
+    return true;
+  }
+
+  double
+  StaticSolver::reaction(const Vector &u)
+  {
+    ghosted = u;
+    lat.gradient(ghosted, g);
+    double sum = 0.;
+    for (const auto d : dirichlet.loaded)
+      if (lat.locally_owned_dofs().is_element(d))
+        sum += g(d);
+    return Utilities::MPI::sum(sum, lat.communicator());
+  }
+} // namespace clbc::solvers

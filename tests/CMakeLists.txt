@@ -1,7 +1,49 @@
-# Unit tests of the deal.II-free model (GoogleTest).
+# The test suite: ctest from the build directory (README).
+#   model.*       unit tests of the deal.II-free model (GoogleTest)
+#   app/*         application regression tests: tests/app/<name>.prm with the
+#                 expected tests/app/<name>[.mpirun=2].output (deal.II pickup)
+#   check.*       physics checks of whole runs against independent values
+#   bad_input.*   one test per rejected input: message and non-zero exit
+
 find_package(GTest REQUIRED)
 file(GLOB CLBC_MODEL_TESTS CONFIGURE_DEPENDS model/*.cc)
 add_executable(clbc_model_tests ${CLBC_MODEL_TESTS})
 target_link_libraries(clbc_model_tests clbc_model GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(clbc_model_tests TEST_PREFIX "model." DISCOVERY_TIMEOUT 60)
+
+# Debian's python3 carries VTK (python3-vtk9); a pyenv python3 on PATH does not.
+find_program(CLBC_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT CLBC_PYTHON)
+  find_program(CLBC_PYTHON NAMES python3 REQUIRED)
+endif()
+
+# mpirun as root (CI) needs these.
+set(CLBC_MPIEXEC "${DEAL_II_MPIEXEC}")
+set(CLBC_MPI_FLAGS --allow-run-as-root --oversubscribe)
+
+function(clbc_add_python_test name script)
+  add_test(NAME ${name}
+    COMMAND ${CLBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${script}
+            --clbc $<TARGET_FILE:clbc> --mpiexec ${CLBC_MPIEXEC}
+            --source ${CMAKE_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/${name} ${ARGN})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+endfunction()
+
+add_subdirectory(app)
+
+clbc_add_python_test(check.calibration_spec_mesh checks/check_calibration.py)
+clbc_add_python_test(check.mpi_matches_serial checks/check_mpi.py)
+clbc_add_python_test(check.newton_quadratic checks/check_newton.py)
+clbc_add_python_test(check.vtu_output checks/check_vtu.py)
+clbc_add_python_test(check.stress_strain_case_I checks/check_stress_strain.py)
+clbc_add_python_test(check.command_line checks/check_command_line.py)
+
+# One ctest test per rejected input (cases listed in the script).
+execute_process(COMMAND ${CLBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/check_bad_input.py --list
+  OUTPUT_VARIABLE CLBC_BAD_INPUT_CASES OUTPUT_STRIP_TRAILING_WHITESPACE)
+string(REPLACE "\n" ";" CLBC_BAD_INPUT_CASES "${CLBC_BAD_INPUT_CASES}")
+foreach(case ${CLBC_BAD_INPUT_CASES})
+  clbc_add_python_test(bad_input.${case} bad_input/check_bad_input.py --case ${case})
+endforeach()

@@ -288,7 +288,9 @@ namespace clbc::lattice
             const auto d = model::evaluate_cell(pot, tet, xc, il, &lat.cell_c0[12 * c], lat.cell_a[c],
                                                 lat.cell_b[c], nullptr, nullptr);
             const unsigned int k = cell_active_index[c];
-            F.energy_density[k]  = d.energy / cell_volume[c];
+            // strain energy: relative to the (cohesive, negative) energy at rest
+            const double W0     = 6. * lat.cell_a[c] * pot.pair(1.).v;
+            F.energy_density[k] = (d.energy - W0) / cell_volume[c];
             F.max_stretch[k]     = d.max_stretch;
             F.n_broken[k]        = d.n_broken;
             F.material_id[k]     = cell_material[c];

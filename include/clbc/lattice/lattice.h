@@ -33,7 +33,7 @@ namespace clbc::lattice
   /// triangulation's active cell index (non-owned cells hold zeros).
   struct CellFields
   {
-    dealii::Vector<float> energy_density;  // J/m^3
+    dealii::Vector<float> energy_density;  // strain energy (W - W at rest) / V, J/m^3
     dealii::Vector<float> max_stretch;     // largest rt
     dealii::Vector<float> n_broken;        // bonds past the cut-off
     dealii::Vector<float> material_id;

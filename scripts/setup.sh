@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Sets up clbc on a fresh Debian 12 machine and builds it (Release), then
+#   scripts/setup.sh          runs the main job (built-in defaults)
+#   scripts/setup.sh --test   runs the whole test suite (ctest)
+#   scripts/setup.sh --build  only builds
+# Installs the Debian packages it needs when they are missing (needs root).
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${CLBC_BUILD_DIR:-$here/build}"
+mode="${1:-run}"
+
+packages=(build-essential cmake git libdeal.ii-dev gmsh numdiff openmpi-bin
+          python3 python3-vtk9 python3-numpy libgtest-dev libbenchmark-dev ccache)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+  echo "== installing Debian packages: ${missing[*]}"
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "error: these packages are missing and installing them needs root: ${missing[*]}" >&2
+    exit 1
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" > "$here/.apt.log" 2>&1 ||
+    { tail -20 "$here/.apt.log"; echo "error: apt-get install failed (log: $here/.apt.log)" >&2; exit 1; }
+fi
+
+# mpirun as root (CI runs as root)
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+
+echo "== configuring and building in $build (Release)"
+mkdir -p "$build"
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release > "$build/cmake.log" 2>&1 ||
+  { tail -30 "$build/cmake.log"; echo "error: cmake failed (log: $build/cmake.log)" >&2; exit 1; }
+cmake --build "$build" -j "$(nproc)"
+
+case "$mode" in
+  --build) ;;
+  --test)
+    echo "== running the test suite"
+    cd "$build" && ctest -j "$(nproc)" --output-on-failure --timeout 900 ;;
+  run|--run)
+    echo "== running the main job: clbc with its built-in defaults"
+    mkdir -p "$here/output" && cd "$here"
+    "$build/clbc" --set "Output/Directory=output/default" ;;
+  *)
+    echo "usage: scripts/setup.sh [--test|--build]" >&2; exit 2 ;;
+esac

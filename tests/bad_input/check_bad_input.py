@@ -1,0 +1,146 @@
+"""One case per rejected input: clbc must exit non-zero with a message that
+names the file, line or entry and what would be valid, and leave no
+half-written output (no temporary files; summary.json, if any, says failed).
+
+  check_bad_input.py --list          the case names (one ctest test each)
+  check_bad_input.py --case NAME ... run one case
+"""
+import argparse
+import glob
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+GOOD = """subsection Mesh
+  set Box subdivisions = 2, 2, 2
+end
+subsection Output
+  set Directory = out
+  set Write VTU = false
+end
+"""
+
+MSH_HEADER = "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n"
+
+
+def msh(nodes, elements):
+    s = MSH_HEADER + f"$Nodes\n{len(nodes)}\n"
+    s += "".join(f"{i + 1} {x} {y} {z}\n" for i, (x, y, z) in enumerate(nodes))
+    s += f"$EndNodes\n$Elements\n{len(elements)}\n"
+    s += "".join(f"{i + 1} {t} 2 1 1 {' '.join(map(str, v))}\n" for i, (t, v) in enumerate(elements))
+    return s + "$EndElements\n"
+
+
+TET_NODES = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), (0.5, 0.5, 0.0)]
+DEGENERATE = msh(TET_NODES, [(4, (1, 2, 3, 4)), (4, (1, 2, 3, 5))])
+HEX = msh([(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)],
+          [(5, (1, 2, 3, 4, 5, 6, 7, 8))])
+
+# name: (files to write {name: text}, prm text or None, extra args, expected fragments of stderr)
+CASES = {
+    "unknown_entry": ({}, GOOD + "subsection Material\n  set Youngs modulus = 1e9\nend\n", [],
+                      ["Youngs modulus", "Line <9>", "input.prm"]),
+    "malformed_value": ({}, GOOD + "subsection Material\n  set Young modulus = ten\nend\n", [],
+                        ["Young modulus", "ten"]),
+    "unknown_subsection": ({}, GOOD + "subsection Materials\n  set Density = 1\nend\n", [], ["Materials"]),
+    "missing_input_file": ({}, None, ["does_not_exist.prm"], ["does_not_exist.prm"]),
+    "missing_mesh_file": ({}, GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = nothing.msh"), [],
+                          ["Mesh/Input file", "nothing.msh"]),
+    "wrong_mesh_extension": ({"mesh.stl": "solid"}, GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = mesh.stl"),
+                             [], ["Mesh/Input file", ".msh", ".geo"]),
+    "broken_mesh_file": ({"broken.msh": "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n12\n1 0 0\n"},
+                         GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = broken.msh"), [], ["broken.msh"]),
+    "garbage_mesh_file": ({"garbage.msh": "this is not a mesh\n" * 5},
+                          GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = garbage.msh"), [], ["garbage.msh"]),
+    "broken_geo_file": ({"broken.geo": "Box(1) = {0, 0, 0, 1, 1;\n"},
+                        GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = broken.geo"), [], ["broken.geo"]),
+    "degenerate_cell": ({"flat.msh": DEGENERATE},
+                        GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = flat.msh"), [],
+                        ["flat.msh", "1 of 2 cells", "degenerate", "Degenerate cell tolerance"]),
+    "unsupported_cell_type": ({"hex.msh": HEX},
+                              GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = hex.msh"), [],
+                              ["hex.msh", "Hex", "only tetrahedral"]),
+    "poisson_ratio_too_large": ({}, GOOD + "subsection Material\n  set Poisson ratio = 0.5\nend\n", [],
+                                ["Material/Poisson ratio", "-1 < nu < 1/2"]),
+    "negative_young_modulus": ({}, GOOD + "subsection Material\n  set Young modulus = -1e9\nend\n", [],
+                               ["Material/Young modulus", "> 0"]),
+    "zero_density": ({}, GOOD + "subsection Material\n  set Density = 0\nend\n", [], ["Material/Density"]),
+    "cutoff_below_one": ({}, GOOD + "subsection Potential\n  set Cut-off = 0.99\nend\n", [],
+                         ["Potential/Cut-off", "> 1"]),
+    "p_not_above_q": ({}, GOOD + "subsection Potential\n  set p = 5\nend\n", [], ["Potential/p", "larger than q"]),
+    "bad_potential_type": ({}, GOOD + "subsection Potential\n  set Type = morse\nend\n", [], ["Type", "morse"]),
+    "unknown_option": ({}, GOOD, ["--frobnicate"], ["--frobnicate"]),
+    "set_unknown_entry": ({}, GOOD, ["--set", "Material/Stiffness=3"], ["Material/Stiffness=3", "Stiffness"]),
+    "set_malformed": ({}, GOOD, ["--set", "Poisson ratio 0.3"], ["--set", "Section/Entry=value"]),
+    "set_out_of_range": ({}, GOOD, ["--set", "Solver/Load steps=0"], ["Load steps"]),
+    "pinned_point_off_mesh": ({}, GOOD + "subsection Boundary conditions\n  set Pinned points = 0.3, 0.3, 0.3: x\nend\n",
+                              [], ["Pinned points", "no mesh vertex", "nearest"]),
+    "missing_boundary_id": ({}, GOOD + "subsection Boundary conditions\n  set Fixed = 9: z\nend\n", [],
+                            ["Boundary conditions/Fixed", "id 9"]),
+    "bad_component": ({}, GOOD + "subsection Boundary conditions\n  set Fixed = 4: w\nend\n", [],
+                      ["Boundary conditions/Fixed", "x, y, z"]),
+    "box_inverted": ({}, GOOD + "subsection Mesh\n  set Box upper corner = 1, -1, 1\nend\n", [],
+                     ["Box upper corner", "exceed"]),
+    "output_directory_not_creatable": ({"blocker": "a file, not a directory"},
+                                       GOOD.replace("Directory = out", "Directory = blocker/out"), [],
+                                       ["Output/Directory", "blocker/out"]),
+}
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("--list", action="store_true")
+    p.add_argument("--case")
+    p.add_argument("--clbc")
+    p.add_argument("--mpiexec")
+    p.add_argument("--source")
+    p.add_argument("--work")
+    a = p.parse_args()
+    if a.list:
+        print("\n".join(CASES))
+        return
+    files, prm, extra, expected = CASES[a.case]
+    if os.path.isdir(a.work):
+        shutil.rmtree(a.work)
+    os.makedirs(a.work)
+    for name, text in files.items():
+        with open(os.path.join(a.work, name), "w") as f:
+            f.write(text)
+    cmd = [a.clbc]
+    if prm is not None:
+        with open(os.path.join(a.work, "input.prm"), "w") as f:
+            f.write(prm)
+        cmd.append("input.prm")
+    cmd += extra
+    r = subprocess.run(cmd, capture_output=True, text=True, cwd=a.work, timeout=120)
+    print("exit code:", r.returncode)
+    print("stderr:", r.stderr)
+    ok = True
+    if r.returncode == 0 or r.returncode < 0:
+        print(f"FAIL expected a clean non-zero exit, got {r.returncode}")
+        ok = False
+    for frag in expected:
+        if frag not in r.stderr:
+            print(f"FAIL the message does not contain '{frag}'")
+            ok = False
+    if "Stacktrace" in r.stderr or "An error occurred in line" in r.stderr:
+        print("FAIL the message carries a deal.II stack banner instead of a plain message")
+        ok = False
+    left = [f for f in glob.glob(os.path.join(a.work, "**", "*"), recursive=True) if ".tmp." in f or ".part." in f]
+    if left:
+        print("FAIL half-written files left:", left)
+        ok = False
+    summary = os.path.join(a.work, "out", "summary.json")
+    if os.path.exists(summary):
+        with open(summary) as f:
+            if json.load(f).get("status") != "failed":
+                print("FAIL summary.json exists and does not say failed")
+                ok = False
+    print("PASS" if ok else "FAILED")
+    sys.exit(0 if ok else 1)
+
+
+if __name__ == "__main__":
+    main()

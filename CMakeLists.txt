@@ -28,6 +28,14 @@ if(NOT CLBC_GIT_REVISION)
 endif()
 configure_file(include/clbc/version.h.in ${CMAKE_BINARY_DIR}/include/clbc/version.h)
 
+# deal.II empties CMAKE_CXX_FLAGS_RELEASE and brings its own flags only to the
+# targets it sets up: the plain C++ targets get theirs here.
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set(CLBC_PLAIN_FLAGS -O0 -g)
+else()
+  set(CLBC_PLAIN_FLAGS -O3 -DNDEBUG)
+endif()
+
 # The model: physics without deal.II, small and fast to compile.
 file(GLOB CLBC_MODEL_SOURCES CONFIGURE_DEPENDS source/model/*.cc)
 add_library(clbc_model STATIC ${CLBC_MODEL_SOURCES})
@@ -37,7 +45,16 @@ set_target_properties(clbc_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(CLBC_NATIVE)
   target_compile_options(clbc_model PUBLIC -march=native)
 endif()
-target_compile_options(clbc_model PRIVATE -Wall -Wextra)
+# '#pragma omp simd' in the force loop (no OpenMP runtime); errno-free math
+# lets sqrt and friends inline (results are unchanged).
+target_compile_options(clbc_model PUBLIC -fopenmp-simd -fno-math-errno)
+# glibc's vector math (libmvec) for the force loop's exponentials
+find_library(CLBC_LIBMVEC mvec)
+if(CLBC_LIBMVEC)
+  target_compile_definitions(clbc_model PRIVATE CLBC_HAVE_LIBMVEC)
+  target_link_libraries(clbc_model PUBLIC ${CLBC_LIBMVEC})
+endif()
+target_compile_options(clbc_model PRIVATE -Wall -Wextra ${CLBC_PLAIN_FLAGS})
 
 # The deal.II layer: mesh, lattice, solvers, problems, io.
 file(GLOB CLBC_SOURCES CONFIGURE_DEPENDS

@@ -3,6 +3,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#if defined(__AVX2__) && defined(CLBC_HAVE_LIBMVEC)
+#  include <immintrin.h>
+// glibc's vector exp (libmvec), 4 doubles, AVX2 ABI
+extern "C" __m256d _ZGVdN4v_exp(__m256d);
+#endif
+
 namespace clbc::model
 {
   namespace
@@ -54,6 +60,55 @@ namespace clbc::model
       }
     c1_               = B_ * (s.p * s.p + s.p + s.p * ih02 + 2. * ih03) -
           (s.q * s.q + s.q + s.q * ih02 + 2. * ih03);
+  }
+
+  void
+  NonlinearSW::edge_terms_batch(const double *rt,
+                                const unsigned int n,
+                                double       *dP,
+                                double       *G,
+                                double       *dG) const
+  {
+    unsigned int e = 0;
+#if defined(__AVX2__) && defined(CLBC_HAVE_LIBMVEC)
+    const __m256d r0 = _mm256_set1_pd(s.r0), one = _mm256_set1_pd(1.), vih0 = _mm256_set1_pd(ih0);
+    const __m256d g = _mm256_set1_pd(s.gamma), B = _mm256_set1_pd(B_), p = _mm256_set1_pd(s.p),
+                  q = _mm256_set1_pd(s.q), minus_one = _mm256_set1_pd(-1.);
+    auto ipow = [](__m256d x, int k) {
+      __m256d r = _mm256_set1_pd(1.);
+      for (; k > 0; k >>= 1, x = _mm256_mul_pd(x, x))
+        if (k & 1)
+          r = _mm256_mul_pd(r, x);
+      return r;
+    };
+    if (p_int > 0)
+      for (; e + 4 <= n; e += 4)
+        {
+          const __m256d r      = _mm256_loadu_pd(rt + e);
+          const __m256d inside = _mm256_cmp_pd(r, r0, _CMP_LT_OQ);
+          // beyond the cut-off: any finite h, the results are masked to 0
+          const __m256d h   = _mm256_blendv_pd(minus_one, _mm256_sub_pd(r, r0), inside);
+          const __m256d ih  = _mm256_div_pd(one, h);
+          const __m256d x   = _mm256_sub_pd(ih, vih0);
+          const __m256d ex  = _ZGVdN4v_exp(x);
+          const __m256d Gv  = _ZGVdN4v_exp(_mm256_mul_pd(g, x));
+          const __m256d irt = _mm256_div_pd(one, r);
+          const __m256d rq  = ipow(irt, q_int);
+          const __m256d rp  = ipow(irt, p_int);
+          const __m256d Brp = _mm256_mul_pd(B, rp);
+          const __m256d f   = _mm256_sub_pd(Brp, rq);
+          const __m256d f1 =
+            _mm256_mul_pd(_mm256_fmsub_pd(q, rq, _mm256_mul_pd(p, Brp)), irt);
+          const __m256d ih2 = _mm256_mul_pd(ih, ih);
+          const __m256d dPv = _mm256_mul_pd(ex, _mm256_fnmadd_pd(f, ih2, f1));
+          const __m256d dGv = _mm256_mul_pd(_mm256_mul_pd(_mm256_sub_pd(_mm256_setzero_pd(), g), ih2), Gv);
+          _mm256_storeu_pd(dP + e, _mm256_and_pd(dPv, inside));
+          _mm256_storeu_pd(G + e, _mm256_and_pd(Gv, inside));
+          _mm256_storeu_pd(dG + e, _mm256_and_pd(dGv, inside));
+        }
+#endif
+    for (; e < n; ++e)
+      edge_terms(rt[e], dP[e], G[e], dG[e]);
   }
 
   void

@@ -122,3 +122,30 @@ TEST(Validation, MessagesNameTheConstant)
   EXPECT_NE(message([] { NonlinearSW({12., 6., 1.05, 0.}); }).find("gamma"), std::string::npos);
   EXPECT_NE(message([] { NonlinearSW({12., -1., 1.05, 0.8}); }).find("Potential/q"), std::string::npos);
 }
+
+TEST(NonlinearSW, BatchedEdgeTermsMatchScalar)
+{
+  // the vectorised pass (4 lanes + a scalar tail) against the scalar one,
+  // across compression, tension, the cut-off and beyond
+  for (double r0 : {1.05, 1.0114})
+    {
+      NonlinearSW         pot({12., 6., r0, 0.8});
+      std::vector<double> rt;
+      for (int i = 0; i < 23; ++i)
+        rt.push_back(0.95 + i * (r0 + 0.01 - 0.95) / 22.);
+      rt.push_back(r0);
+      const unsigned int  n = rt.size();
+      std::vector<double> dP(n), G(n), dG(n);
+      pot.edge_terms_batch(rt.data(), n, dP.data(), G.data(), dG.data());
+      for (unsigned int e = 0; e < n; ++e)
+        {
+          double dPs, Gs, dGs;
+          pot.edge_terms(rt[e], dPs, Gs, dGs);
+          EXPECT_NEAR(dP[e], dPs, 1e-14 * (std::abs(dPs) + 1.)) << rt[e];
+          EXPECT_NEAR(G[e], Gs, 1e-14 * (std::abs(Gs) + 1e-300)) << rt[e];
+          EXPECT_NEAR(dG[e], dGs, 1e-14 * (std::abs(dGs) + 1.)) << rt[e];
+          if (rt[e] >= r0)
+            EXPECT_TRUE(dP[e] == 0. && G[e] == 0. && dG[e] == 0.);
+        }
+    }
+}

@@ -16,6 +16,7 @@
 
 #include <clbc/model/potential.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -71,7 +72,8 @@ namespace clbc::model
       double G;     ///< radial factor of the angle terms
       double dG;    ///< dG/dL
     };
-    std::vector<Edge> edges;
+    std::vector<Edge>   edges;
+    std::vector<double> rt, dP, G, dG;  // SoA for the vectorised potential pass
   };
 
   namespace internal
@@ -103,7 +105,13 @@ namespace clbc::model
     EdgeScratch::Edge *const es = scratch.edges.data();
     const int *const         en = lat.edge_nodes.data();
 
-    for (unsigned int e = 0; e < lat.n_edges(); ++e)
+    // Edge pass 1: geometry.
+    const unsigned int n_edges = lat.n_edges();
+    scratch.rt.resize(n_edges);
+    scratch.dP.resize(n_edges);
+    scratch.G.resize(n_edges);
+    scratch.dG.resize(n_edges);
+    for (unsigned int e = 0; e < n_edges; ++e)
       {
         const int    n0 = en[2 * e], n1 = en[2 * e + 1];
         const double d0 = x[3 * n1] - x[3 * n0];
@@ -111,19 +119,26 @@ namespace clbc::model
         const double d2 = x[3 * n1 + 2] - x[3 * n0 + 2];
         const double L  = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
         const double iL = 1. / L;
-        const double rt = L * lat.edge_inv_l0[e];
-        double       dP, G, dG;
-        potential.edge_terms(rt, dP, G, dG);
-        if constexpr (compute_energy)
-          energy += lat.edge_a[e] * potential.pair(rt).v;
         EdgeScratch::Edge &E = es[e];
         E.u[0]               = d0 * iL;
         E.u[1]               = d1 * iL;
         E.u[2]               = d2 * iL;
         E.inv_L              = iL;
-        E.G                  = G;
-        E.dG                 = dG * lat.edge_inv_l0[e];
-        const double f       = lat.edge_a[e] * dP * lat.edge_inv_l0[e];
+        scratch.rt[e]        = L * lat.edge_inv_l0[e];
+      }
+    // Edge pass 2: the potential's exponentials, vectorised.
+    potential.edge_terms_batch(scratch.rt.data(), n_edges, scratch.dP.data(), scratch.G.data(),
+                               scratch.dG.data());
+    // Edge pass 3: two-body forces.
+    for (unsigned int e = 0; e < n_edges; ++e)
+      {
+        const int          n0 = en[2 * e], n1 = en[2 * e + 1];
+        EdgeScratch::Edge &E  = es[e];
+        E.G                   = scratch.G[e];
+        E.dG                  = scratch.dG[e] * lat.edge_inv_l0[e];
+        if constexpr (compute_energy)
+          energy += lat.edge_a[e] * potential.pair(scratch.rt[e]).v;
+        const double f = lat.edge_a[e] * scratch.dP[e] * lat.edge_inv_l0[e];
         for (int k = 0; k < 3; ++k)
           {
             force[3 * n0 + k] += f * E.u[k];
@@ -131,72 +146,87 @@ namespace clbc::model
           }
       }
 
-    const int *const          cn   = lat.cell_nodes.data();
-    const int *const          ce   = lat.cell_edges.data();
-    const std::uint8_t *const cf   = lat.cell_flip.data();
-    const double *const       c0s  = lat.cell_c0.data();
-    for (unsigned int c = 0; c < lat.n_cells(); ++c)
+    // The 12 angle terms, cells in batches of `lanes`: gathered into small
+    // lane-major arrays so the arithmetic vectorises (AVX2: 4 cells at once);
+    // the scatter to the nodes stays scalar (cells share nodes).
+    constexpr int             lanes = 4;
+    const int *const          cn    = lat.cell_nodes.data();
+    const int *const          ce    = lat.cell_edges.data();
+    const std::uint8_t *const cf    = lat.cell_flip.data();
+    const double *const       c0s   = lat.cell_c0.data();
+    const unsigned int        n_cells = lat.n_cells();
+    for (unsigned int c_begin = 0; c_begin < n_cells; c_begin += lanes)
       {
-        // unit vectors from the lower to the higher local vertex of each edge
-        double v[6][3], iL[6], G[6], dG[6];
-        for (int k = 0; k < 6; ++k)
+        const unsigned int n_lanes = std::min<unsigned int>(lanes, n_cells - c_begin);
+        alignas(64) double v[6][3][lanes], iL[6][lanes], G[6][lanes], dG[6][lanes];
+        alignas(64) double b[lanes], c0[12][lanes], g[4][3][lanes] = {};
+        alignas(64) double en[lanes] = {};
+        for (int l = 0; l < lanes; ++l)
           {
-            const EdgeScratch::Edge &E = es[ce[6 * c + k]];
-            const double s = (cf[c] >> k) & 1 ? -1. : 1.;
-            v[k][0]        = s * E.u[0];
-            v[k][1]        = s * E.u[1];
-            v[k][2]        = s * E.u[2];
-            iL[k]          = E.inv_L;
-            G[k]           = E.G;
-            dG[k]          = E.dG;
+            // padding lanes repeat the last cell with b = 0: they add nothing
+            const unsigned int c = c_begin + std::min<int>(l, n_lanes - 1);
+            for (int k = 0; k < 6; ++k)
+              {
+                const EdgeScratch::Edge &E = es[ce[6 * c + k]];
+                const double             s = (cf[c] >> k) & 1 ? -1. : 1.;
+                v[k][0][l]                 = s * E.u[0];
+                v[k][1][l]                 = s * E.u[1];
+                v[k][2][l]                 = s * E.u[2];
+                iL[k][l]                   = E.inv_L;
+                G[k][l]                    = E.G;
+                dG[k][l]                   = E.dG;
+              }
+            for (int t = 0; t < 12; ++t)
+              c0[t][l] = c0s[12 * c + t];
+            b[l] = l < static_cast<int>(n_lanes) ? lat.cell_b[c] : 0.;
           }
-        const double b = lat.cell_b[c];
-        double       g[4][3] = {};
         for (int i = 0; i < 4; ++i)
           {
-            double w[3][3];
-            int    ek[3];
-            for (int m = 0; m < 3; ++m)
-              {
-                ek[m]            = tet_vertex_edge[i][m];
-                const double s   = tet_vertex_out[i][m] ? 1. : -1.;
-                w[m][0]          = s * v[ek[m]][0];
-                w[m][1]          = s * v[ek[m]][1];
-                w[m][2]          = s * v[ek[m]][2];
-              }
             constexpr int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
             for (int t = 0; t < 3; ++t)
               {
                 const int    p = pairs[t][0], q = pairs[t][1];
-                const int    ep = ek[p], eq = ek[q];
-                const double Gpq = G[ep] * G[eq];
-                if (Gpq == 0.)
-                  continue;
-                const double cs =
-                  w[p][0] * w[q][0] + w[p][1] * w[q][1] + w[p][2] * w[q][2];
-                const Derivs2 F  = potential.angular(cs, c0s[12 * c + 3 * i + t]);
-                if constexpr (compute_energy)
-                  energy += b * F.v * Gpq;
-                const double Wc = b * F.d1 * Gpq;
-                const double Wp = b * F.v * dG[ep] * G[eq];
-                const double Wq = b * F.v * G[ep] * dG[eq];
+                const int    ep = tet_vertex_edge[i][p], eq = tet_vertex_edge[i][q];
+                const double sp = tet_vertex_out[i][p] ? 1. : -1.;
+                const double sq = tet_vertex_out[i][q] ? 1. : -1.;
                 const int    jp = tet_vertex_other[i][p], jq = tet_vertex_other[i][q];
-                for (int k = 0; k < 3; ++k)
+#pragma omp simd
+                for (int l = 0; l < lanes; ++l)
                   {
-                    const double gp = Wc * (w[q][k] - cs * w[p][k]) * iL[ep] + Wp * w[p][k];
-                    const double gq = Wc * (w[p][k] - cs * w[q][k]) * iL[eq] + Wq * w[q][k];
-                    g[jp][k] += gp;
-                    g[jq][k] += gq;
-                    g[i][k] -= gp + gq;
+                    const double wp[3] = {sp * v[ep][0][l], sp * v[ep][1][l], sp * v[ep][2][l]};
+                    const double wq[3] = {sq * v[eq][0][l], sq * v[eq][1][l], sq * v[eq][2][l]};
+                    const double cs    = wp[0] * wq[0] + wp[1] * wq[1] + wp[2] * wq[2];
+                    const double Gpq   = G[ep][l] * G[eq][l];
+                    // a broken bond has G = dG = 0: the term vanishes, no branch
+                    const Derivs2 F  = potential.angular(cs, c0[3 * i + t][l]);
+                    if constexpr (compute_energy)
+                      en[l] += b[l] * F.v * Gpq;
+                    const double Wc  = b[l] * F.d1 * Gpq;
+                    const double Wp  = b[l] * F.v * dG[ep][l] * G[eq][l];
+                    const double Wq  = b[l] * F.v * G[ep][l] * dG[eq][l];
+                    for (int k = 0; k < 3; ++k)
+                      {
+                        const double gp = Wc * (wq[k] - cs * wp[k]) * iL[ep][l] + Wp * wp[k];
+                        const double gq = Wc * (wp[k] - cs * wq[k]) * iL[eq][l] + Wq * wq[k];
+                        g[jp][k][l] += gp;
+                        g[jq][k][l] += gq;
+                        g[i][k][l] -= gp + gq;
+                      }
                   }
               }
           }
-        for (int a = 0; a < 4; ++a)
+        for (unsigned int l = 0; l < n_lanes; ++l)
           {
-            double *f = force + 3 * cn[4 * c + a];
-            f[0] -= g[a][0];
-            f[1] -= g[a][1];
-            f[2] -= g[a][2];
+            const unsigned int c = c_begin + l;
+            for (int a = 0; a < 4; ++a)
+              {
+                double *f = force + 3 * cn[4 * c + a];
+                f[0] -= g[a][0][l];
+                f[1] -= g[a][1][l];
+                f[2] -= g[a][2][l];
+              }
+            if constexpr (compute_energy)
+              energy += en[l];
           }
       }
     return energy;

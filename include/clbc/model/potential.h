@@ -160,6 +160,11 @@ namespace clbc::model
       dG               = -s.gamma * ih2 * G;
     }
 
+    /// edge_terms() for n bonds at once (the force loop's edge pass); uses
+    /// glibc's vector exp (libmvec) four lanes at a time where AVX2 is there.
+    void
+    edge_terms_batch(const double *rt, unsigned int n, double *dP, double *G, double *dG) const;
+
     /// d2F/dtheta2 at the reference angle: 2 sin^2(t0).
     static double
     angular_theta_stiffness(const double c0)
@@ -249,6 +254,13 @@ namespace clbc::model
       dP = rt - 1.;
       G  = 1.;
       dG = 0.;
+    }
+
+    static void
+    edge_terms_batch(const double *rt, unsigned int n, double *dP, double *G, double *dG)
+    {
+      for (unsigned int e = 0; e < n; ++e)
+        edge_terms(rt[e], dP[e], G[e], dG[e]);
     }
 
     static double

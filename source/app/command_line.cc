@@ -16,7 +16,8 @@ namespace clbc::app
            "  -h, --help                 this text\n"
            "  --version                  program version and git revision\n"
            "  --print-parameters         write every parameter with its default value,\n"
-           "                             unit and documentation (a complete .prm file)\n"
+           "                             unit and documentation (a complete .prm file);\n"
+           "                             --print-parameters=json adds the valid ranges\n"
            "  --set \"Section/Entry=value\" override an entry of the input file; repeatable;\n"
            "                             nested sections as \"A/B/Entry=value\"\n"
            "\n"
@@ -35,8 +36,10 @@ namespace clbc::app
           cl.help = true;
         else if (a == "--version")
           cl.version = true;
-        else if (a == "--print-parameters")
+        else if (a == "--print-parameters" || a == "--print-parameters=prm")
           cl.print_parameters = true;
+        else if (a == "--print-parameters=json")
+          cl.print_parameters = true, cl.print_format = "json";
         else if (a == "--set" || a.rfind("--set=", 0) == 0)
           {
             std::string v;

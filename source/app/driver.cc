@@ -109,7 +109,8 @@ namespace clbc::app
     if (cl.print_parameters)
       {
         if (root)
-          handler.print_parameters(std::cout, ParameterHandler::OutputStyle::PRM |
+          handler.print_parameters(std::cout, (cl.print_format == "json" ? ParameterHandler::OutputStyle::JSON :
+                                                                          ParameterHandler::OutputStyle::PRM) |
                                                 ParameterHandler::OutputStyle::KeepDeclarationOrder);
         return 0;
       }
@@ -153,6 +154,10 @@ namespace clbc::app
       summary.set("status", status);
       summary.set("wall_time_s",
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      Utilities::System::MemoryStats mem;
+      Utilities::System::get_memory_stats(mem);
+      summary.set("peak_memory_MiB_all_ranks",
+                  Utilities::MPI::sum(static_cast<double>(mem.VmHWM), comm) / 1024.);
       if (root)
         io::write_file_atomically(prm.output.directory + "/summary.json",
                                   [&](std::ostream &o) { o << summary.dump() << "\n"; });

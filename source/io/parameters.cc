@@ -289,11 +289,6 @@ namespace clbc::io
     prm.declare_entry("Max linear iterations", "5000", Integer(1), "CG iteration limit.");
     prm.declare_entry("Direct solver max DoFs", "3000", Integer(0),
                       "Largest number of degrees of freedom 'auto' solves directly.");
-    prm.declare_entry("Dynamic relaxation fallback", "true", Bool(),
-                      "When Newton fails at the smallest load step (past a peak, snap-back), "
-                      "find the equilibrium by dynamic relaxation instead of giving up.");
-    prm.declare_entry("Dynamic relaxation max iterations", "200000", Integer(1),
-                      "Iteration limit of the dynamic relaxation fallback.");
     prm.leave_subsection();
   }
 
@@ -311,8 +306,6 @@ namespace clbc::io
     linear_tolerance                  = prm.get_double("Linear tolerance");
     max_linear_iterations             = prm.get_integer("Max linear iterations");
     direct_solver_max_dofs            = prm.get_integer("Direct solver max DoFs");
-    dynamic_relaxation_fallback       = prm.get_bool("Dynamic relaxation fallback");
-    dynamic_relaxation_max_iterations = prm.get_integer("Dynamic relaxation max iterations");
     prm.leave_subsection();
   }
 

@@ -65,6 +65,13 @@ namespace clbc::problems
       results.set("newton_iterations", s.newton_iterations);
       results.set("linear_iterations", s.linear_iterations);
       results.set("last_newton_residual_history", solver.residual_history());
+      const auto &t     = solver.timings();
+      io::Json   &times = results.object("timings_rank0");
+      times.set("assembly_s", t.assembly);
+      times.set("assemblies", t.n_assemblies);
+      times.set("linear_solve_s", t.linear);
+      times.set("residual_s", t.residual);
+      times.set("residual_evaluations", t.n_residuals);
     }
   } // namespace
 

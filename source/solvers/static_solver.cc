@@ -8,6 +8,7 @@
 
 #include <ml_MultiLevelPreconditioner.h>
 
+#include <chrono>
 #include <cmath>
 #include <iomanip>
 
@@ -39,6 +40,20 @@ namespace clbc::solvers
       rigid_modes = lat.rigid_body_modes();
   }
 
+  namespace
+  {
+    // Adds the wall time of its scope to `t`.
+    struct ScopedTimer
+    {
+      double                                &t;
+      std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+      ~ScopedTimer()
+      {
+        t += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      }
+    };
+  } // namespace
+
   double
   StaticSolver::make_constraints(const double                 load_value,
                                  const Vector                &u,
@@ -67,7 +82,11 @@ namespace clbc::solvers
   double
   StaticSolver::free_residual(const Vector &u, double &internal_force_norm)
   {
-    lat.gradient(u, g);
+    {
+      ScopedTimer t{time.residual};
+      lat.gradient(u, g);
+      ++time.n_residuals;
+    }
     internal_force_norm = g.l2_norm();
     constraints.set_zero(g);
     return g.l2_norm();
@@ -76,6 +95,7 @@ namespace clbc::solvers
   unsigned int
   StaticSolver::solve_linear(Vector &x, const Vector &b)
   {
+    ScopedTimer timer{time.linear};
     x = 0.;
     if (use_direct)
       {
@@ -137,7 +157,11 @@ namespace clbc::solvers
         if (it == prm.max_newton_iterations)
           break;
 
-        lat.assemble(ghosted, constraints, K, rhs);
+        {
+          ScopedTimer t{time.assembly};
+          lat.assemble(ghosted, constraints, K, rhs);
+          ++time.n_assemblies;
+        }
         try
           {
             stats.linear_iterations += solve_linear(du, rhs);

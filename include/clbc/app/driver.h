@@ -12,6 +12,7 @@ namespace clbc::app
     bool                     help             = false;
     bool                     version          = false;
     bool                     print_parameters = false;
+    std::string              print_format     = "prm";  // prm or json
     std::string              input_file;  // empty: built-in defaults
     std::vector<std::string> overrides;   // "Subsection/Entry=value"
   };

@@ -93,8 +93,6 @@ namespace clbc::io
     double       linear_tolerance;
     unsigned int max_linear_iterations;
     unsigned int direct_solver_max_dofs;
-    bool         dynamic_relaxation_fallback;
-    unsigned int dynamic_relaxation_max_iterations;
 
     static void
     declare_parameters(ParameterHandler &prm);

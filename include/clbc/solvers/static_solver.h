@@ -29,7 +29,6 @@ namespace clbc::solvers
     unsigned int newton_iterations = 0;
     unsigned int linear_iterations = 0;
     double       residual_ratio    = 0.;  // ||R_free|| / ||f_int|| at the end
-    std::string  method            = "newton";
   };
 
   struct PathStatistics
@@ -38,7 +37,6 @@ namespace clbc::solvers
     unsigned int cutbacks          = 0;
     unsigned int newton_iterations = 0;
     unsigned int linear_iterations = 0;
-    unsigned int relaxation_steps  = 0;
     std::vector<unsigned int> newton_per_step;
   };
 
@@ -72,6 +70,19 @@ namespace clbc::solvers
     double
     reaction(const Vector &u);
 
+    /// Wall time (s, this rank) spent in stiffness assembly, linear solves
+    /// (including the AMG set-up) and residual evaluations (force loop).
+    struct Timings
+    {
+      double assembly = 0., linear = 0., residual = 0.;
+      unsigned int n_assemblies = 0, n_residuals = 0;
+    };
+    const Timings &
+    timings() const
+    {
+      return time;
+    }
+
     /// The residual history of the last equilibrate() (||R_free|| / ||f_int||).
     const std::vector<double> &
     residual_history() const
@@ -100,6 +111,7 @@ namespace clbc::solvers
     dealii::AffineConstraints<double> constraints;
     std::vector<double>               history;
     double                            current_load = 0.;
+    Timings                           time;
   };
 } // namespace clbc::solvers
 

@@ -60,7 +60,7 @@ target_compile_options(clbc_model PRIVATE -Wall -Wextra ${CLBC_PLAIN_FLAGS})
 file(GLOB CLBC_SOURCES CONFIGURE_DEPENDS
   source/mesh/*.cc source/lattice/*.cc source/solvers/*.cc
   source/problems/*.cc source/io/*.cc source/app/*.cc)
-add_library(clbc_lib SHARED ${CLBC_SOURCES})
+add_library(clbc_lib STATIC ${CLBC_SOURCES})
 target_include_directories(clbc_lib PUBLIC include ${CMAKE_BINARY_DIR}/include)
 target_link_libraries(clbc_lib clbc_model)
 deal_ii_setup_target(clbc_lib)

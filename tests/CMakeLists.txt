@@ -48,3 +48,8 @@ string(REPLACE "\n" ";" CLBC_BAD_INPUT_CASES "${CLBC_BAD_INPUT_CASES}")
 foreach(case ${CLBC_BAD_INPUT_CASES})
   clbc_add_python_test(bad_input.${case} bad_input/check_bad_input.py --case ${case})
 endforeach()
+
+# doc/parameters.md is generated from the declarations: it must be current.
+add_test(NAME doc.parameter_reference_is_current
+  COMMAND ${CLBC_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/make_parameter_reference.py
+          --clbc $<TARGET_FILE:clbc> --check)

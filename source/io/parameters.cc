@@ -275,6 +275,10 @@ namespace clbc::io
                       "the displacement (dimensionless). At strains of 1e-6 the residual "
                       "stagnates near 1e-10 of the internal force (the displacement is carried "
                       "in positions X + u to 1e-16 |X|); this criterion ends the iteration there.");
+    prm.declare_entry("Stagnation tolerance", "1e-6", Double(0., 1.),
+                      "Newton also converges when the residual ratio is below this value and "
+                      "fell by less than half in the last iteration: the round-off floor of an "
+                      "ill-conditioned tangent (dimensionless; 0 disables).");
     prm.declare_entry("Max cut-backs", "6", Integer(0, 30),
                       "Times a load step that does not converge is halved before giving up.");
     prm.declare_entry("Max line search steps", "8", Integer(0, 30),
@@ -300,6 +304,7 @@ namespace clbc::io
     max_newton_iterations             = prm.get_integer("Max Newton iterations");
     residual_tolerance                = prm.get_double("Residual tolerance");
     displacement_tolerance            = prm.get_double("Displacement tolerance");
+    stagnation_tolerance              = prm.get_double("Stagnation tolerance");
     max_cutbacks                      = prm.get_integer("Max cut-backs");
     max_line_search_steps             = prm.get_integer("Max line search steps");
     linear_solver                     = prm.get("Linear solver");
@@ -318,8 +323,8 @@ namespace clbc::io
                       "apparent Young modulus and Poisson ratios. 'stress strain': pulls the "
                       "specimen through the load steps until past the peak stress; writes "
                       "stress_strain.csv, the peak stress and the strain at the peak. Both "
-                      "load along 'Boundary conditions/Loaded component' and measure on the "
-                      "bounding-box faces (ids 0 to 5).");
+                      "load along 'Boundary conditions/Loaded component' and take the specimen's "
+                      "length, cross-section and lateral faces from the mesh's bounding box.");
     prm.declare_entry("Stop below fraction of peak", "0.7", Double(0., 1.),
                       "'stress strain' ends once the stress has fallen below this fraction of "
                       "the peak so far (dimensionless).");

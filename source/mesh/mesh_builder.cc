@@ -176,7 +176,11 @@ namespace clbc::mesh
           for (unsigned int d = 0; d < 3; ++d)
             X[3 * v + d] = cell->vertex(v)[d];
         volume.push_back(model::tetrahedron_volume(X));
+        info.material_ids.push_back(cell->material_id());
       }
+    std::sort(info.material_ids.begin(), info.material_ids.end());
+    info.material_ids.erase(std::unique(info.material_ids.begin(), info.material_ids.end()),
+                            info.material_ids.end());
     double sum_abs = 0., sum = 0.;
     for (double v : volume)
       sum_abs += std::abs(v), sum += v;

@@ -57,6 +57,21 @@ namespace clbc::problems
   }
 
   std::vector<global_dof_index>
+  Simulation::plane_dofs(const unsigned int axis, const double value, const unsigned int component) const
+  {
+    const double                  tol = 1e-8 * mesh_info.lower.distance(mesh_info.upper);
+    std::vector<global_dof_index> d;
+    for (const auto &cell : lattice->dof_handler().active_cell_iterators())
+      if (!cell->is_artificial())
+        for (const auto v : cell->vertex_indices())
+          if (std::abs(cell->vertex(v)[axis] - value) <= tol)
+            d.push_back(cell->vertex_dof_index(v, component));
+    std::sort(d.begin(), d.end());
+    d.erase(std::unique(d.begin(), d.end()), d.end());
+    return d;
+  }
+
+  std::vector<global_dof_index>
   Simulation::vertex_dofs(const Point<3> &p, const std::vector<unsigned int> &components,
                           const std::string &entry) const
   {
@@ -110,5 +125,6 @@ namespace clbc::problems
     s.set("n_ranks", Utilities::MPI::n_mpi_processes(comm));
     s.set("mesh_source", mesh_info.source);
     s.set("mesh_volume", mesh_info.total_volume);
+    s.set("material_ids", std::vector<double>(mesh_info.material_ids.begin(), mesh_info.material_ids.end()));
   }
 } // namespace clbc::problems

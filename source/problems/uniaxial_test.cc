@@ -103,9 +103,9 @@ namespace clbc::problems
     for (unsigned int l = 0; l < 3; ++l)
       if (l != k)
         {
-          const std::string entry = "Problem/Type = calibration check (lateral faces)";
-          const double      lo    = sim.mean(u, sim.boundary_dofs(2 * l, l, entry));
-          const double      hi    = sim.mean(u, sim.boundary_dofs(2 * l + 1, l, entry));
+          // the vertices on the bounding box's lateral planes (spec §5)
+          const double      lo    = sim.mean(u, sim.plane_dofs(l, sim.mesh_info.lower[l], l));
+          const double      hi    = sim.mean(u, sim.plane_dofs(l, sim.mesh_info.upper[l], l));
           const double      width = sim.mesh_info.upper[l] - sim.mesh_info.lower[l];
           const double      nu    = -(hi - lo) / width / strain;
           const std::string name  = std::string("apparent_poisson_ratio_") + char('x' + l);
@@ -118,6 +118,10 @@ namespace clbc::problems
     results.set("reaction_force", force);
     record_path(results, stats, solver);
     regression.emplace_back("n_cells", std::to_string(sim.mesh_info.n_cells));
+    std::string ids;
+    for (const auto id : sim.mesh_info.material_ids)
+      ids += (ids.empty() ? "" : ",") + std::to_string(id);
+    regression.emplace_back("material_ids", ids);
     sim.log << "  E* = " << E / 1e9 << " GPa (input " << prm.material.young_modulus / 1e9
             << "), nu_" << char('x' + (k == 0 ? 1 : 0)) << "* = " << nus[0] << ", nu_"
             << char('x' + (k == 2 ? 1 : 2)) << "* = " << nus[1] << " (input "

@@ -147,7 +147,12 @@ namespace clbc::solvers
               << std::endl;
         if (!std::isfinite(rnorm))
           break;
-        if (max_inh == 0. && ratio <= prm.residual_tolerance)
+        // Round-off floor of an ill-conditioned tangent (e.g. nu > 1/4 on a
+        // coarse mesh, where the negative angle terms nearly cancel the pair
+        // terms): the residual has stopped falling at an already small value.
+        const bool stagnated = it >= 2 && ratio <= prm.stagnation_tolerance &&
+                               ratio > 0.5 * history[history.size() - 2];
+        if (max_inh == 0. && (ratio <= prm.residual_tolerance || stagnated))
           {
             stats.newton_iterations = it;
             stats.residual_ratio    = ratio;

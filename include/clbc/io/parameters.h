@@ -87,6 +87,7 @@ namespace clbc::io
     unsigned int max_newton_iterations;
     double       residual_tolerance;
     double       displacement_tolerance;
+    double       stagnation_tolerance;
     unsigned int max_cutbacks;
     unsigned int max_line_search_steps;
     std::string  linear_solver;  // auto, cg-amg, direct

@@ -24,6 +24,7 @@ namespace clbc::mesh
     double           max_volume = 0.;
     dealii::Point<3> lower, upper;  // bounding box
     std::string      source;        // file name or "built-in box"
+    std::vector<unsigned int> material_ids;  // distinct, sorted
   };
 
   /// Builds the whole (serial) mesh on every rank. A .geo file is meshed by

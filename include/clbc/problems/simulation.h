@@ -34,6 +34,11 @@ namespace clbc::problems
     std::vector<global_dof_index>
     boundary_dofs(unsigned int boundary_id, unsigned int component, const std::string &entry) const;
 
+    /// Locally relevant DoFs of `component` at the vertices on the plane
+    /// x_axis = value (within 1e-8 of the mesh size).
+    std::vector<global_dof_index>
+    plane_dofs(unsigned int axis, double value, unsigned int component) const;
+
     /// The locally relevant DoFs of the vertex at `p` (components listed);
     /// throws naming `entry` with the nearest vertex if there is none at p.
     std::vector<global_dof_index>

@@ -133,6 +133,19 @@ namespace clbc::lattice
     node_ghost_lid.resize(node_dofs.size());
     for (unsigned int i = 0; i < node_dofs.size(); ++i)
       node_ghost_lid[i] = map.LID(static_cast<TrilinosWrappers::types::int_type>(node_dofs[i]));
+    const Vector owned_vector = make_vector();
+    const auto  &owned_map    = owned_vector.trilinos_vector().Map();
+    node_owned_lid.resize(node_dofs.size());
+    for (unsigned int i = 0; i < node_dofs.size(); ++i)
+      {
+        node_owned_lid[i] = owned_map.LID(static_cast<TrilinosWrappers::types::int_type>(node_dofs[i]));
+        if (node_owned_lid[i] < 0)
+          {
+            ghost_dofs.push_back(node_dofs[i]);
+            ghost_entries.push_back(i);
+          }
+      }
+    ghost_values.resize(ghost_dofs.size());
     x.resize(3 * n_nodes);
     f.resize(3 * n_nodes);
   }
@@ -170,10 +183,17 @@ namespace clbc::lattice
                  model::add_internal_forces<P, false>(pot, lat, x.data(), f.data(), scratch);
       },
       potential);
-    for (double &v : f)
-      v = -v;
-    g = 0.;
-    g.add(node_dofs, f);
+    // scatter -f: owned entries straight into the local array, the few
+    // entries owned by other ranks through Trilinos' off-processor add
+    g                  = 0.;
+    double *const gv   = g.trilinos_vector()[0];
+    for (unsigned int i = 0; i < f.size(); ++i)
+      if (node_owned_lid[i] >= 0)
+        gv[node_owned_lid[i]] -= f[i];
+    for (unsigned int k = 0; k < ghost_entries.size(); ++k)
+      ghost_values[k] = -f[ghost_entries[k]];
+    if (!ghost_dofs.empty())
+      g.add(ghost_dofs, ghost_values);
     g.compress(VectorOperation::add);
     return compute_energy ? Utilities::MPI::sum(energy, comm) : 0.;
   }

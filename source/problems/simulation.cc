@@ -3,6 +3,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <limits>
 #include <sstream>
 
@@ -20,7 +21,11 @@ namespace clbc::problems
       Triangulation<3> serial;
       const std::string source =
         prm.mesh.input_file.empty() ? std::string("built-in box") : prm.mesh.input_file_resolved;
-      log << "Mesh: " << source << std::endl;
+      log << "Mesh: " << source;
+      if (std::filesystem::path(source).extension() == ".geo")
+        log << " (meshing with Gmsh at characteristic length " << prm.mesh.characteristic_length
+            << " m)";
+      log << std::endl;
       mesh::make_serial_mesh(prm.mesh, serial, comm, prm.output.directory);
       mesh_info = mesh::check_cells(serial, prm.mesh.degenerate_tolerance, source);
       log << "  " << mesh_info.n_cells << " tetrahedra, " << mesh_info.n_vertices

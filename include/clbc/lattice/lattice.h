@@ -126,6 +126,12 @@ namespace clbc::lattice
     // per node: 3 global DoFs, and their local ids in a ghosted vector's map
     std::vector<global_dof_index> node_dofs;
     std::vector<int>              node_ghost_lid;
+    // scatter: local index in an owned vector's map (-1 for DoFs owned
+    // elsewhere, which go through ghost_dofs / ghost_entries)
+    std::vector<int>              node_owned_lid;
+    std::vector<global_dof_index> ghost_dofs;
+    std::vector<unsigned int>     ghost_entries;
+    std::vector<double>           ghost_values;
     // per flat cell: 12 global DoFs, the deal.II active cell index, |V|
     std::vector<global_dof_index> cell_dofs;
     std::vector<unsigned int>     cell_active_index;

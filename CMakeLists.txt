@@ -64,6 +64,8 @@ add_library(clbc_lib STATIC ${CLBC_SOURCES})
 target_include_directories(clbc_lib PUBLIC include ${CMAKE_BINARY_DIR}/include)
 target_link_libraries(clbc_lib clbc_model)
 deal_ii_setup_target(clbc_lib)
+# the force loop and the cell kernel are instantiated here: give them -O3
+set_source_files_properties(source/lattice/lattice.cc PROPERTIES COMPILE_OPTIONS "-O3")
 
 add_executable(clbc applications/clbc/main.cc)
 target_link_libraries(clbc clbc_lib)

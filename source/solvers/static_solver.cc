@@ -105,24 +105,30 @@ namespace clbc::solvers
         solver.solve(K, x, b);
         return 1;
       }
-    Teuchos::ParameterList ml;
-    ML_Epetra::SetDefaults("SA", ml);
-    ml.set("ML output", verbosity >= 3 ? 10 : 0);
-    ml.set("max levels", 10);
-    ml.set("aggregation: type", "Uncoupled");
-    ml.set("aggregation: threshold", 0.);
-    ml.set("smoother: type", "Chebyshev");
-    ml.set("smoother: sweeps", 2);
-    ml.set("coarse: type", "Amesos-KLU");
-    ml.set("coarse: max size", 2000);
-    ml.set("null space: type", "pre-computed");
-    ml.set("null space: dimension", 6);
-    ml.set("null space: vectors", rigid_modes.data());
-    TrilinosWrappers::PreconditionAMG amg;
-    amg.initialize(K, ml);
+    // The multigrid hierarchy is built once per load step and reused by its
+    // later Newton iterations: their tangents differ little, and the ML
+    // set-up costs more than the CG iterations it saves.
+    if (!amg)
+      {
+        Teuchos::ParameterList ml;
+        ML_Epetra::SetDefaults("SA", ml);
+        ml.set("ML output", verbosity >= 3 ? 10 : 0);
+        ml.set("max levels", 10);
+        ml.set("aggregation: type", "Uncoupled");
+        ml.set("aggregation: threshold", 0.);
+        ml.set("smoother: type", "Chebyshev");
+        ml.set("smoother: sweeps", 2);
+        ml.set("coarse: type", "Amesos-KLU");
+        ml.set("coarse: max size", 2000);
+        ml.set("null space: type", "pre-computed");
+        ml.set("null space: dimension", 6);
+        ml.set("null space: vectors", rigid_modes.data());
+        amg = std::make_unique<TrilinosWrappers::PreconditionAMG>();
+        amg->initialize(K, ml);
+      }
     SolverControl    control(prm.max_linear_iterations, prm.linear_tolerance * b.l2_norm());
     SolverCG<Vector> cg(control);
-    cg.solve(K, x, b, amg);
+    cg.solve(K, x, b, *amg);
     if (verbosity >= 3)
       log << "        CG: " << control.last_step() << " iterations" << std::endl;
     return control.last_step();
@@ -132,6 +138,7 @@ namespace clbc::solvers
   StaticSolver::equilibrate(const double load_value, Vector &u, StepStatistics &stats)
   {
     history.clear();
+    amg.reset();
     const Vector u_start = u;
     for (unsigned int it = 0; it <= prm.max_newton_iterations; ++it)
       {

@@ -8,8 +8,10 @@
 #include <clbc/lattice/lattice.h>
 
 #include <deal.II/base/conditional_ostream.h>
+#include <deal.II/lac/trilinos_precondition.h>
 
 #include <functional>
+#include <memory>
 
 namespace clbc::solvers
 {
@@ -108,6 +110,7 @@ namespace clbc::solvers
     Matrix                            K;
     Vector                            ghosted, g, rhs, du;
     std::vector<double>               rigid_modes;
+    std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> amg;
     dealii::AffineConstraints<double> constraints;
     std::vector<double>               history;
     double                            current_load = 0.;

@@ -24,13 +24,16 @@ namespace
     {
       std::mt19937                           rng(1);
       std::uniform_real_distribution<double> jitter(-0.15, 0.15);
-      auto id = [n](int i, int j, int k) { return i + (n + 1) * (j + (n + 1) * k); };
+      auto                                   id = [n](int i, int j, int k) {
+        return i + (n + 1) * (j + (n + 1) * k);
+      };
       for (int k = 0; k <= n; ++k)
         for (int j = 0; j <= n; ++j)
           for (int i = 0; i <= n; ++i)
             for (int c : {i, j, k})
               X.push_back(c + jitter(rng));
-      const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+      const int perms[6][3] = {
+        {0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
       for (int k = 0; k < n; ++k)
         for (int j = 0; j < n; ++j)
           for (int i = 0; i < n; ++i)
@@ -60,7 +63,8 @@ namespace
         for (int v = 0; v < 4; ++v)
           for (int k = 0; k < 3; ++k)
             Xc[3 * v + k] = m.X[3 * m.cells[4 * c + v] + k];
-        pot.calibrate(50e9, 0.2, std::abs(tetrahedron_volume(Xc)), 4, a[c], b[c]);
+        pot.calibrate(
+          50e9, 0.2, std::abs(tetrahedron_volume(Xc)), 4, a[c], b[c]);
       }
     return TetLattice::build(m.X.size() / 3, m.X, m.cells, a, b);
   }
@@ -68,7 +72,7 @@ namespace
   std::vector<double>
   strained(const std::vector<double> &X, double eps)
   {
-    std::vector<double> x(X);
+    std::vector<double>                    x(X);
     std::mt19937                           rng(2);
     std::uniform_real_distribution<double> u(-1e-5, 1e-5);
     for (unsigned int i = 0; i < x.size(); ++i)
@@ -92,21 +96,23 @@ namespace
         benchmark::DoNotOptimize(f.data());
         benchmark::ClobberMemory();
       }
-    state.counters["cells"]       = lat.n_cells();
-    state.counters["edges/cell"]  = double(lat.n_edges()) / lat.n_cells();
-    state.counters["ns/cell"]     = benchmark::Counter(double(lat.n_cells()) * state.iterations(),
-                                                   benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    state.counters["cells"]      = lat.n_cells();
+    state.counters["edges/cell"] = double(lat.n_edges()) / lat.n_cells();
+    state.counters["ns/cell"] =
+      benchmark::Counter(double(lat.n_cells()) * state.iterations(),
+                         benchmark::Counter::kIsRate |
+                           benchmark::Counter::kInvert);
   }
 
   template <class Pot>
   void
   stiffness(benchmark::State &state, const Pot &pot)
   {
-    const Mesh                m(state.range(0));
-    const TetLattice          lat = make_lattice(pot, m);
-    const auto                x   = strained(m.X, 1e-4);
-    const CellTopology       &tet = CellTopology::tetrahedron();
-    double                    xc[12], il[6], g[12], H[144];
+    const Mesh          m(state.range(0));
+    const TetLattice    lat = make_lattice(pot, m);
+    const auto          x   = strained(m.X, 1e-4);
+    const CellTopology &tet = CellTopology::tetrahedron();
+    double              xc[12], il[6], g[12], H[144];
     for (auto _ : state)
       for (unsigned int c = 0; c < lat.n_cells(); ++c)
         {
@@ -115,12 +121,22 @@ namespace
               xc[3 * v + k] = x[3 * lat.cell_nodes[4 * c + v] + k];
           for (int e = 0; e < 6; ++e)
             il[e] = lat.edge_inv_l0[lat.cell_edges[6 * c + e]];
-          evaluate_cell(pot, tet, xc, il, &lat.cell_c0[12 * c], lat.cell_a[c], lat.cell_b[c], g, H);
+          evaluate_cell(pot,
+                        tet,
+                        xc,
+                        il,
+                        &lat.cell_c0[12 * c],
+                        lat.cell_a[c],
+                        lat.cell_b[c],
+                        g,
+                        H);
           benchmark::DoNotOptimize(H);
         }
-    state.counters["cells"]   = lat.n_cells();
-    state.counters["ns/cell"] = benchmark::Counter(double(lat.n_cells()) * state.iterations(),
-                                                   benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    state.counters["cells"] = lat.n_cells();
+    state.counters["ns/cell"] =
+      benchmark::Counter(double(lat.n_cells()) * state.iterations(),
+                         benchmark::Counter::kIsRate |
+                           benchmark::Counter::kInvert);
   }
 
   const NonlinearSW nonlinear({12., 6., 1.0114, 0.8});
@@ -128,7 +144,15 @@ namespace
 } // namespace
 
 // 26^3 x 6 = 105,456 cells; 13^3 x 6 = 13,182 (in cache) and 44^3 x 6 = 511,104
-BENCHMARK_CAPTURE(force_loop, nonlinear, nonlinear)->Arg(13)->Arg(26)->Arg(44)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(force_loop, linear, linear)->Arg(26)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(stiffness, nonlinear, nonlinear)->Arg(26)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(force_loop, nonlinear, nonlinear)
+  ->Arg(13)
+  ->Arg(26)
+  ->Arg(44)
+  ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(force_loop, linear, linear)
+  ->Arg(26)
+  ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(stiffness, nonlinear, nonlinear)
+  ->Arg(26)
+  ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -46,21 +46,24 @@ namespace clbc::app
             if (a == "--set")
               {
                 if (i + 1 >= argc)
-                  throw std::invalid_argument("--set needs a value \"Section/Entry=value\"");
+                  throw std::invalid_argument(
+                    "--set needs a value \"Section/Entry=value\"");
                 v = argv[++i];
               }
             else
               v = a.substr(6);
-            if (v.find('=') == std::string::npos || v.find('/') == std::string::npos ||
-                v.find('/') > v.find('='))
-              throw std::invalid_argument("--set \"" + v +
-                                          "\": expected \"Section/Entry=value\"");
+            if (v.find('=') == std::string::npos ||
+                v.find('/') == std::string::npos || v.find('/') > v.find('='))
+              throw std::invalid_argument(
+                "--set \"" + v + "\": expected \"Section/Entry=value\"");
             cl.overrides.push_back(v);
           }
         else if (!a.empty() && a[0] == '-')
-          throw std::invalid_argument("unknown option '" + a + "' (see clbc --help)");
+          throw std::invalid_argument("unknown option '" + a +
+                                      "' (see clbc --help)");
         else if (!cl.input_file.empty())
-          throw std::invalid_argument("more than one input file: '" + cl.input_file + "' and '" + a + "'");
+          throw std::invalid_argument("more than one input file: '" +
+                                      cl.input_file + "' and '" + a + "'");
         else
           cl.input_file = a;
       }

@@ -36,7 +36,8 @@ namespace clbc::app
           while (!s.empty() && (s.back() == '\n' || s.back() == ' '))
             s.pop_back();
           const auto first = s.find_first_not_of(" \n");
-          return first == std::string::npos ? std::string(e.what()) : s.substr(first);
+          return first == std::string::npos ? std::string(e.what()) :
+                                              s.substr(first);
         }
       return e.what();
     }
@@ -58,8 +59,9 @@ namespace clbc::app
         }
       catch (const std::exception &e)
         {
-          throw std::invalid_argument("--set \"" + text + "\": " + message_of(e) +
-                                      " (clbc --print-parameters lists every entry)");
+          throw std::invalid_argument(
+            "--set \"" + text + "\": " + message_of(e) +
+            " (clbc --print-parameters lists every entry)");
         }
     }
 
@@ -76,12 +78,12 @@ namespace clbc::app
   int
   run(int argc, char **argv)
   {
-    const MPI_Comm     comm = MPI_COMM_WORLD;
-    const bool         root = Utilities::MPI::this_mpi_process(comm) == 0;
-    const auto         t0   = std::chrono::steady_clock::now();
-    CommandLine        cl;
-    ParameterHandler   handler;
-    io::Parameters     prm;
+    const MPI_Comm   comm = MPI_COMM_WORLD;
+    const bool       root = Utilities::MPI::this_mpi_process(comm) == 0;
+    const auto       t0   = std::chrono::steady_clock::now();
+    CommandLine      cl;
+    ParameterHandler handler;
+    io::Parameters   prm;
     io::Parameters::declare_parameters(handler);
 
     try
@@ -103,15 +105,18 @@ namespace clbc::app
     if (cl.version)
       {
         if (root)
-          std::cout << "clbc " << CLBC_VERSION << " (" << CLBC_GIT_REVISION << ")" << std::endl;
+          std::cout << "clbc " << CLBC_VERSION << " (" << CLBC_GIT_REVISION
+                    << ")" << std::endl;
         return 0;
       }
     if (cl.print_parameters)
       {
         if (root)
-          handler.print_parameters(std::cout, (cl.print_format == "json" ? ParameterHandler::OutputStyle::JSON :
-                                                                          ParameterHandler::OutputStyle::PRM) |
-                                                ParameterHandler::OutputStyle::KeepDeclarationOrder);
+          handler.print_parameters(
+            std::cout,
+            (cl.print_format == "json" ? ParameterHandler::OutputStyle::JSON :
+                                         ParameterHandler::OutputStyle::PRM) |
+              ParameterHandler::OutputStyle::KeepDeclarationOrder);
         return 0;
       }
 
@@ -122,9 +127,11 @@ namespace clbc::app
         if (!cl.input_file.empty())
           {
             if (!std::filesystem::is_regular_file(cl.input_file))
-              throw std::invalid_argument("cannot open input file '" + cl.input_file + "'");
+              throw std::invalid_argument("cannot open input file '" +
+                                          cl.input_file + "'");
             handler.parse_input(cl.input_file);
-            prm_directory = std::filesystem::absolute(cl.input_file).parent_path().string();
+            prm_directory =
+              std::filesystem::absolute(cl.input_file).parent_path().string();
           }
         for (const auto &o : cl.overrides)
           apply_override(handler, o);
@@ -134,8 +141,9 @@ namespace clbc::app
       {
         if (root)
           std::cerr << "clbc: error in the input"
-                    << (cl.input_file.empty() ? std::string() : " '" + cl.input_file + "'") << ": "
-                    << message_of(e) << std::endl;
+                    << (cl.input_file.empty() ? std::string() :
+                                                " '" + cl.input_file + "'")
+                    << ": " << message_of(e) << std::endl;
         return 1;
       }
 
@@ -145,41 +153,51 @@ namespace clbc::app
     summary.set("version", CLBC_VERSION);
     summary.set("git_revision", CLBC_GIT_REVISION);
     summary.set("started", now_utc());
-    summary.set("input_file", cl.input_file.empty() ? std::string("(built-in defaults)") :
-                                                      std::filesystem::absolute(cl.input_file).string());
+    summary.set("input_file",
+                cl.input_file.empty() ?
+                  std::string("(built-in defaults)") :
+                  std::filesystem::absolute(cl.input_file).string());
     summary.set("overrides", cl.overrides);
     summary.set("problem", prm.problem.type);
     summary.set("n_ranks", Utilities::MPI::n_mpi_processes(comm));
     auto write_summary = [&](const std::string &status) {
       summary.set("status", status);
       summary.set("wall_time_s",
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+                  std::chrono::duration<double>(
+                    std::chrono::steady_clock::now() - t0)
+                    .count());
       Utilities::System::MemoryStats mem;
       Utilities::System::get_memory_stats(mem);
       summary.set("peak_memory_MiB_all_ranks",
-                  Utilities::MPI::sum(static_cast<double>(mem.VmHWM), comm) / 1024.);
+                  Utilities::MPI::sum(static_cast<double>(mem.VmHWM), comm) /
+                    1024.);
       if (root)
         io::write_file_atomically(prm.output.directory + "/summary.json",
-                                  [&](std::ostream &o) { o << summary.dump() << "\n"; });
+                                  [&](std::ostream &o) {
+                                    o << summary.dump() << "\n";
+                                  }); // the last act
     };
 
     int exit_code = 0;
     try
       {
-        if (root)
-          {
-            io::ensure_directory(prm.output.directory, "Output/Directory");
-            io::write_file_atomically(prm.output.directory + "/parameters_used.prm", [&](std::ostream &o) {
-              handler.print_parameters(o, ParameterHandler::OutputStyle::ShortPRM);
+        io::on_root(comm, [&]() {
+          io::ensure_directory(prm.output.directory, "Output/Directory");
+          io::write_file_atomically(
+            prm.output.directory + "/parameters_used.prm",
+            [&](std::ostream &o) {
+              handler.print_parameters(o,
+                                       ParameterHandler::OutputStyle::ShortPRM);
             });
-          }
-        MPI_Barrier(comm);
+        });
         log << "clbc " << CLBC_VERSION << " (" << CLBC_GIT_REVISION << "), "
             << Utilities::MPI::n_mpi_processes(comm) << " MPI rank(s); input "
-            << (cl.input_file.empty() ? std::string("built-in defaults") : cl.input_file) << std::endl;
+            << (cl.input_file.empty() ? std::string("built-in defaults") :
+                                        cl.input_file)
+            << std::endl;
 
-        problems::Simulation       sim(prm, comm, log);
-        problems::RegressionLines  regression;
+        problems::Simulation      sim(prm, comm, log);
+        problems::RegressionLines regression;
         sim.describe(summary);
         io::Json &results = summary.object("results");
         bool      ok      = true;
@@ -192,19 +210,25 @@ namespace clbc::app
           {
             exit_code = 2;
             if (root)
-              std::cerr << "clbc: the stress-strain curve did not pass its peak (see "
-                        << prm.output.directory << "/stress_strain.csv)" << std::endl;
+              std::cerr
+                << "clbc: the stress-strain curve did not pass its peak (see "
+                << prm.output.directory << "/stress_strain.csv)" << std::endl;
           }
         if (root && !prm.output.regression_file.empty())
-          io::write_file_atomically(prm.output.regression_file, [&](std::ostream &o) {
-            for (const auto &[k, v] : regression)
-              o << k << " " << v << "\n";
-          });
-        log << "Results in " << std::filesystem::absolute(prm.output.directory).string()
-            << "/ (summary.json" << (prm.output.write_vtu ? ", solution.pvd for ParaView" : "")
+          io::write_file_atomically(prm.output.regression_file,
+                                    [&](std::ostream &o) {
+                                      for (const auto &[k, v] : regression)
+                                        o << k << " " << v << "\n";
+                                    });
+        log << "Results in "
+            << std::filesystem::absolute(prm.output.directory).string()
+            << "/ (summary.json"
+            << (prm.output.write_vtu ? ", solution.pvd for ParaView" : "")
             << "); wall time "
-            << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s"
-            << std::endl;
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                             t0)
+                 .count()
+            << " s" << std::endl;
       }
     catch (const std::exception &e)
       {
@@ -218,8 +242,11 @@ namespace clbc::app
           }
         catch (...)
           {}
-        const bool input_error = dynamic_cast<const std::invalid_argument *>(&e) != nullptr;
-        return input_error ? 1 : (dynamic_cast<const std::runtime_error *>(&e) ? 1 : 2);
+        const bool input_error =
+          dynamic_cast<const std::invalid_argument *>(&e) != nullptr;
+        return input_error ?
+                 1 :
+                 (dynamic_cast<const std::runtime_error *>(&e) ? 1 : 2);
       }
     return exit_code;
   }

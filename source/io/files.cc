@@ -1,5 +1,7 @@
 #include <clbc/io/files.h>
 
+#include <deal.II/base/mpi.h>
+
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -8,7 +10,8 @@
 namespace clbc::io
 {
   void
-  write_file_atomically(const std::string &path, const std::function<void(std::ostream &)> &writer)
+  write_file_atomically(const std::string                         &path,
+                        const std::function<void(std::ostream &)> &writer)
   {
     const std::string tmp = path + ".tmp." + std::to_string(::getpid());
     {
@@ -21,7 +24,8 @@ namespace clbc::io
         {
           out.close();
           std::filesystem::remove(tmp);
-          throw std::runtime_error("writing file '" + path + "' failed (disk full?)");
+          throw std::runtime_error("writing file '" + path +
+                                   "' failed (disk full?)");
         }
     }
     std::error_code ec;
@@ -29,8 +33,29 @@ namespace clbc::io
     if (ec)
       {
         std::filesystem::remove(tmp);
-        throw std::runtime_error("cannot write file '" + path + "': " + ec.message());
+        throw std::runtime_error("cannot write file '" + path +
+                                 "': " + ec.message());
       }
+  }
+
+  void
+  on_root(MPI_Comm comm, const std::function<void()> &fn)
+  {
+    std::string error;
+    if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+      try
+        {
+          fn();
+        }
+      catch (const std::exception &e)
+        {
+          error = e.what();
+          if (error.empty())
+            error = "unknown error";
+        }
+    error = dealii::Utilities::MPI::broadcast(comm, error, 0);
+    if (!error.empty())
+      throw std::runtime_error(error);
   }
 
   void
@@ -40,6 +65,7 @@ namespace clbc::io
     std::filesystem::create_directories(path, ec);
     if (ec || !std::filesystem::is_directory(path))
       throw std::runtime_error("entry '" + entry + "' = '" + path +
-                               "': cannot create the directory" + (ec ? ": " + ec.message() : ""));
+                               "': cannot create the directory" +
+                               (ec ? ": " + ec.message() : ""));
   }
 } // namespace clbc::io

@@ -61,12 +61,41 @@ namespace clbc::io
     return items.back();
   }
 
-  Json &Json::set(const std::string &k, double v) { slot(k).text = number(v); return *this; }
-  Json &Json::set(const std::string &k, int v) { slot(k).text = std::to_string(v); return *this; }
-  Json &Json::set(const std::string &k, unsigned int v) { slot(k).text = std::to_string(v); return *this; }
-  Json &Json::set(const std::string &k, bool v) { slot(k).text = v ? "true" : "false"; return *this; }
-  Json &Json::set(const std::string &k, const std::string &v) { slot(k).text = json_string(v); return *this; }
-  Json &Json::set(const std::string &k, const char *v) { return set(k, std::string(v)); }
+  Json &
+  Json::set(const std::string &k, double v)
+  {
+    slot(k).text = number(v);
+    return *this;
+  }
+  Json &
+  Json::set(const std::string &k, int v)
+  {
+    slot(k).text = std::to_string(v);
+    return *this;
+  }
+  Json &
+  Json::set(const std::string &k, unsigned int v)
+  {
+    slot(k).text = std::to_string(v);
+    return *this;
+  }
+  Json &
+  Json::set(const std::string &k, bool v)
+  {
+    slot(k).text = v ? "true" : "false";
+    return *this;
+  }
+  Json &
+  Json::set(const std::string &k, const std::string &v)
+  {
+    slot(k).text = json_string(v);
+    return *this;
+  }
+  Json &
+  Json::set(const std::string &k, const char *v)
+  {
+    return set(k, std::string(v));
+  }
 
   Json &
   Json::set(const std::string &k, const std::vector<double> &v)
@@ -100,7 +129,7 @@ namespace clbc::io
   std::string
   Json::dump(const int indent) const
   {
-    const std::string pad(indent + 2, ' ');
+    const std::string  pad(indent + 2, ' ');
     std::ostringstream o;
     o << "{\n";
     for (unsigned int n = 0; n < items.size(); ++n)

@@ -16,14 +16,16 @@ namespace clbc::io
     : directory(dir)
     , comm(comm)
   {
-    if (Utilities::MPI::this_mpi_process(comm) == 0)
+    on_root(comm, [&]() {
       ensure_directory(directory + "/vtu", "Output/Directory");
-    MPI_Barrier(comm);
+    });
   }
 
   void
-  VtuOutput::write(const lattice::Lattice &lat, const lattice::Vector &u, const unsigned int step,
-                   const double time)
+  VtuOutput::write(const lattice::Lattice &lat,
+                   const lattice::Vector  &u,
+                   const unsigned int      step,
+                   const double            time)
   {
     const unsigned int rank    = Utilities::MPI::this_mpi_process(comm);
     const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
@@ -32,32 +34,60 @@ namespace clbc::io
     DataOut<3> data_out;
     data_out.attach_dof_handler(lat.dof_handler());
     const std::vector<std::string> names(3, "displacement");
-    const std::vector<DataComponentInterpretation::DataComponentInterpretation> kinds(
-      3, DataComponentInterpretation::component_is_part_of_vector);
+    const std::vector<DataComponentInterpretation::DataComponentInterpretation>
+      kinds(3, DataComponentInterpretation::component_is_part_of_vector);
     data_out.add_data_vector(u, names, DataOut<3>::type_dof_data, kinds);
-    data_out.add_data_vector(fields.energy_density, "energy_density", DataOut<3>::type_cell_data);
-    data_out.add_data_vector(fields.max_stretch, "max_bond_stretch", DataOut<3>::type_cell_data);
-    data_out.add_data_vector(fields.n_broken, "broken_bonds", DataOut<3>::type_cell_data);
-    data_out.add_data_vector(fields.material_id, "material_id", DataOut<3>::type_cell_data);
-    data_out.add_data_vector(fields.rank, "mpi_rank", DataOut<3>::type_cell_data);
+    data_out.add_data_vector(fields.energy_density,
+                             "energy_density",
+                             DataOut<3>::type_cell_data);
+    data_out.add_data_vector(fields.max_stretch,
+                             "max_bond_stretch",
+                             DataOut<3>::type_cell_data);
+    data_out.add_data_vector(fields.n_broken,
+                             "broken_bonds",
+                             DataOut<3>::type_cell_data);
+    data_out.add_data_vector(fields.material_id,
+                             "material_id",
+                             DataOut<3>::type_cell_data);
+    data_out.add_data_vector(fields.rank,
+                             "mpi_rank",
+                             DataOut<3>::type_cell_data);
     const MappingFE<3> mapping(FE_SimplexP<3>(1));
     data_out.build_patches(mapping, 1);
 
     char base[64];
     std::snprintf(base, sizeof(base), "solution_%05u", step);
-    auto piece = [&](unsigned int r) { return std::string(base) + "." + std::to_string(r) + ".vtu"; };
-    write_file_atomically(directory + "/vtu/" + piece(rank), [&](std::ostream &o) { data_out.write_vtu(o); });
-    MPI_Barrier(comm);
-    if (rank == 0)
+    auto piece = [&](unsigned int r) {
+      return std::string(base) + "." + std::to_string(r) + ".vtu";
+    };
+    // every rank's piece must exist before the record that names it
+    std::string error;
+    try
       {
-        std::vector<std::string> pieces;
-        for (unsigned int r = 0; r < n_ranks; ++r)
-          pieces.push_back(piece(r));
-        write_file_atomically(directory + "/vtu/" + base + ".pvtu",
-                              [&](std::ostream &o) { data_out.write_pvtu_record(o, pieces); });
-        series.emplace_back(time, std::string("vtu/") + base + ".pvtu");
-        write_file_atomically(directory + "/solution.pvd",
-                              [&](std::ostream &o) { DataOutBase::write_pvd_record(o, series); });
+        write_file_atomically(directory + "/vtu/" + piece(rank),
+                              [&](std::ostream &o) { data_out.write_vtu(o); });
       }
+    catch (const std::exception &e)
+      {
+        error = e.what();
+      }
+    for (const auto &e : Utilities::MPI::gather(comm, error, 0))
+      if (!e.empty() && error.empty())
+        error = e;
+    on_root(comm, [&]() {
+      if (!error.empty())
+        throw std::runtime_error(error);
+      std::vector<std::string> pieces;
+      for (unsigned int r = 0; r < n_ranks; ++r)
+        pieces.push_back(piece(r));
+      write_file_atomically(directory + "/vtu/" + base + ".pvtu",
+                            [&](std::ostream &o) {
+                              data_out.write_pvtu_record(o, pieces);
+                            });
+      series.emplace_back(time, std::string("vtu/") + base + ".pvtu");
+      write_file_atomically(directory + "/solution.pvd", [&](std::ostream &o) {
+        DataOutBase::write_pvd_record(o, series);
+      });
+    });
   }
 } // namespace clbc::io

@@ -42,7 +42,7 @@ namespace clbc::lattice
     unsigned int dof_of[4][3];
     for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
       {
-        const auto ci = fe.system_to_component_index(i);
+        const auto ci               = fe.system_to_component_index(i);
         dof_of[ci.second][ci.first] = i;
       }
 
@@ -67,12 +67,12 @@ namespace clbc::lattice
 
     struct CellRecord
     {
-      int                 min_node;
-      unsigned int        active_index;
-      int                 nodes[4];
-      global_dof_index    dofs[12];
-      double              volume;
-      unsigned char       material;
+      int              min_node;
+      unsigned int     active_index;
+      int              nodes[4];
+      global_dof_index dofs[12];
+      double           volume;
+      unsigned char    material;
     };
     std::vector<CellRecord> records;
     std::vector<double>     X(3 * n_nodes);
@@ -101,8 +101,11 @@ namespace clbc::lattice
           r.volume   = std::abs(model::tetrahedron_volume(Xc));
           records.push_back(r);
         }
-    std::stable_sort(records.begin(), records.end(),
-                     [](const CellRecord &a, const CellRecord &b) { return a.min_node < b.min_node; });
+    std::stable_sort(records.begin(),
+                     records.end(),
+                     [](const CellRecord &a, const CellRecord &b) {
+                       return a.min_node < b.min_node;
+                     });
 
     const unsigned int  n_cells = records.size();
     std::vector<int>    cell_nodes(4 * n_cells);
@@ -121,7 +124,12 @@ namespace clbc::lattice
         cell_material[c]     = r.material;
         std::visit(
           [&](const auto &pot) {
-            pot.calibrate(prm.material.young_modulus, prm.material.poisson_ratio, r.volume, 4, a[c], b[c]);
+            pot.calibrate(prm.material.young_modulus,
+                          prm.material.poisson_ratio,
+                          r.volume,
+                          4,
+                          a[c],
+                          b[c]);
           },
           potential);
       }
@@ -132,13 +140,15 @@ namespace clbc::lattice
     const auto  &map     = ghosted.trilinos_vector().Map();
     node_ghost_lid.resize(node_dofs.size());
     for (unsigned int i = 0; i < node_dofs.size(); ++i)
-      node_ghost_lid[i] = map.LID(static_cast<TrilinosWrappers::types::int_type>(node_dofs[i]));
+      node_ghost_lid[i] =
+        map.LID(static_cast<TrilinosWrappers::types::int_type>(node_dofs[i]));
     const Vector owned_vector = make_vector();
     const auto  &owned_map    = owned_vector.trilinos_vector().Map();
     node_owned_lid.resize(node_dofs.size());
     for (unsigned int i = 0; i < node_dofs.size(); ++i)
       {
-        node_owned_lid[i] = owned_map.LID(static_cast<TrilinosWrappers::types::int_type>(node_dofs[i]));
+        node_owned_lid[i] = owned_map.LID(
+          static_cast<TrilinosWrappers::types::int_type>(node_dofs[i]));
         if (node_owned_lid[i] < 0)
           {
             ghost_dofs.push_back(node_dofs[i]);
@@ -178,15 +188,16 @@ namespace clbc::lattice
     const double energy = std::visit(
       [&](const auto &pot) {
         using P = std::decay_t<decltype(pot)>;
-        return compute_energy ?
-                 model::add_internal_forces<P, true>(pot, lat, x.data(), f.data(), scratch) :
-                 model::add_internal_forces<P, false>(pot, lat, x.data(), f.data(), scratch);
+        return compute_energy ? model::add_internal_forces<P, true>(
+                                  pot, lat, x.data(), f.data(), scratch) :
+                                model::add_internal_forces<P, false>(
+                                  pot, lat, x.data(), f.data(), scratch);
       },
       potential);
     // scatter -f: owned entries straight into the local array, the few
     // entries owned by other ranks through Trilinos' off-processor add
-    g                  = 0.;
-    double *const gv   = g.trilinos_vector()[0];
+    g                = 0.;
+    double *const gv = g.trilinos_vector()[0];
     for (unsigned int i = 0; i < f.size(); ++i)
       if (node_owned_lid[i] >= 0)
         gv[node_owned_lid[i]] -= f[i];
@@ -199,10 +210,12 @@ namespace clbc::lattice
   }
 
   void
-  Lattice::reinit_matrix(const AffineConstraints<double> &constraints, Matrix &K) const
+  Lattice::reinit_matrix(const AffineConstraints<double> &constraints,
+                         Matrix                          &K) const
   {
     TrilinosWrappers::SparsityPattern sp(owned, owned, relevant, comm);
-    DoFTools::make_sparsity_pattern(dofs, sp, constraints, false, Utilities::MPI::this_mpi_process(comm));
+    DoFTools::make_sparsity_pattern(
+      dofs, sp, constraints, false, Utilities::MPI::this_mpi_process(comm));
     sp.compress();
     K.reinit(sp);
   }
@@ -214,13 +227,13 @@ namespace clbc::lattice
                     Vector                          &rhs)
   {
     gather_positions(u);
-    K   = 0.;
-    rhs = 0.;
-    const model::CellTopology &tet = model::CellTopology::tetrahedron();
-    FullMatrix<double>             Kc(12, 12);
-    dealii::Vector<double>         rc(12);
-    std::vector<global_dof_index>  ld(12);
-    double                         xc[12], g[12], H[144], il[6];
+    K                                 = 0.;
+    rhs                               = 0.;
+    const model::CellTopology    &tet = model::CellTopology::tetrahedron();
+    FullMatrix<double>            Kc(12, 12);
+    dealii::Vector<double>        rc(12);
+    std::vector<global_dof_index> ld(12);
+    double                        xc[12], g[12], H[144], il[6];
     std::visit(
       [&](const auto &pot) {
         for (unsigned int c = 0; c < lat.n_cells(); ++c)
@@ -230,7 +243,15 @@ namespace clbc::lattice
                 xc[3 * v + k] = x[3 * lat.cell_nodes[4 * c + v] + k];
             for (unsigned int e = 0; e < 6; ++e)
               il[e] = lat.edge_inv_l0[lat.cell_edges[6 * c + e]];
-            model::evaluate_cell(pot, tet, xc, il, &lat.cell_c0[12 * c], lat.cell_a[c], lat.cell_b[c], g, H);
+            model::evaluate_cell(pot,
+                                 tet,
+                                 xc,
+                                 il,
+                                 &lat.cell_c0[12 * c],
+                                 lat.cell_a[c],
+                                 lat.cell_b[c],
+                                 g,
+                                 H);
             for (unsigned int i = 0; i < 12; ++i)
               {
                 rc(i) = -g[i];
@@ -261,8 +282,9 @@ namespace clbc::lattice
       centre[k] = Utilities::MPI::sum(centre[k], comm) / n_nodes;
     for (unsigned int i = 0; i < lat.n_nodes; ++i)
       {
-        const double X = lat.X[3 * i] - centre[0], Y = lat.X[3 * i + 1] - centre[1],
-                     Z = lat.X[3 * i + 2] - centre[2];
+        const double X         = lat.X[3 * i] - centre[0],
+                     Y         = lat.X[3 * i + 1] - centre[1],
+                     Z         = lat.X[3 * i + 2] - centre[2];
         const double rot[3][3] = {{0., -Z, Y}, {Z, 0., -X}, {-Y, X, 0.}};
         for (unsigned int c = 0; c < 3; ++c)
           {
@@ -279,8 +301,7 @@ namespace clbc::lattice
   }
 
   CellFields
-  Lattice::cell_fields(const Vector &u)
-  const
+  Lattice::cell_fields(const Vector &u) const
   {
     const unsigned int n_active = dofs.get_triangulation().n_active_cells();
     CellFields         F;
@@ -289,7 +310,7 @@ namespace clbc::lattice
     F.n_broken.reinit(n_active);
     F.material_id.reinit(n_active);
     F.rank.reinit(n_active);
-    F.rank = Utilities::MPI::this_mpi_process(comm);
+    F.rank                         = Utilities::MPI::this_mpi_process(comm);
     const double *const        uv  = u.trilinos_vector()[0];
     const model::CellTopology &tet = model::CellTopology::tetrahedron();
     double                     xc[12], il[6];
@@ -305,15 +326,23 @@ namespace clbc::lattice
                 }
             for (unsigned int e = 0; e < 6; ++e)
               il[e] = lat.edge_inv_l0[lat.cell_edges[6 * c + e]];
-            const auto d = model::evaluate_cell(pot, tet, xc, il, &lat.cell_c0[12 * c], lat.cell_a[c],
-                                                lat.cell_b[c], nullptr, nullptr);
+            const auto         d = model::evaluate_cell(pot,
+                                                tet,
+                                                xc,
+                                                il,
+                                                &lat.cell_c0[12 * c],
+                                                lat.cell_a[c],
+                                                lat.cell_b[c],
+                                                nullptr,
+                                                nullptr);
             const unsigned int k = cell_active_index[c];
-            // strain energy: relative to the (cohesive, negative) energy at rest
+            // strain energy: relative to the (cohesive, negative) energy at
+            // rest
             const double W0     = 6. * lat.cell_a[c] * pot.pair(1.).v;
             F.energy_density[k] = (d.energy - W0) / cell_volume[c];
-            F.max_stretch[k]     = d.max_stretch;
-            F.n_broken[k]        = d.n_broken;
-            F.material_id[k]     = cell_material[c];
+            F.max_stretch[k]    = d.max_stretch;
+            F.n_broken[k]       = d.n_broken;
+            F.material_id[k]    = cell_material[c];
           }
       },
       potential);

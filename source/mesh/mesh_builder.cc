@@ -21,7 +21,9 @@ namespace clbc::mesh
   {
     // Meshes a .geo file with the Gmsh API and writes an ASCII msh 4 file.
     void
-    mesh_geo_file(const std::string &geo, const double h, const std::string &msh)
+    mesh_geo_file(const std::string &geo,
+                  const double       h,
+                  const std::string &msh)
     {
       gmsh::initialize();
       try
@@ -70,13 +72,15 @@ namespace clbc::mesh
         {
           std::ostringstream m;
           e.print_info(m);
-          throw std::runtime_error("cannot read mesh file '" + file +
-                                   "' (Gmsh ASCII format 2 or 4 with tetrahedra expected): " +
-                                   m.str());
+          throw std::runtime_error(
+            "cannot read mesh file '" + file +
+            "' (Gmsh ASCII format 2 or 4 with tetrahedra expected): " +
+            m.str());
         }
       catch (const std::exception &e)
         {
-          throw std::runtime_error("cannot read mesh file '" + file + "': " + e.what());
+          throw std::runtime_error("cannot read mesh file '" + file +
+                                   "': " + e.what());
         }
       if (tria.n_active_cells() == 0)
         throw std::runtime_error("mesh file '" + file + "' holds no 3D cells");
@@ -86,10 +90,10 @@ namespace clbc::mesh
   void
   set_bounding_box_boundary_ids(Triangulation<3> &tria)
   {
-    const auto   box  = GridTools::compute_bounding_box(tria);
-    const auto   lo   = box.get_boundary_points().first;
-    const auto   hi   = box.get_boundary_points().second;
-    const double tol  = 1e-8 * lo.distance(hi);
+    const auto   box = GridTools::compute_bounding_box(tria);
+    const auto   lo  = box.get_boundary_points().first;
+    const auto   hi  = box.get_boundary_points().second;
+    const double tol = 1e-8 * lo.distance(hi);
     for (const auto &cell : tria.active_cell_iterators())
       for (const auto f : cell->face_indices())
         if (cell->face(f)->at_boundary())
@@ -101,7 +105,8 @@ namespace clbc::mesh
                   const double plane = side == 0 ? lo[d] : hi[d];
                   bool         on    = true;
                   for (const auto v : cell->face(f)->vertex_indices())
-                    on = on && std::abs(cell->face(f)->vertex(v)[d] - plane) <= tol;
+                    on = on &&
+                         std::abs(cell->face(f)->vertex(v)[d] - plane) <= tol;
                   if (on)
                     {
                       id = 2 * d + side;
@@ -154,7 +159,9 @@ namespace clbc::mesh
   }
 
   MeshInfo
-  check_cells(const Triangulation<3> &tria, const double tolerance, const std::string &source)
+  check_cells(const Triangulation<3> &tria,
+              const double            tolerance,
+              const std::string      &source)
   {
     MeshInfo info;
     info.source     = source;
@@ -166,10 +173,11 @@ namespace clbc::mesh
       {
         if (cell->reference_cell() != ReferenceCells::Tetrahedron)
           throw std::runtime_error(
-            source + ": cell " + std::to_string(cell->active_cell_index()) + " at " +
-            Utilities::to_string(cell->center()[0]) + ", " +
+            source + ": cell " + std::to_string(cell->active_cell_index()) +
+            " at " + Utilities::to_string(cell->center()[0]) + ", " +
             Utilities::to_string(cell->center()[1]) + ", " +
-            Utilities::to_string(cell->center()[2]) + " is a " + cell->reference_cell().to_string() +
+            Utilities::to_string(cell->center()[2]) + " is a " +
+            cell->reference_cell().to_string() +
             ": only tetrahedral unit cells are supported so far");
         double X[12];
         for (unsigned int v = 0; v < 4; ++v)
@@ -179,13 +187,14 @@ namespace clbc::mesh
         info.material_ids.push_back(cell->material_id());
       }
     std::sort(info.material_ids.begin(), info.material_ids.end());
-    info.material_ids.erase(std::unique(info.material_ids.begin(), info.material_ids.end()),
+    info.material_ids.erase(std::unique(info.material_ids.begin(),
+                                        info.material_ids.end()),
                             info.material_ids.end());
     double sum_abs = 0., sum = 0.;
     for (double v : volume)
       sum_abs += std::abs(v), sum += v;
-    const double mean = sum_abs / volume.size();
-    const double sign = sum >= 0. ? 1. : -1.;
+    const double mean  = sum_abs / volume.size();
+    const double sign  = sum >= 0. ? 1. : -1.;
     unsigned int n_bad = 0, first_bad = 0, n_inverted = 0;
     for (unsigned int c = 0; c < volume.size(); ++c)
       {
@@ -207,16 +216,24 @@ namespace clbc::mesh
         m << source << ": " << n_bad << " of " << volume.size()
           << " cells are degenerate or inverted (" << n_inverted
           << " inverted; degenerate means |volume| < " << tolerance
-          << " x mean volume " << mean << " m^3, see Mesh/Degenerate cell tolerance); the first is cell "
-          << first_bad << " with volume " << volume[first_bad] << " m^3 at " << cell->center();
+          << " x mean volume " << mean
+          << " m^3, see Mesh/Degenerate cell tolerance); the first is cell "
+          << first_bad << " with volume " << volume[first_bad] << " m^3 at "
+          << cell->center();
         throw std::runtime_error(m.str());
       }
     info.total_volume = sum_abs;
-    info.min_volume   = std::abs(*std::min_element(volume.begin(), volume.end(), [](double a, double b) { return std::abs(a) < std::abs(b); }));
-    info.max_volume   = std::abs(*std::max_element(volume.begin(), volume.end(), [](double a, double b) { return std::abs(a) < std::abs(b); }));
-    const auto box    = GridTools::compute_bounding_box(tria);
-    info.lower        = box.get_boundary_points().first;
-    info.upper        = box.get_boundary_points().second;
+    info.min_volume   = std::abs(
+      *std::min_element(volume.begin(), volume.end(), [](double a, double b) {
+        return std::abs(a) < std::abs(b);
+      }));
+    info.max_volume = std::abs(
+      *std::max_element(volume.begin(), volume.end(), [](double a, double b) {
+        return std::abs(a) < std::abs(b);
+      }));
+    const auto box = GridTools::compute_bounding_box(tria);
+    info.lower     = box.get_boundary_points().first;
+    info.upper     = box.get_boundary_points().second;
     return info;
   }
 
@@ -227,12 +244,13 @@ namespace clbc::mesh
   {
     const MPI_Comm     comm    = tria.get_communicator();
     const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
-    GridTools::partition_triangulation(n_ranks, serial,
+    GridTools::partition_triangulation(n_ranks,
+                                       serial,
                                        partitioner == "zoltan" ?
                                          SparsityTools::Partitioner::zoltan :
                                          SparsityTools::Partitioner::metis);
-    const auto description =
-      TriangulationDescription::Utilities::create_description_from_triangulation(serial, comm);
+    const auto description = TriangulationDescription::Utilities::
+      create_description_from_triangulation(serial, comm);
     tria.create_triangulation(description);
   }
 } // namespace clbc::mesh

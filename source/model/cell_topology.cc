@@ -10,8 +10,8 @@ namespace clbc::model
     , edge_of_pair(n_particles * n_particles, -1)
   {
     if (n < 3)
-      throw std::invalid_argument("a unit cell needs at least 3 particles, got " +
-                                  std::to_string(n));
+      throw std::invalid_argument(
+        "a unit cell needs at least 3 particles, got " + std::to_string(n));
     for (int i = 0; i < n; ++i)
       for (int j = i + 1; j < n; ++j)
         {
@@ -22,7 +22,8 @@ namespace clbc::model
       for (int j = 0; j < n; ++j)
         for (int k = j + 1; k < n; ++k)
           if (j != i && k != i)
-            angles_.push_back({i, {j, k}, {edge_index(i, j), edge_index(i, k)}});
+            angles_.push_back(
+              {i, {j, k}, {edge_index(i, j), edge_index(i, k)}});
   }
 
   int

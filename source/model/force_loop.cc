@@ -16,7 +16,8 @@ namespace clbc::model
   {
     const unsigned int n_cells = cell_nodes.size() / 4;
     if (X.size() != 3 * n_nodes || a.size() != n_cells || b.size() != n_cells)
-      throw std::invalid_argument("TetLattice::build: inconsistent array sizes");
+      throw std::invalid_argument(
+        "TetLattice::build: inconsistent array sizes");
     TetLattice L;
     L.n_nodes    = n_nodes;
     L.X          = X;
@@ -27,7 +28,7 @@ namespace clbc::model
     L.cell_flip.assign(n_cells, 0);
     L.cell_c0.resize(12 * n_cells);
 
-    const CellTopology &tet = CellTopology::tetrahedron();
+    const CellTopology                    &tet = CellTopology::tetrahedron();
     std::unordered_map<std::uint64_t, int> edge_id;
     edge_id.reserve(2 * n_cells);
     for (unsigned int c = 0; c < n_cells; ++c)
@@ -46,8 +47,9 @@ namespace clbc::model
                 std::swap(n0, n1);
                 L.cell_flip[c] |= 1u << e;
               }
-            const std::uint64_t key = (std::uint64_t(n0) << 32) | std::uint32_t(n1);
-            auto [it, inserted]     = edge_id.emplace(key, L.edge_inv_l0.size());
+            const std::uint64_t key =
+              (std::uint64_t(n0) << 32) | std::uint32_t(n1);
+            auto [it, inserted] = edge_id.emplace(key, L.edge_inv_l0.size());
             if (inserted)
               {
                 L.edge_nodes.push_back(n0);

@@ -12,7 +12,7 @@ namespace clbc::model
     w.resize(n);
     for (int i = 0; i < n; ++i)
       {
-        double z = std::cos(M_PI * (i + 0.75) / (n + 0.5));
+        double z  = std::cos(M_PI * (i + 0.75) / (n + 0.5));
         double dp = 0.;
         for (int it = 0; it < 100; ++it)
           {
@@ -23,7 +23,7 @@ namespace clbc::model
                 p0              = p1;
                 p1              = p2;
               }
-            dp             = n * (z * p1 - p0) / (z * z - 1.);
+            dp              = n * (z * p1 - p0) / (z * z - 1.);
             const double dz = p1 / dp;
             z -= dz;
             if (std::abs(dz) < 1e-16)
@@ -58,10 +58,10 @@ namespace clbc::model
       d = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
       for (int k = 0; k < 3; ++k)
         e1[k] /= d;
-      const double e2[3] = {axis[1] * e1[2] - axis[2] * e1[1],
-                            axis[2] * e1[0] - axis[0] * e1[2],
-                            axis[0] * e1[1] - axis[1] * e1[0]};
-      const int    n_az  = 2 * n_polar;
+      const double             e2[3] = {axis[1] * e1[2] - axis[2] * e1[1],
+                                        axis[2] * e1[0] - axis[0] * e1[2],
+                                        axis[0] * e1[1] - axis[1] * e1[0]};
+      const int                n_az  = 2 * n_polar;
       std::vector<SpherePoint> pts;
       for (int i = 0; i < n_polar; ++i)
         for (int j = 0; j < n_az; ++j)
@@ -70,7 +70,8 @@ namespace clbc::model
             const double s   = std::sqrt(1. - x[i] * x[i]);
             SpherePoint  p;
             for (int k = 0; k < 3; ++k)
-              p.n[k] = x[i] * axis[k] + s * (std::cos(phi) * e1[k] + std::sin(phi) * e2[k]);
+              p.n[k] = x[i] * axis[k] +
+                       s * (std::cos(phi) * e1[k] + std::sin(phi) * e2[k]);
             p.w = w[i] * 2. * M_PI / n_az;
             pts.push_back(p);
           }
@@ -88,11 +89,11 @@ namespace clbc::model
                        const int        n_polar)
   {
     std::array<double, 81> C{};
-    const double DI = N * (N - 1.) / (4. * M_PI);
-    const double DJ = (N - 2.) / (4. * M_PI);
-    const double z[3] = {0., 0., 1.};
-    const auto outer = sphere_rule(n_polar, z);
-    const double k2  = a * potential.pair_stiffness_at_rest();
+    const double           DI    = N * (N - 1.) / (4. * M_PI);
+    const double           DJ    = (N - 2.) / (4. * M_PI);
+    const double           z[3]  = {0., 0., 1.};
+    const auto             outer = sphere_rule(n_polar, z);
+    const double           k2    = a * potential.pair_stiffness_at_rest();
     for (const auto &P : outer)
       {
         const double *xi = P.n;
@@ -107,13 +108,14 @@ namespace clbc::model
         for (const auto &Q : sphere_rule(n_polar, xi))
           {
             const double *eta = Q.n;
-            const double  c   = xi[0] * eta[0] + xi[1] * eta[1] + xi[2] * eta[2];
-            const double  s   = std::sqrt(1. - c * c);
+            const double  c = xi[0] * eta[0] + xi[1] * eta[1] + xi[2] * eta[2];
+            const double  s = std::sqrt(1. - c * c);
             double        T[9];
             for (int i = 0; i < 3; ++i)
               for (int j = 0; j < 3; ++j)
                 T[3 * i + j] = -((xi[i] * eta[j] + xi[j] * eta[i]) -
-                                 c * (xi[i] * xi[j] + eta[i] * eta[j])) / s;
+                                 c * (xi[i] * xi[j] + eta[i] * eta[j])) /
+                               s;
             const double f = P.w * Q.w * DI * DJ / (2. * V) * b *
                              potential.angular_theta_stiffness(c);
             for (int ij = 0; ij < 9; ++ij)
@@ -127,15 +129,16 @@ namespace clbc::model
   std::array<double, 81>
   isotropic_stiffness(const double E, const double nu)
   {
-    const double lambda = E * nu / ((1. + nu) * (1. - 2. * nu));
-    const double mu     = E / (2. * (1. + nu));
+    const double           lambda = E * nu / ((1. + nu) * (1. - 2. * nu));
+    const double           mu     = E / (2. * (1. + nu));
     std::array<double, 81> C{};
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
         for (int k = 0; k < 3; ++k)
           for (int l = 0; l < 3; ++l)
             C[27 * i + 9 * j + 3 * k + l] =
-              lambda * (i == j) * (k == l) + mu * ((i == k) * (j == l) + (i == l) * (j == k));
+              lambda * (i == j) * (k == l) +
+              mu * ((i == k) * (j == l) + (i == l) * (j == k));
     return C;
   }
 

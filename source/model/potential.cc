@@ -26,13 +26,23 @@ namespace clbc::model
   validate(const NonlinearShape &s)
   {
     if (!(s.q > 0.) || !std::isfinite(s.q))
-      reject("Potential/q", s.q, "the attractive exponent must be a finite number > 0");
+      reject("Potential/q",
+             s.q,
+             "the attractive exponent must be a finite number > 0");
     if (!(s.p > s.q) || !std::isfinite(s.p))
-      reject("Potential/p", s.p, "the repulsive exponent must be finite and larger than q = " + std::to_string(s.q));
+      reject("Potential/p",
+             s.p,
+             "the repulsive exponent must be finite and larger than q = " +
+               std::to_string(s.q));
     if (!(s.r0 > 1.) || !std::isfinite(s.r0))
-      reject("Potential/Cut-off", s.r0, "the normalised cut-off must be finite and > 1 (the reference bond length is 1)");
+      reject(
+        "Potential/Cut-off",
+        s.r0,
+        "the normalised cut-off must be finite and > 1 (the reference bond length is 1)");
     if (!(s.gamma > 0.) || !std::isfinite(s.gamma))
-      reject("Potential/gamma", s.gamma, "the angle-term decay must be a finite number > 0");
+      reject("Potential/gamma",
+             s.gamma,
+             "the angle-term decay must be a finite number > 0");
   }
 
   void
@@ -41,7 +51,9 @@ namespace clbc::model
     if (!(E > 0.) || !std::isfinite(E))
       reject("Material/Young modulus", E, "must be a finite number > 0 (Pa)");
     if (!(nu > -1. && nu < 0.5))
-      reject("Material/Poisson ratio", nu, "an isotropic solid needs -1 < nu < 1/2");
+      reject("Material/Poisson ratio",
+             nu,
+             "an isotropic solid needs -1 < nu < 1/2");
   }
 
   NonlinearSW::NonlinearSW(const NonlinearShape &shape)
@@ -58,23 +70,25 @@ namespace clbc::model
         p_int = static_cast<int>(s.p);
         q_int = static_cast<int>(s.q);
       }
-    c1_               = B_ * (s.p * s.p + s.p + s.p * ih02 + 2. * ih03) -
+    c1_ = B_ * (s.p * s.p + s.p + s.p * ih02 + 2. * ih03) -
           (s.q * s.q + s.q + s.q * ih02 + 2. * ih03);
   }
 
   void
-  NonlinearSW::edge_terms_batch(const double *rt,
+  NonlinearSW::edge_terms_batch(const double      *rt,
                                 const unsigned int n,
-                                double       *dP,
-                                double       *G,
-                                double       *dG) const
+                                double            *dP,
+                                double            *G,
+                                double            *dG) const
   {
     unsigned int e = 0;
 #if defined(__AVX2__) && defined(CLBC_HAVE_LIBMVEC)
-    const __m256d r0 = _mm256_set1_pd(s.r0), one = _mm256_set1_pd(1.), vih0 = _mm256_set1_pd(ih0);
-    const __m256d g = _mm256_set1_pd(s.gamma), B = _mm256_set1_pd(B_), p = _mm256_set1_pd(s.p),
-                  q = _mm256_set1_pd(s.q), minus_one = _mm256_set1_pd(-1.);
-    auto ipow = [](__m256d x, int k) {
+    const __m256d r0 = _mm256_set1_pd(s.r0), one = _mm256_set1_pd(1.),
+                  vih0 = _mm256_set1_pd(ih0);
+    const __m256d g = _mm256_set1_pd(s.gamma), B = _mm256_set1_pd(B_),
+                  p = _mm256_set1_pd(s.p), q = _mm256_set1_pd(s.q),
+                  minus_one = _mm256_set1_pd(-1.);
+    auto ipow               = [](__m256d x, int k) {
       __m256d r = _mm256_set1_pd(1.);
       for (; k > 0; k >>= 1, x = _mm256_mul_pd(x, x))
         if (k & 1)
@@ -87,7 +101,8 @@ namespace clbc::model
           const __m256d r      = _mm256_loadu_pd(rt + e);
           const __m256d inside = _mm256_cmp_pd(r, r0, _CMP_LT_OQ);
           // beyond the cut-off: any finite h, the results are masked to 0
-          const __m256d h   = _mm256_blendv_pd(minus_one, _mm256_sub_pd(r, r0), inside);
+          const __m256d h =
+            _mm256_blendv_pd(minus_one, _mm256_sub_pd(r, r0), inside);
           const __m256d ih  = _mm256_div_pd(one, h);
           const __m256d x   = _mm256_sub_pd(ih, vih0);
           const __m256d ex  = _ZGVdN4v_exp(x);
@@ -101,7 +116,8 @@ namespace clbc::model
             _mm256_mul_pd(_mm256_fmsub_pd(q, rq, _mm256_mul_pd(p, Brp)), irt);
           const __m256d ih2 = _mm256_mul_pd(ih, ih);
           const __m256d dPv = _mm256_mul_pd(ex, _mm256_fnmadd_pd(f, ih2, f1));
-          const __m256d dGv = _mm256_mul_pd(_mm256_mul_pd(_mm256_sub_pd(_mm256_setzero_pd(), g), ih2), Gv);
+          const __m256d dGv = _mm256_mul_pd(
+            _mm256_mul_pd(_mm256_sub_pd(_mm256_setzero_pd(), g), ih2), Gv);
           _mm256_storeu_pd(dP + e, _mm256_and_pd(dPv, inside));
           _mm256_storeu_pd(G + e, _mm256_and_pd(Gv, inside));
           _mm256_storeu_pd(dG + e, _mm256_and_pd(dGv, inside));
@@ -138,7 +154,7 @@ namespace clbc::model
     validate_elastic_constants(E, nu);
     const double n2 = N * (N - 1.);
     const double n3 = n2 * (N - 2.);
-    a = 6. * V * E / (n2 * (1. - 2. * nu));
+    a               = 6. * V * E / (n2 * (1. - 2. * nu));
     b = 9. * E * (1. - 4. * nu) * V / (2. * (1. + nu) * (1. - 2. * nu) * n3);
   }
 } // namespace clbc::model

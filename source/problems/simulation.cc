@@ -11,26 +11,31 @@ namespace clbc::problems
 {
   using namespace dealii;
 
-  Simulation::Simulation(const io::Parameters &prm, MPI_Comm comm, ConditionalOStream &log)
+  Simulation::Simulation(const io::Parameters &prm,
+                         MPI_Comm              comm,
+                         ConditionalOStream   &log)
     : prm(prm)
     , comm(comm)
     , log(log)
     , tria(comm)
   {
     {
-      Triangulation<3> serial;
-      const std::string source =
-        prm.mesh.input_file.empty() ? std::string("built-in box") : prm.mesh.input_file_resolved;
+      Triangulation<3>  serial;
+      const std::string source = prm.mesh.input_file.empty() ?
+                                   std::string("built-in box") :
+                                   prm.mesh.input_file_resolved;
       log << "Mesh: " << source;
       if (std::filesystem::path(source).extension() == ".geo")
-        log << " (meshing with Gmsh at characteristic length " << prm.mesh.characteristic_length
-            << " m)";
+        log << " (meshing with Gmsh at characteristic length "
+            << prm.mesh.characteristic_length << " m)";
       log << std::endl;
       mesh::make_serial_mesh(prm.mesh, serial, comm, prm.output.directory);
-      mesh_info = mesh::check_cells(serial, prm.mesh.degenerate_tolerance, source);
-      log << "  " << mesh_info.n_cells << " tetrahedra, " << mesh_info.n_vertices
-          << " vertices, volume " << mesh_info.total_volume << " m^3, bounding box "
-          << mesh_info.lower << " to " << mesh_info.upper << std::endl;
+      mesh_info =
+        mesh::check_cells(serial, prm.mesh.degenerate_tolerance, source);
+      log << "  " << mesh_info.n_cells << " tetrahedra, "
+          << mesh_info.n_vertices << " vertices, volume "
+          << mesh_info.total_volume << " m^3, bounding box " << mesh_info.lower
+          << " to " << mesh_info.upper << std::endl;
       mesh::distribute(serial, tria, prm.mesh.partitioner);
     }
     lattice = std::make_unique<lattice::Lattice>(tria, prm);
@@ -48,23 +53,27 @@ namespace clbc::problems
     for (const auto &cell : lattice->dof_handler().active_cell_iterators())
       if (!cell->is_artificial())
         for (const auto f : cell->face_indices())
-          if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == boundary_id)
+          if (cell->face(f)->at_boundary() &&
+              cell->face(f)->boundary_id() == boundary_id)
             for (const auto v : cell->face(f)->vertex_indices())
               d.push_back(cell->face(f)->vertex_dof_index(v, component));
     std::sort(d.begin(), d.end());
     d.erase(std::unique(d.begin(), d.end()), d.end());
     if (Utilities::MPI::sum(d.size(), comm) == 0)
-      throw std::runtime_error("entry '" + entry + "': the mesh has no boundary face with id " +
-                               std::to_string(boundary_id) +
-                               " (the built-in box and 'Mesh/Boundary ids = bounding box' "
-                               "number the faces 0 x-min, 1 x-max, 2 y-min, 3 y-max, 4 z-min, 5 z-max)");
+      throw std::runtime_error(
+        "entry '" + entry + "': the mesh has no boundary face with id " +
+        std::to_string(boundary_id) +
+        " (the built-in box and 'Mesh/Boundary ids = bounding box' "
+        "number the faces 0 x-min, 1 x-max, 2 y-min, 3 y-max, 4 z-min, 5 z-max)");
     return d;
   }
 
   std::vector<global_dof_index>
-  Simulation::plane_dofs(const unsigned int axis, const double value, const unsigned int component) const
+  Simulation::plane_dofs(const unsigned int axis,
+                         const double       value,
+                         const unsigned int component) const
   {
-    const double                  tol = 1e-8 * mesh_info.lower.distance(mesh_info.upper);
+    const double tol = 1e-8 * mesh_info.lower.distance(mesh_info.upper);
     std::vector<global_dof_index> d;
     for (const auto &cell : lattice->dof_handler().active_cell_iterators())
       if (!cell->is_artificial())
@@ -77,8 +86,9 @@ namespace clbc::problems
   }
 
   std::vector<global_dof_index>
-  Simulation::vertex_dofs(const Point<3> &p, const std::vector<unsigned int> &components,
-                          const std::string &entry) const
+  Simulation::vertex_dofs(const Point<3>                  &p,
+                          const std::vector<unsigned int> &components,
+                          const std::string               &entry) const
   {
     const double tol     = 1e-6 * mesh_info.lower.distance(mesh_info.upper);
     double       nearest = std::numeric_limits<double>::max();
@@ -101,8 +111,8 @@ namespace clbc::problems
     if (global_nearest > tol)
       {
         std::ostringstream m;
-        m << "entry '" << entry << "': no mesh vertex at (" << p << "); the nearest is "
-          << global_nearest << " m away";
+        m << "entry '" << entry << "': no mesh vertex at (" << p
+          << "); the nearest is " << global_nearest << " m away";
         if (nearest == global_nearest)
           m << " at (" << nearest_point << ")";
         throw std::runtime_error(m.str());
@@ -111,7 +121,8 @@ namespace clbc::problems
   }
 
   double
-  Simulation::mean(const lattice::Vector &u, const std::vector<global_dof_index> &dofs) const
+  Simulation::mean(const lattice::Vector               &u,
+                   const std::vector<global_dof_index> &dofs) const
   {
     double       sum = 0.;
     unsigned int n   = 0;
@@ -130,6 +141,8 @@ namespace clbc::problems
     s.set("n_ranks", Utilities::MPI::n_mpi_processes(comm));
     s.set("mesh_source", mesh_info.source);
     s.set("mesh_volume", mesh_info.total_volume);
-    s.set("material_ids", std::vector<double>(mesh_info.material_ids.begin(), mesh_info.material_ids.end()));
+    s.set("material_ids",
+          std::vector<double>(mesh_info.material_ids.begin(),
+                              mesh_info.material_ids.end()));
   }
 } // namespace clbc::problems

@@ -31,15 +31,20 @@ namespace clbc::problems
       for (const auto &f : bc.fixed)
         for (const auto c : f.components)
           {
-            const auto dofs = sim.boundary_dofs(f.boundary_id, c, "Boundary conditions/Fixed");
+            const auto dofs =
+              sim.boundary_dofs(f.boundary_id, c, "Boundary conditions/Fixed");
             d.fixed.insert(d.fixed.end(), dofs.begin(), dofs.end());
           }
       for (const auto &p : bc.pinned)
         {
-          const auto dofs = sim.vertex_dofs(p.location, p.components, "Boundary conditions/Pinned points");
+          const auto dofs =
+            sim.vertex_dofs(p.location,
+                            p.components,
+                            "Boundary conditions/Pinned points");
           d.fixed.insert(d.fixed.end(), dofs.begin(), dofs.end());
         }
-      d.loaded = sim.boundary_dofs(bc.loaded_boundary, bc.loaded_component,
+      d.loaded = sim.boundary_dofs(bc.loaded_boundary,
+                                   bc.loaded_component,
                                    "Boundary conditions/Loaded boundary");
       return d;
     }
@@ -58,7 +63,9 @@ namespace clbc::problems
     }
 
     void
-    record_path(io::Json &results, const solvers::PathStatistics &s, const solvers::StaticSolver &solver)
+    record_path(io::Json                      &results,
+                const solvers::PathStatistics &s,
+                const solvers::StaticSolver   &solver)
     {
       results.set("load_steps", s.steps);
       results.set("cutbacks", s.cutbacks);
@@ -76,20 +83,29 @@ namespace clbc::problems
   } // namespace
 
   void
-  run_calibration_check(Simulation &sim, io::Json &results, RegressionLines &regression)
+  run_calibration_check(Simulation      &sim,
+                        io::Json        &results,
+                        RegressionLines &regression)
   {
-    const auto &prm   = sim.prm;
-    const auto &bc    = prm.boundary_conditions;
-    const auto  dofs  = dirichlet_dofs(sim);
-    solvers::StaticSolver solver(*sim.lattice, prm.solver, dofs, sim.log, prm.output.verbosity);
-    auto        u     = sim.lattice->make_vector();
+    const auto           &prm  = sim.prm;
+    const auto           &bc   = prm.boundary_conditions;
+    const auto            dofs = dirichlet_dofs(sim);
+    solvers::StaticSolver solver(
+      *sim.lattice, prm.solver, dofs, sim.log, prm.output.verbosity);
+    auto                    u = sim.lattice->make_vector();
     solvers::PathStatistics stats;
-    sim.log << "Calibration check: displacement " << bc.prescribed_displacement << " m on boundary "
-            << bc.loaded_boundary << " along " << char('x' + bc.loaded_component) << std::endl;
-    if (!solver.follow_load_path(bc.prescribed_displacement, prm.solver.load_steps, u,
-                                 [](double, const lattice::Vector &) { return true; }, stats))
-      throw std::runtime_error("the calibration check did not converge; see the Newton report above "
-                               "(Solver/Max Newton iterations, Solver/Linear solver)");
+    sim.log << "Calibration check: displacement " << bc.prescribed_displacement
+            << " m on boundary " << bc.loaded_boundary << " along "
+            << char('x' + bc.loaded_component) << std::endl;
+    if (!solver.follow_load_path(
+          bc.prescribed_displacement,
+          prm.solver.load_steps,
+          u,
+          [](double, const lattice::Vector &) { return true; },
+          stats))
+      throw std::runtime_error(
+        "the calibration check did not converge; see the Newton report above "
+        "(Solver/Max Newton iterations, Solver/Linear solver)");
 
     double length, area;
     specimen(sim, length, area);
@@ -97,18 +113,22 @@ namespace clbc::problems
     const double force  = solver.reaction(u);
     const double E      = force / area / strain;
     results.set("apparent_young_modulus", E);
-    regression.emplace_back("apparent_young_modulus_GPa", fixed_format("%.4f", E / 1e9));
+    regression.emplace_back("apparent_young_modulus_GPa",
+                            fixed_format("%.4f", E / 1e9));
     std::vector<double> nus;
     const unsigned int  k = bc.loaded_component;
     for (unsigned int l = 0; l < 3; ++l)
       if (l != k)
         {
           // the vertices on the bounding box's lateral planes (spec §5)
-          const double      lo    = sim.mean(u, sim.plane_dofs(l, sim.mesh_info.lower[l], l));
-          const double      hi    = sim.mean(u, sim.plane_dofs(l, sim.mesh_info.upper[l], l));
-          const double      width = sim.mesh_info.upper[l] - sim.mesh_info.lower[l];
-          const double      nu    = -(hi - lo) / width / strain;
-          const std::string name  = std::string("apparent_poisson_ratio_") + char('x' + l);
+          const double lo =
+            sim.mean(u, sim.plane_dofs(l, sim.mesh_info.lower[l], l));
+          const double hi =
+            sim.mean(u, sim.plane_dofs(l, sim.mesh_info.upper[l], l));
+          const double width = sim.mesh_info.upper[l] - sim.mesh_info.lower[l];
+          const double nu    = -(hi - lo) / width / strain;
+          const std::string name =
+            std::string("apparent_poisson_ratio_") + char('x' + l);
           results.set(name, nu);
           regression.emplace_back(name, fixed_format("%.5f", nu));
           nus.push_back(nu);
@@ -122,8 +142,9 @@ namespace clbc::problems
     for (const auto id : sim.mesh_info.material_ids)
       ids += (ids.empty() ? "" : ",") + std::to_string(id);
     regression.emplace_back("material_ids", ids);
-    sim.log << "  E* = " << E / 1e9 << " GPa (input " << prm.material.young_modulus / 1e9
-            << "), nu_" << char('x' + (k == 0 ? 1 : 0)) << "* = " << nus[0] << ", nu_"
+    sim.log << "  E* = " << E / 1e9 << " GPa (input "
+            << prm.material.young_modulus / 1e9 << "), nu_"
+            << char('x' + (k == 0 ? 1 : 0)) << "* = " << nus[0] << ", nu_"
             << char('x' + (k == 2 ? 1 : 2)) << "* = " << nus[1] << " (input "
             << prm.material.poisson_ratio << ")" << std::endl;
 
@@ -137,43 +158,50 @@ namespace clbc::problems
   }
 
   bool
-  run_stress_strain(Simulation &sim, io::Json &results, RegressionLines &regression)
+  run_stress_strain(Simulation      &sim,
+                    io::Json        &results,
+                    RegressionLines &regression)
   {
-    const auto &prm  = sim.prm;
-    const auto &bc   = prm.boundary_conditions;
-    const auto  dofs = dirichlet_dofs(sim);
-    solvers::StaticSolver solver(*sim.lattice, prm.solver, dofs, sim.log, prm.output.verbosity);
-    auto        u    = sim.lattice->make_vector();
-    auto        ug   = sim.lattice->make_ghosted_vector();
-    double      length, area;
+    const auto           &prm  = sim.prm;
+    const auto           &bc   = prm.boundary_conditions;
+    const auto            dofs = dirichlet_dofs(sim);
+    solvers::StaticSolver solver(
+      *sim.lattice, prm.solver, dofs, sim.log, prm.output.verbosity);
+    auto   u  = sim.lattice->make_vector();
+    auto   ug = sim.lattice->make_ghosted_vector();
+    double length, area;
     specimen(sim, length, area);
 
     std::unique_ptr<io::VtuOutput> vtu;
     if (prm.output.write_vtu)
       vtu = std::make_unique<io::VtuOutput>(prm.output.directory, sim.comm);
     std::vector<std::pair<double, double>> curve{{0., 0.}};
-    double       peak = 0., strain_at_peak = 0.;
-    bool         past_peak = false;
-    unsigned int step      = 0;
-    const bool   root      = Utilities::MPI::this_mpi_process(sim.comm) == 0;
-    auto write_curve = [&]() {
-      if (root)
-        io::write_file_atomically(prm.output.directory + "/stress_strain.csv", [&](std::ostream &o) {
-          o << "nominal_strain,nominal_stress_Pa\n" << std::setprecision(10);
-          for (const auto &p : curve)
-            o << p.first << ',' << p.second << '\n';
-        });
+    double                                 peak = 0., strain_at_peak = 0.;
+    bool                                   past_peak   = false;
+    unsigned int                           step        = 0;
+    auto                                   write_curve = [&]() {
+      io::on_root(sim.comm, [&]() {
+        io::write_file_atomically(prm.output.directory + "/stress_strain.csv",
+                                  [&](std::ostream &o) {
+                                    o << "nominal_strain,nominal_stress_Pa\n"
+                                      << std::setprecision(10);
+                                    for (const auto &p : curve)
+                                      o << p.first << ',' << p.second << '\n';
+                                  });
+      });
     };
-    sim.log << "Stress-strain: up to " << bc.prescribed_displacement / length << " strain in "
-            << prm.solver.load_steps << " steps" << std::endl;
+    sim.log << "Stress-strain: up to " << bc.prescribed_displacement / length
+            << " strain in " << prm.solver.load_steps << " steps" << std::endl;
     if (vtu)
       {
         ug = u;
         vtu->write(*sim.lattice, ug, 0, 0.);
       }
     solvers::PathStatistics stats;
-    const bool followed = solver.follow_load_path(
-      bc.prescribed_displacement, prm.solver.load_steps, u,
+    const bool              followed = solver.follow_load_path(
+      bc.prescribed_displacement,
+      prm.solver.load_steps,
+      u,
       [&](const double value, const lattice::Vector &uu) {
         ++step;
         const double strain = value / length;
@@ -183,15 +211,16 @@ namespace clbc::problems
           peak = stress, strain_at_peak = strain;
         else if (stress < peak)
           past_peak = true;
-        sim.log << "    strain " << std::setprecision(5) << strain << "  stress " << stress / 1e6
-                << " MPa" << std::endl;
+        sim.log << "    strain " << std::setprecision(5) << strain
+                << "  stress " << stress / 1e6 << " MPa" << std::endl;
         write_curve();
         if (vtu && step % prm.output.vtu_interval == 0)
           {
             ug = uu;
             vtu->write(*sim.lattice, ug, step, strain);
           }
-        return !(past_peak && stress < prm.problem.stop_fraction_after_peak * peak);
+        return !(past_peak &&
+                 stress < prm.problem.stop_fraction_after_peak * peak);
       },
       stats);
     write_curve();
@@ -201,11 +230,14 @@ namespace clbc::problems
     results.set("load_path_completed", followed);
     results.set("n_cells", sim.mesh_info.n_cells);
     record_path(results, stats, solver);
-    regression.emplace_back("peak_stress_MPa", fixed_format("%.3f", peak / 1e6));
-    regression.emplace_back("strain_at_peak_1e-3", fixed_format("%.3f", strain_at_peak * 1e3));
+    regression.emplace_back("peak_stress_MPa",
+                            fixed_format("%.3f", peak / 1e6));
+    regression.emplace_back("strain_at_peak_1e-3",
+                            fixed_format("%.3f", strain_at_peak * 1e3));
     regression.emplace_back("past_peak", past_peak ? "yes" : "no");
-    sim.log << "  peak stress " << peak / 1e6 << " MPa at strain " << strain_at_peak
-            << (past_peak ? "" : " (the peak was not passed)") << std::endl;
+    sim.log << "  peak stress " << peak / 1e6 << " MPa at strain "
+            << strain_at_peak << (past_peak ? "" : " (the peak was not passed)")
+            << std::endl;
     return past_peak;
   }
 } // namespace clbc::problems

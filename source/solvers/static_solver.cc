@@ -28,8 +28,9 @@ namespace clbc::solvers
     , verbosity(verbosity)
   {
     const auto n_dofs = lat.dof_handler().n_dofs();
-    use_direct        = prm.linear_solver == "direct" ||
-                 (prm.linear_solver == "auto" && n_dofs <= prm.direct_solver_max_dofs);
+    use_direct =
+      prm.linear_solver == "direct" ||
+      (prm.linear_solver == "auto" && n_dofs <= prm.direct_solver_max_dofs);
     ghosted = lat.make_ghosted_vector();
     g       = lat.make_vector();
     rhs     = lat.make_vector();
@@ -45,19 +46,22 @@ namespace clbc::solvers
     // Adds the wall time of its scope to `t`.
     struct ScopedTimer
     {
-      double                                &t;
-      std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+      double                               &t;
+      std::chrono::steady_clock::time_point start =
+        std::chrono::steady_clock::now();
       ~ScopedTimer()
       {
-        t += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        t += std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                           start)
+               .count();
       }
     };
   } // namespace
 
   double
-  StaticSolver::make_constraints(const double                 load_value,
-                                 const Vector                &u,
-                                 AffineConstraints<double>   &c) const
+  StaticSolver::make_constraints(const double               load_value,
+                                 const Vector              &u,
+                                 AffineConstraints<double> &c) const
   {
     c.clear();
     c.reinit(lat.locally_relevant_dofs());
@@ -100,7 +104,8 @@ namespace clbc::solvers
     if (use_direct)
       {
         SolverControl                                  control(1, 0.);
-        TrilinosWrappers::SolverDirect::AdditionalData data(false, "Amesos_Klu");
+        TrilinosWrappers::SolverDirect::AdditionalData data(false,
+                                                            "Amesos_Klu");
         TrilinosWrappers::SolverDirect                 solver(control, data);
         solver.solve(K, x, b);
         return 1;
@@ -126,32 +131,38 @@ namespace clbc::solvers
         amg = std::make_unique<TrilinosWrappers::PreconditionAMG>();
         amg->initialize(K, ml);
       }
-    SolverControl    control(prm.max_linear_iterations, prm.linear_tolerance * b.l2_norm());
+    SolverControl    control(prm.max_linear_iterations,
+                          prm.linear_tolerance * b.l2_norm());
     SolverCG<Vector> cg(control);
     cg.solve(K, x, b, *amg);
     if (verbosity >= 3)
-      log << "        CG: " << control.last_step() << " iterations" << std::endl;
+      log << "        CG: " << control.last_step() << " iterations"
+          << std::endl;
     return control.last_step();
   }
 
   bool
-  StaticSolver::equilibrate(const double load_value, Vector &u, StepStatistics &stats)
+  StaticSolver::equilibrate(const double    load_value,
+                            Vector         &u,
+                            StepStatistics &stats)
   {
     history.clear();
     amg.reset();
     const Vector u_start = u;
     for (unsigned int it = 0; it <= prm.max_newton_iterations; ++it)
       {
-        ghosted               = u;
-        const double max_inh  = make_constraints(load_value, ghosted, constraints);
-        double       fnorm    = 0.;
-        const double rnorm    = free_residual(ghosted, fnorm);
-        const double ratio    = fnorm > 0. ? rnorm / fnorm : 0.;
+        ghosted = u;
+        const double max_inh =
+          make_constraints(load_value, ghosted, constraints);
+        double       fnorm = 0.;
+        const double rnorm = free_residual(ghosted, fnorm);
+        const double ratio = fnorm > 0. ? rnorm / fnorm : 0.;
         history.push_back(ratio);
         if (verbosity >= 2)
-          log << "      Newton " << std::setw(2) << it << ": |R_free|/|f_int| = " << std::scientific
-              << std::setprecision(3) << ratio << "  boundary gap " << max_inh << std::defaultfloat
-              << std::endl;
+          log << "      Newton " << std::setw(2) << it
+              << ": |R_free|/|f_int| = " << std::scientific
+              << std::setprecision(3) << ratio << "  boundary gap " << max_inh
+              << std::defaultfloat << std::endl;
         if (!std::isfinite(rnorm))
           break;
         // Round-off floor of an ill-conditioned tangent (e.g. nu > 1/4 on a
@@ -190,11 +201,12 @@ namespace clbc::solvers
         // relative to u ends the iteration.
         if (max_inh == 0.)
           {
-            const double unorm = u.l2_norm();
+            const double unorm    = u.l2_norm();
             const double ratio_du = unorm > 0. ? du.l2_norm() / unorm : 0.;
             if (verbosity >= 2)
-              log << "               |du|/|u| = " << std::scientific << std::setprecision(3)
-                  << ratio_du << std::defaultfloat << std::endl;
+              log << "               |du|/|u| = " << std::scientific
+                  << std::setprecision(3) << ratio_du << std::defaultfloat
+                  << std::endl;
             if (ratio_du <= prm.displacement_tolerance)
               {
                 u.add(1., du);
@@ -210,7 +222,8 @@ namespace clbc::solvers
         double alpha    = 1.;
         bool   accepted = false;
         Vector trial    = u;
-        for (unsigned int ls = 0; ls <= prm.max_line_search_steps; ++ls, alpha *= 0.5)
+        for (unsigned int ls = 0; ls <= prm.max_line_search_steps;
+             ++ls, alpha *= 0.5)
           {
             trial = u;
             trial.add(alpha, du);
@@ -219,9 +232,9 @@ namespace clbc::solvers
                 accepted = true;
                 break;
               }
-            ghosted           = trial;
-            double       fn   = 0.;
-            const double rn   = free_residual(ghosted, fn);
+            ghosted         = trial;
+            double       fn = 0.;
+            const double rn = free_residual(ghosted, fn);
             if (std::isfinite(rn) && rn < (1. - 1e-4 * alpha) * rnorm)
               {
                 accepted = true;
@@ -237,17 +250,19 @@ namespace clbc::solvers
   }
 
   bool
-  StaticSolver::follow_load_path(const double                                         final_value,
-                                 const unsigned int                                   n_steps,
-                                 Vector                                              &u,
-                                 const std::function<bool(double, const Vector &)> &on_step,
-                                 PathStatistics                                      &stats)
+  StaticSolver::follow_load_path(
+    const double                                       final_value,
+    const unsigned int                                 n_steps,
+    Vector                                            &u,
+    const std::function<bool(double, const Vector &)> &on_step,
+    PathStatistics                                    &stats)
   {
-    const double start   = current_load;
-    const double nominal = (final_value - start) / n_steps;
-    double       step    = nominal;
+    const double start    = current_load;
+    const double nominal  = (final_value - start) / n_steps;
+    double       step     = nominal;
     unsigned int halvings = 0;
-    while (std::abs(final_value - current_load) > 1e-12 * std::abs(final_value - start))
+    while (std::abs(final_value - current_load) >
+           1e-12 * std::abs(final_value - start))
       {
         double target = current_load + step;
         if ((final_value - target) * (final_value - start) < 0.)
@@ -260,8 +275,9 @@ namespace clbc::solvers
             stats.linear_iterations += s.linear_iterations;
             stats.newton_per_step.push_back(s.newton_iterations);
             if (verbosity >= 1)
-              log << "    load " << std::setprecision(6) << target << " m: " << s.newton_iterations
-                  << " Newton, " << s.linear_iterations << " linear iterations" << std::endl;
+              log << "    load " << std::setprecision(6) << target
+                  << " m: " << s.newton_iterations << " Newton, "
+                  << s.linear_iterations << " linear iterations" << std::endl;
             if (!on_step(target, u))
               return true;
             // grow back toward the nominal step after a successful cut-back
@@ -274,8 +290,8 @@ namespace clbc::solvers
           }
         if (halvings == prm.max_cutbacks)
           {
-            log << "    load step to " << target << " m failed after " << halvings
-                << " cut-backs" << std::endl;
+            log << "    load step to " << target << " m failed after "
+                << halvings << " cut-backs" << std::endl;
             return false;
           }
         step *= 0.5;

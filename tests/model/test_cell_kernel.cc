@@ -37,14 +37,15 @@ namespace
   std::vector<double>
   tet_reference()
   {
-    return {0.05, -0.02, 0.01, 1.02, 0.03, -0.04, 0.1, 0.97, 0.02, -0.03, 0.05, 1.04};
+    return {
+      0.05, -0.02, 0.01, 1.02, 0.03, -0.04, 0.1, 0.97, 0.02, -0.03, 0.05, 1.04};
   }
 
   std::vector<double>
   hex_reference()
   {
-    std::vector<double> X;
-    std::mt19937        rng(7);
+    std::vector<double>                    X;
+    std::mt19937                           rng(7);
     std::uniform_real_distribution<double> noise(-0.05, 0.05);
     for (int k = 0; k < 2; ++k)
       for (int j = 0; j < 2; ++j)
@@ -56,7 +57,10 @@ namespace
 
   // x = (I + H) X + noise
   std::vector<double>
-  deform(const std::vector<double> &X, const double H[9], double noise, unsigned seed)
+  deform(const std::vector<double> &X,
+         const double               H[9],
+         double                     noise,
+         unsigned                   seed)
   {
     std::mt19937                           rng(seed);
     std::uniform_real_distribution<double> u(-noise, noise);
@@ -93,16 +97,51 @@ namespace
   double
   fd_mismatch(const Pot &pot, const Cell &cell, std::vector<double> x)
   {
-    const CellTopology topo(cell.N);
-    const int          n = 3 * cell.N;
+    const CellTopology  topo(cell.N);
+    const int           n = 3 * cell.N;
     std::vector<double> g(n), H(n * n), gp(n);
-    evaluate_cell(pot, topo, x.data(), cell.inv_l0.data(), cell.c0.data(), cell.a, cell.b, g.data(), H.data());
+    evaluate_cell(pot,
+                  topo,
+                  x.data(),
+                  cell.inv_l0.data(),
+                  cell.c0.data(),
+                  cell.a,
+                  cell.b,
+                  g.data(),
+                  H.data());
     // the energy returned with and without derivatives is the same
-    const double W = evaluate_cell(pot, topo, x.data(), cell.inv_l0.data(), cell.c0.data(), cell.a, cell.b, nullptr, nullptr).energy;
-    const double W2 = evaluate_cell(pot, topo, x.data(), cell.inv_l0.data(), cell.c0.data(), cell.a, cell.b, g.data(), H.data()).energy;
+    const double W = evaluate_cell(pot,
+                                   topo,
+                                   x.data(),
+                                   cell.inv_l0.data(),
+                                   cell.c0.data(),
+                                   cell.a,
+                                   cell.b,
+                                   nullptr,
+                                   nullptr)
+                       .energy;
+    const double W2 = evaluate_cell(pot,
+                                    topo,
+                                    x.data(),
+                                    cell.inv_l0.data(),
+                                    cell.c0.data(),
+                                    cell.a,
+                                    cell.b,
+                                    g.data(),
+                                    H.data())
+                        .energy;
     EXPECT_EQ(W, W2);
     auto energy = [&](std::vector<double> &y) {
-      return evaluate_cell(pot, topo, y.data(), cell.inv_l0.data(), cell.c0.data(), cell.a, cell.b, nullptr, nullptr).energy;
+      return evaluate_cell(pot,
+                           topo,
+                           y.data(),
+                           cell.inv_l0.data(),
+                           cell.c0.data(),
+                           cell.a,
+                           cell.b,
+                           nullptr,
+                           nullptr)
+        .energy;
     };
     const double h     = 2e-6;
     double       g_max = 0., H_max = 0., g_err = 0., H_err = 0.;
@@ -113,15 +152,28 @@ namespace
         for (int m = 0; m < n; ++m)
           {
             auto grad_m = [&](std::vector<double> &y) {
-              evaluate_cell(pot, topo, y.data(), cell.inv_l0.data(), cell.c0.data(), cell.a, cell.b, gp.data(), nullptr);
+              evaluate_cell(pot,
+                            topo,
+                            y.data(),
+                            cell.inv_l0.data(),
+                            cell.c0.data(),
+                            cell.a,
+                            cell.b,
+                            gp.data(),
+                            nullptr);
               return gp[m];
             };
             H_max = std::max(H_max, std::abs(H[n * k + m]));
-            H_err = std::max(H_err, std::abs(d4(grad_m, x, k, h) - H[n * m + k]));
-            EXPECT_NEAR(H[n * k + m], H[n * m + k], 1e-12 * (std::abs(H[n * k + m]) + 1e-300) + 1e-14 * H_max);
+            H_err =
+              std::max(H_err, std::abs(d4(grad_m, x, k, h) - H[n * m + k]));
+            EXPECT_NEAR(H[n * k + m],
+                        H[n * m + k],
+                        1e-12 * (std::abs(H[n * k + m]) + 1e-300) +
+                          1e-14 * H_max);
           }
       }
-    return std::max(g_err / std::max(g_max, 1e-300), H_err / std::max(H_max, 1e-300));
+    return std::max(g_err / std::max(g_max, 1e-300),
+                    H_err / std::max(H_max, 1e-300));
   }
 
   struct State
@@ -132,9 +184,15 @@ namespace
   };
 
   const State states[] = {
-    {"stretched", {0.006, 0.002, -0.001, 0.001, -0.003, 0.002, 0.0, 0.001, 0.008}, 0.004},
-    {"compressed", {-0.02, 0.003, 0., 0.001, -0.015, 0.002, 0., -0.002, -0.01}, 0.004},
-    {"near cut-off", {0.036, 0.001, 0., 0.001, 0.034, 0.002, 0., 0.001, 0.035}, 0.002},
+    {"stretched",
+     {0.006, 0.002, -0.001, 0.001, -0.003, 0.002, 0.0, 0.001, 0.008},
+     0.004},
+    {"compressed",
+     {-0.02, 0.003, 0., 0.001, -0.015, 0.002, 0., -0.002, -0.01},
+     0.004},
+    {"near cut-off",
+     {0.036, 0.001, 0., 0.001, 0.034, 0.002, 0., 0.001, 0.035},
+     0.002},
     {"sheared", {0., 0.03, 0., 0.02, 0., 0.01, 0.01, 0., 0.}, 0.003},
   };
 } // namespace
@@ -167,7 +225,15 @@ TEST_P(CellKernel, NonlinearBeyondCutOff)
   x[3] += 0.4;
   x[4] += 0.2;
   const CellTopology topo(cell.N);
-  const auto d = evaluate_cell(pot, topo, x.data(), cell.inv_l0.data(), cell.c0.data(), cell.a, cell.b, nullptr, nullptr);
+  const auto         d = evaluate_cell(pot,
+                               topo,
+                               x.data(),
+                               cell.inv_l0.data(),
+                               cell.c0.data(),
+                               cell.a,
+                               cell.b,
+                               nullptr,
+                               nullptr);
   EXPECT_GE(d.n_broken, 2);
   EXPECT_GT(d.max_stretch, 1.05);
   EXPECT_LT(fd_mismatch(pot, cell, x), 1e-6);
@@ -180,20 +246,29 @@ TEST_P(CellKernel, LinearDerivativesMatchFiniteDifferences)
   const Cell     cell = make_cell(pot, X, 0.15);
   unsigned       seed = 3;
   for (const auto &s : states)
-    EXPECT_LT(fd_mismatch(pot, cell, deform(X, s.H, s.noise, seed++)), 1e-6) << s.name;
+    EXPECT_LT(fd_mismatch(pot, cell, deform(X, s.H, s.noise, seed++)), 1e-6)
+      << s.name;
 }
 
 TEST_P(CellKernel, StressFreeReferenceAndClosedFormK0)
 {
   // At rest: zero gradient, and K0 = sum_e Phi2''(1) g g^T + sum_angles
   // d2Phi3/dtheta2 G G^T with g = d rt/dx and G = d theta/dx (spec §4).
-  const auto        X = GetParam() == 4 ? tet_reference() : hex_reference();
-  const NonlinearSW pot({12., 6., 1.05, 0.8});
-  const Cell        cell = make_cell(pot, X, 0.1);
-  const CellTopology topo(cell.N);
-  const int          n = 3 * cell.N;
+  const auto          X = GetParam() == 4 ? tet_reference() : hex_reference();
+  const NonlinearSW   pot({12., 6., 1.05, 0.8});
+  const Cell          cell = make_cell(pot, X, 0.1);
+  const CellTopology  topo(cell.N);
+  const int           n = 3 * cell.N;
   std::vector<double> g(n), H(n * n), K0(n * n, 0.);
-  evaluate_cell(pot, topo, X.data(), cell.inv_l0.data(), cell.c0.data(), cell.a, cell.b, g.data(), H.data());
+  evaluate_cell(pot,
+                topo,
+                X.data(),
+                cell.inv_l0.data(),
+                cell.c0.data(),
+                cell.a,
+                cell.b,
+                g.data(),
+                H.data());
   double H_max = 0.;
   for (double v : H)
     H_max = std::max(H_max, std::abs(v));
@@ -203,13 +278,13 @@ TEST_P(CellKernel, StressFreeReferenceAndClosedFormK0)
   auto vec = [&](int i, int j, int k) { return X[3 * j + k] - X[3 * i + k]; };
   for (unsigned e = 0; e < topo.edges().size(); ++e)
     {
-      const int i = topo.edges()[e].first, j = topo.edges()[e].second;
+      const int           i = topo.edges()[e].first, j = topo.edges()[e].second;
       std::vector<double> gr(n, 0.);
       for (int k = 0; k < 3; ++k)
         {
           const double u = vec(i, j, k) * cell.inv_l0[e];
-          gr[3 * j + k] = u * cell.inv_l0[e];
-          gr[3 * i + k] = -u * cell.inv_l0[e];
+          gr[3 * j + k]  = u * cell.inv_l0[e];
+          gr[3 * i + k]  = -u * cell.inv_l0[e];
         }
       for (int p = 0; p < n; ++p)
         for (int q = 0; q < n; ++q)
@@ -217,17 +292,18 @@ TEST_P(CellKernel, StressFreeReferenceAndClosedFormK0)
     }
   for (unsigned t = 0; t < topo.angles().size(); ++t)
     {
-      const auto &A = topo.angles()[t];
+      const auto  &A   = topo.angles()[t];
       const double il1 = cell.inv_l0[A.edge[0]], il2 = cell.inv_l0[A.edge[1]];
       const double c = cell.c0[t], s = std::sqrt(1. - c * c);
       std::vector<double> G(n, 0.);
       for (int k = 0; k < 3; ++k)
         {
-          const double u1 = vec(A.vertex, A.other[0], k) * il1, u2 = vec(A.vertex, A.other[1], k) * il2;
+          const double u1 = vec(A.vertex, A.other[0], k) * il1,
+                       u2 = vec(A.vertex, A.other[1], k) * il2;
           // dtheta = -dc / sin(theta)
           G[3 * A.other[0] + k] = -(u2 - c * u1) * il1 / s;
           G[3 * A.other[1] + k] = -(u1 - c * u2) * il2 / s;
-          G[3 * A.vertex + k]   = -G[3 * A.other[0] + k] - G[3 * A.other[1] + k];
+          G[3 * A.vertex + k] = -G[3 * A.other[0] + k] - G[3 * A.other[1] + k];
         }
       const double k3 = cell.b * pot.angular_theta_stiffness(c);
       for (int p = 0; p < n; ++p)
@@ -238,8 +314,13 @@ TEST_P(CellKernel, StressFreeReferenceAndClosedFormK0)
     EXPECT_NEAR(H[p], K0[p], 1e-10 * H_max);
 }
 
-INSTANTIATE_TEST_SUITE_P(TetAndHex, CellKernel, ::testing::Values(4, 8),
-                         [](const auto &info) { return info.param == 4 ? "tetrahedron" : "hexahedron"; });
+INSTANTIATE_TEST_SUITE_P(TetAndHex,
+                         CellKernel,
+                         ::testing::Values(4, 8),
+                         [](const auto &info) {
+                           return info.param == 4 ? "tetrahedron" :
+                                                    "hexahedron";
+                         });
 
 TEST(CellTopology, CountsFollowFromN)
 {

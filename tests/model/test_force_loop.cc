@@ -16,13 +16,16 @@ namespace
   {
     std::mt19937                           rng(3);
     std::uniform_real_distribution<double> jitter(-0.12, 0.12);
-    auto id = [n](int i, int j, int k) { return i + (n + 1) * (j + (n + 1) * k); };
+    auto                                   id = [n](int i, int j, int k) {
+      return i + (n + 1) * (j + (n + 1) * k);
+    };
     for (int k = 0; k <= n; ++k)
       for (int j = 0; j <= n; ++j)
         for (int i = 0; i <= n; ++i)
           for (int c : {i, j, k})
             X.push_back(c + jitter(rng));
-    const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    const int perms[6][3] = {
+      {0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
     for (int k = 0; k < n; ++k)
       for (int j = 0; j < n; ++j)
         for (int i = 0; i < n; ++i)
@@ -75,9 +78,10 @@ namespace
 
     std::vector<double> f(X.size(), 0.), f_ref(X.size(), 0.);
     EdgeScratch         scratch;
-    const double W = add_internal_forces<Pot, true>(pot, lat, x.data(), f.data(), scratch);
+    const double        W =
+      add_internal_forces<Pot, true>(pot, lat, x.data(), f.data(), scratch);
 
-    const CellTopology &tet = CellTopology::tetrahedron();
+    const CellTopology &tet   = CellTopology::tetrahedron();
     double              W_ref = 0.;
     for (unsigned c = 0; c < n_cells; ++c)
       {
@@ -89,7 +93,8 @@ namespace
               Xc[3 * v + k] = X[3 * cells[4 * c + v] + k];
             }
         compute_reference_geometry(tet, Xc, il, c0);
-        W_ref += evaluate_cell(pot, tet, xc, il, c0, a[c], b[c], g, nullptr).energy;
+        W_ref +=
+          evaluate_cell(pot, tet, xc, il, c0, a[c], b[c], g, nullptr).energy;
         for (int v = 0; v < 4; ++v)
           for (int k = 0; k < 3; ++k)
             f_ref[3 * cells[4 * c + v] + k] -= g[3 * v + k];

@@ -18,8 +18,8 @@ namespace
     const double V = 2.5;
     double       a, b;
     pot.calibrate(E, nu, V, N, a, b);
-    const auto C  = ideal_cell_stiffness(pot, N, V, a, b, 24);
-    const auto Ci = isotropic_stiffness(E, nu);
+    const auto C   = ideal_cell_stiffness(pot, N, V, a, b, 24);
+    const auto Ci  = isotropic_stiffness(E, nu);
     double     err = 0., ref = 0.;
     for (int i = 0; i < 81; ++i)
       {
@@ -48,7 +48,8 @@ TEST(IdealCell, NonlinearReproducesIsotropicTensor)
       NonlinearSW pot({12., 6., r0, 0.8});
       for (double nu : {0.05, 0.10, 0.15, 0.20, 0.25, 0.30})
         for (int N : {4, 8})
-          EXPECT_LT(relative_error(pot, 10e9, nu, N), 1e-6) << "nu = " << nu << " N = " << N;
+          EXPECT_LT(relative_error(pot, 10e9, nu, N), 1e-6)
+            << "nu = " << nu << " N = " << N;
     }
 }
 
@@ -57,7 +58,8 @@ TEST(IdealCell, LinearReproducesIsotropicTensor)
   LinearSW pot;
   for (double nu : {0.05, 0.10, 0.15, 0.20, 0.25, 0.30})
     for (int N : {4, 6})
-      EXPECT_LT(relative_error(pot, 10e9, nu, N), 1e-6) << "nu = " << nu << " N = " << N;
+      EXPECT_LT(relative_error(pot, 10e9, nu, N), 1e-6)
+        << "nu = " << nu << " N = " << N;
 }
 
 TEST(IdealCell, DetectsAWrongCalibration)
@@ -66,8 +68,8 @@ TEST(IdealCell, DetectsAWrongCalibration)
   NonlinearSW pot({12., 6., 1.05, 0.8});
   double      a, b;
   pot.calibrate(10e9, 0.1, 1., 4, a, b);
-  const auto C  = ideal_cell_stiffness(pot, 4, 1., a, 1.01 * b, 24);
-  const auto Ci = isotropic_stiffness(10e9, 0.1);
+  const auto C   = ideal_cell_stiffness(pot, 4, 1., a, 1.01 * b, 24);
+  const auto Ci  = isotropic_stiffness(10e9, 0.1);
   double     err = 0.;
   for (int i = 0; i < 81; ++i)
     err = std::max(err, std::abs(C[i] - Ci[i]) / std::abs(Ci[0]));

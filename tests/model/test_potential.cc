@@ -14,7 +14,8 @@ namespace
   {
     // fourth order: the truncation error h^4 f^(5) / 30 stays far below the
     // tolerances even where the exponentials steepen near the cut-off
-    return (-f(x + 2. * h) + 8. * f(x + h) - 8. * f(x - h) + f(x - 2. * h)) / (12. * h);
+    return (-f(x + 2. * h) + 8. * f(x + h) - 8. * f(x - h) + f(x - 2. * h)) /
+           (12. * h);
   }
 } // namespace
 
@@ -22,9 +23,10 @@ TEST(NonlinearSW, ReferenceIsStressFree)
 {
   for (double r0 : {1.05, 1.0114, 1.0144})
     {
-      NonlinearSW pot({12., 6., r0, 0.8});
+      NonlinearSW   pot({12., 6., r0, 0.8});
       const Derivs2 P = pot.pair(1.);
-      // P'(1) = 0 to round-off relative to the curvature P''(1) (a length scale 1)
+      // P'(1) = 0 to round-off relative to the curvature P''(1) (a length scale
+      // 1)
       EXPECT_LT(std::abs(P.d1), 1e-12 * std::abs(P.d2)) << "r0 = " << r0;
       EXPECT_NEAR(P.d2 / pot.c1(), 1., 1e-12);
       EXPECT_GT(pot.c1(), 0.);
@@ -43,7 +45,9 @@ TEST(NonlinearSW, DerivativesMatchFiniteDifferences)
       auto         G1 = [&](double r) { return pot.radial(r).d1; };
       const auto   p  = pot.pair(rt);
       const auto   g  = pot.radial(rt);
-      EXPECT_NEAR(p.d1, central(P, rt, h), 1e-8 * (std::abs(p.d1) + 1e-3 * std::abs(p.d2)));
+      EXPECT_NEAR(p.d1,
+                  central(P, rt, h),
+                  1e-8 * (std::abs(p.d1) + 1e-3 * std::abs(p.d2)));
       EXPECT_NEAR(p.d2, central(P1, rt, h), 1e-5 * std::abs(p.d2) + 1e-8);
       EXPECT_NEAR(g.d1, central(G, rt, h), 1e-6 * std::abs(g.d1) + 1e-10);
       EXPECT_NEAR(g.d2, central(G1, rt, h), 1e-5 * std::abs(g.d2) + 1e-8);
@@ -63,7 +67,7 @@ TEST(NonlinearSW, NonIntegerExponentsUsePow)
 {
   NonlinearSW pot_i({12., 6., 1.05, 0.8});
   NonlinearSW pot_r({12.5, 6.5, 1.05, 0.8});
-  double dP, G, dG;
+  double      dP, G, dG;
   pot_r.edge_terms(1.01, dP, G, dG);
   EXPECT_NEAR(dP, pot_r.pair(1.01).d1, 1e-12);
   EXPECT_LT(std::abs(pot_r.pair(1.).d1), 1e-12 * pot_r.c1());
@@ -74,9 +78,9 @@ TEST(LinearSW, AngularDerivatives)
   const double c0 = 0.3;
   for (double c : {-0.9, -0.2, 0.31, 0.7, 0.95})
     {
-      auto F  = [&](double x) { return LinearSW::angular(x, c0).v; };
-      auto F1 = [&](double x) { return LinearSW::angular(x, c0).d1; };
-      const auto f = LinearSW::angular(c, c0);
+      auto       F  = [&](double x) { return LinearSW::angular(x, c0).v; };
+      auto       F1 = [&](double x) { return LinearSW::angular(x, c0).d1; };
+      const auto f  = LinearSW::angular(c, c0);
       EXPECT_NEAR(f.d1, central(F, c, 1e-5), 1e-6 * (1. + std::abs(f.d1)));
       EXPECT_NEAR(f.d2, central(F1, c, 1e-5), 1e-5 * (1. + std::abs(f.d2)));
     }
@@ -114,13 +118,34 @@ TEST(Validation, MessagesNameTheConstant)
       }
     return std::string();
   };
-  EXPECT_NE(message([] { validate_elastic_constants(-1., 0.2); }).find("Young modulus"), std::string::npos);
-  EXPECT_NE(message([] { validate_elastic_constants(1., 0.5); }).find("Poisson ratio"), std::string::npos);
-  EXPECT_NE(message([] { validate_elastic_constants(1., -1.); }).find("-1 < nu < 1/2"), std::string::npos);
-  EXPECT_NE(message([] { NonlinearSW({6., 12., 1.05, 0.8}); }).find("Potential/p"), std::string::npos);
-  EXPECT_NE(message([] { NonlinearSW({12., 6., 0.99, 0.8}); }).find("Cut-off"), std::string::npos);
-  EXPECT_NE(message([] { NonlinearSW({12., 6., 1.05, 0.}); }).find("gamma"), std::string::npos);
-  EXPECT_NE(message([] { NonlinearSW({12., -1., 1.05, 0.8}); }).find("Potential/q"), std::string::npos);
+  EXPECT_NE(message([] {
+              validate_elastic_constants(-1., 0.2);
+            }).find("Young modulus"),
+            std::string::npos);
+  EXPECT_NE(message([] {
+              validate_elastic_constants(1., 0.5);
+            }).find("Poisson ratio"),
+            std::string::npos);
+  EXPECT_NE(message([] {
+              validate_elastic_constants(1., -1.);
+            }).find("-1 < nu < 1/2"),
+            std::string::npos);
+  EXPECT_NE(message([] {
+              NonlinearSW({6., 12., 1.05, 0.8});
+            }).find("Potential/p"),
+            std::string::npos);
+  EXPECT_NE(message([] {
+              NonlinearSW({12., 6., 0.99, 0.8});
+            }).find("Cut-off"),
+            std::string::npos);
+  EXPECT_NE(message([] {
+              NonlinearSW({12., 6., 1.05, 0.});
+            }).find("gamma"),
+            std::string::npos);
+  EXPECT_NE(message([] {
+              NonlinearSW({12., -1., 1.05, 0.8});
+            }).find("Potential/q"),
+            std::string::npos);
 }
 
 TEST(NonlinearSW, BatchedEdgeTermsMatchScalar)

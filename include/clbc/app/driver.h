@@ -12,9 +12,9 @@ namespace clbc::app
     bool                     help             = false;
     bool                     version          = false;
     bool                     print_parameters = false;
-    std::string              print_format     = "prm";  // prm or json
-    std::string              input_file;  // empty: built-in defaults
-    std::vector<std::string> overrides;   // "Subsection/Entry=value"
+    std::string              print_format     = "prm"; // prm or json
+    std::string              input_file; // empty: built-in defaults
+    std::vector<std::string> overrides;  // "Subsection/Entry=value"
   };
 
   /// Throws std::invalid_argument for unknown options or missing values.

@@ -15,7 +15,7 @@ namespace clbc::io
 
   struct MeshParameters
   {
-    std::string               input_file;  // empty: built-in box
+    std::string               input_file; // empty: built-in box
     std::string               input_file_resolved;
     dealii::Point<3>          box_lower, box_upper;
     std::vector<unsigned int> box_subdivisions;
@@ -45,7 +45,7 @@ namespace clbc::io
 
   struct PotentialParameters
   {
-    std::string type;  // "nonlinear" or "linear"
+    std::string type; // "nonlinear" or "linear"
     double      p, q, cutoff, gamma;
 
     static void
@@ -90,7 +90,7 @@ namespace clbc::io
     double       stagnation_tolerance;
     unsigned int max_cutbacks;
     unsigned int max_line_search_steps;
-    std::string  linear_solver;  // auto, cg-amg, direct
+    std::string  linear_solver; // auto, cg-amg, direct
     double       linear_tolerance;
     unsigned int max_linear_iterations;
     unsigned int direct_solver_max_dofs;
@@ -103,7 +103,7 @@ namespace clbc::io
 
   struct ProblemParameters
   {
-    std::string type;  // "calibration check" or "stress strain"
+    std::string type; // "calibration check" or "stress strain"
     double      stop_fraction_after_peak;
 
     static void

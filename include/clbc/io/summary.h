@@ -13,16 +13,25 @@ namespace clbc::io
   class Json
   {
   public:
-    Json &set(const std::string &key, double value);
-    Json &set(const std::string &key, int value);
-    Json &set(const std::string &key, unsigned int value);
-    Json &set(const std::string &key, bool value);
-    Json &set(const std::string &key, const std::string &value);
-    Json &set(const std::string &key, const char *value);
-    Json &set(const std::string &key, const std::vector<double> &values);
-    Json &set(const std::string &key, const std::vector<std::string> &values);
+    Json &
+    set(const std::string &key, double value);
+    Json &
+    set(const std::string &key, int value);
+    Json &
+    set(const std::string &key, unsigned int value);
+    Json &
+    set(const std::string &key, bool value);
+    Json &
+    set(const std::string &key, const std::string &value);
+    Json &
+    set(const std::string &key, const char *value);
+    Json &
+    set(const std::string &key, const std::vector<double> &values);
+    Json &
+    set(const std::string &key, const std::vector<std::string> &values);
     /// A nested object, created on first use.
-    Json &object(const std::string &key);
+    Json &
+    object(const std::string &key);
 
     std::string
     dump(int indent = 0) const;
@@ -36,7 +45,8 @@ namespace clbc::io
       std::unique_ptr<Json> child;
     };
     std::vector<Item> items;
-    Item &slot(const std::string &key);
+    Item &
+    slot(const std::string &key);
   };
 
   std::string

@@ -19,8 +19,10 @@ namespace clbc::io
 
     /// Writes step `step` at pseudo-time `time` (load value or time).
     void
-    write(const lattice::Lattice &lattice, const lattice::Vector &u_ghosted, unsigned int step,
-          double time);
+    write(const lattice::Lattice &lattice,
+          const lattice::Vector  &u_ghosted,
+          unsigned int            step,
+          double                  time);
 
   private:
     std::string                                 directory;

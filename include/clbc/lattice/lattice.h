@@ -33,9 +33,10 @@ namespace clbc::lattice
   /// triangulation's active cell index (non-owned cells hold zeros).
   struct CellFields
   {
-    dealii::Vector<float> energy_density;  // strain energy (W - W at rest) / V, J/m^3
-    dealii::Vector<float> max_stretch;     // largest rt
-    dealii::Vector<float> n_broken;        // bonds past the cut-off
+    dealii::Vector<float>
+      energy_density; // strain energy (W - W at rest) / V, J/m^3
+    dealii::Vector<float> max_stretch; // largest rt
+    dealii::Vector<float> n_broken;    // bonds past the cut-off
     dealii::Vector<float> material_id;
     dealii::Vector<float> rank;
   };
@@ -86,7 +87,9 @@ namespace clbc::lattice
     /// gradient = dW/du (the internal force's negative) over the locally owned
     /// cells, summed over ranks. Returns the global energy when asked.
     double
-    gradient(const Vector &u_ghosted, Vector &gradient, bool compute_energy = false);
+    gradient(const Vector &u_ghosted,
+             Vector       &gradient,
+             bool          compute_energy = false);
 
     /// The exact tangent stiffness K = d2W/du2 and rhs = -dW/du, with the
     /// constraints applied (deal.II's distribute_local_to_global).
@@ -98,7 +101,8 @@ namespace clbc::lattice
 
     /// Initialises K's sparsity for the given constraints.
     void
-    reinit_matrix(const dealii::AffineConstraints<double> &constraints, Matrix &K) const;
+    reinit_matrix(const dealii::AffineConstraints<double> &constraints,
+                  Matrix                                  &K) const;
 
     /// The six rigid-body modes at the locally owned DoFs, in the row map's
     /// local order: 6 x n_owned doubles (what ML's null space wants).
@@ -114,14 +118,14 @@ namespace clbc::lattice
     void
     gather_positions(const Vector &u_ghosted);
 
-    MPI_Comm                 comm;
-    dealii::FESystem<3>      fe;
-    dealii::DoFHandler<3>    dofs;
-    dealii::IndexSet         owned, relevant;
-    Potential                potential;
-    model::TetLattice        lat;
-    model::EdgeScratch       scratch;
-    unsigned int             n_cells_global = 0;
+    MPI_Comm              comm;
+    dealii::FESystem<3>   fe;
+    dealii::DoFHandler<3> dofs;
+    dealii::IndexSet      owned, relevant;
+    Potential             potential;
+    model::TetLattice     lat;
+    model::EdgeScratch    scratch;
+    unsigned int          n_cells_global = 0;
 
     // per node: 3 global DoFs, and their local ids in a ghosted vector's map
     std::vector<global_dof_index> node_dofs;
@@ -138,8 +142,8 @@ namespace clbc::lattice
     std::vector<double>           cell_volume;
     std::vector<unsigned char>    cell_material;
 
-    std::vector<double> x;  // current positions, 3 per node
-    std::vector<double> f;  // scratch forces, 3 per node
+    std::vector<double> x; // current positions, 3 per node
+    std::vector<double> f; // scratch forces, 3 per node
   };
 } // namespace clbc::lattice
 

@@ -17,14 +17,14 @@ namespace clbc::mesh
   /// Statistics of a checked mesh.
   struct MeshInfo
   {
-    unsigned int     n_cells    = 0;
-    unsigned int     n_vertices = 0;
-    double           total_volume = 0.;
-    double           min_volume = 0.;
-    double           max_volume = 0.;
-    dealii::Point<3> lower, upper;  // bounding box
-    std::string      source;        // file name or "built-in box"
-    std::vector<unsigned int> material_ids;  // distinct, sorted
+    unsigned int              n_cells      = 0;
+    unsigned int              n_vertices   = 0;
+    double                    total_volume = 0.;
+    double                    min_volume   = 0.;
+    double                    max_volume   = 0.;
+    dealii::Point<3>          lower, upper; // bounding box
+    std::string               source;       // file name or "built-in box"
+    std::vector<unsigned int> material_ids; // distinct, sorted
   };
 
   /// Builds the whole (serial) mesh on every rank. A .geo file is meshed by
@@ -36,8 +36,8 @@ namespace clbc::mesh
                    MPI_Comm                  comm,
                    const std::string        &scratch_directory);
 
-  /// Boundary ids of the bounding-box faces: 0 x-min, 1 x-max, 2 y-min, 3 y-max,
-  /// 4 z-min, 5 z-max; any other boundary face gets 6.
+  /// Boundary ids of the bounding-box faces: 0 x-min, 1 x-max, 2 y-min, 3
+  /// y-max, 4 z-min, 5 z-max; any other boundary face gets 6.
   void
   set_bounding_box_boundary_ids(Triangulation<3> &tria);
 
@@ -45,14 +45,16 @@ namespace clbc::mesh
   /// of the other sign than the majority) and degenerate cells (|V| below
   /// tolerance x mean), with their count and the location of the first.
   MeshInfo
-  check_cells(const Triangulation<3> &tria, double tolerance, const std::string &source);
+  check_cells(const Triangulation<3> &tria,
+              double                  tolerance,
+              const std::string      &source);
 
   /// Partitions the serial mesh (METIS or Zoltan) and builds the fully
   /// distributed triangulation from it.
   void
-  distribute(Triangulation<3>                                &serial,
+  distribute(Triangulation<3>                                     &serial,
              dealii::parallel::fullydistributed::Triangulation<3> &tria,
-             const std::string                               &partitioner);
+             const std::string                                    &partitioner);
 } // namespace clbc::mesh
 
 #endif

@@ -14,8 +14,8 @@
 #include <clbc/model/potential.h>
 
 #include <algorithm>
-#include <vector>
 #include <cmath>
+#include <vector>
 
 namespace clbc::model
 {
@@ -35,9 +35,9 @@ namespace clbc::model
   /// Per-cell quantities for output and crack identification.
   struct CellDiagnostics
   {
-    double energy      = 0.;  ///< W_cell (J)
-    double max_stretch = 0.;  ///< the largest rt over the cell's bonds
-    int    n_broken    = 0;   ///< bonds with rt at or beyond the cut-off
+    double energy      = 0.; ///< W_cell (J)
+    double max_stretch = 0.; ///< the largest rt over the cell's bonds
+    int    n_broken    = 0;  ///< bonds with rt at or beyond the cut-off
   };
 
   /// Evaluates W_cell at the current positions x[3N]. When grad != nullptr it
@@ -55,21 +55,21 @@ namespace clbc::model
                 double             *grad,
                 double             *hess)
   {
-    constexpr int max_edges = 28;  // N = 8
-    const int     N         = topology.n_particles();
-    const int     n3        = 3 * N;
-    const auto   &edges     = topology.edges();
+    constexpr int   max_edges = 28; // N = 8
+    const int       N         = topology.n_particles();
+    const int       n3        = 3 * N;
+    const auto     &edges     = topology.edges();
     CellDiagnostics diag;
 
     // Edge data; heap only for cells larger than hexahedra.
     struct EdgeData
     {
       double  L, rt, u[3];
-      Derivs2 G;  // radial factor, derivatives per unit length (not per rt)
+      Derivs2 G; // radial factor, derivatives per unit length (not per rt)
     };
-    EdgeData               local[max_edges];
-    std::vector<EdgeData>  heap;
-    EdgeData              *ed = local;
+    EdgeData              local[max_edges];
+    std::vector<EdgeData> heap;
+    EdgeData             *ed = local;
     if (static_cast<int>(edges.size()) > max_edges)
       {
         heap.resize(edges.size());
@@ -147,8 +147,8 @@ namespace clbc::model
             u1[k] = s1 * E1.u[k];
             u2[k] = s2 * E2.u[k];
           }
-        const double  c  = u1[0] * u2[0] + u1[1] * u2[1] + u1[2] * u2[2];
-        const Derivs2 Fc = potential.angular(c, c0[t]);
+        const double  c   = u1[0] * u2[0] + u1[1] * u2[1] + u1[2] * u2[2];
+        const Derivs2 Fc  = potential.angular(c, c0[t]);
         const double  G12 = E1.G.v * E2.G.v;
         diag.energy += b * Fc.v * G12;
         if (grad == nullptr && hess == nullptr)
@@ -156,9 +156,9 @@ namespace clbc::model
 
         const double iL1 = 1. / E1.L, iL2 = 1. / E2.L;
         // Partial derivatives of b F(c) G(L1) G(L2) in (c, L1, L2).
-        const double Wc  = b * Fc.d1 * G12;
-        const double W1  = b * Fc.v * E1.G.d1 * E2.G.v;
-        const double W2  = b * Fc.v * E1.G.v * E2.G.d1;
+        const double Wc = b * Fc.d1 * G12;
+        const double W1 = b * Fc.v * E1.G.d1 * E2.G.v;
+        const double W2 = b * Fc.v * E1.G.v * E2.G.d1;
         // Gradients of c in v1 = x_j - x_i and v2 = x_k - x_i.
         double gc1[3], gc2[3];
         for (int k = 0; k < 3; ++k)
@@ -193,17 +193,24 @@ namespace clbc::model
             {
               const double I = (r == q);
               // second derivatives of c
-              const double c11 = (-u1[r] * u2[q] - u2[r] * u1[q] + 3. * c * u1[r] * u1[q] - c * I) * iL1 * iL1;
-              const double c22 = (-u2[r] * u1[q] - u1[r] * u2[q] + 3. * c * u2[r] * u2[q] - c * I) * iL2 * iL2;
-              const double c12 = (I - u1[r] * u1[q] - u2[r] * u2[q] + c * u1[r] * u2[q]) * iL1 * iL2;
+              const double c11 = (-u1[r] * u2[q] - u2[r] * u1[q] +
+                                  3. * c * u1[r] * u1[q] - c * I) *
+                                 iL1 * iL1;
+              const double c22 = (-u2[r] * u1[q] - u1[r] * u2[q] +
+                                  3. * c * u2[r] * u2[q] - c * I) *
+                                 iL2 * iL2;
+              const double c12 =
+                (I - u1[r] * u1[q] - u2[r] * u2[q] + c * u1[r] * u2[q]) * iL1 *
+                iL2;
               H11[3 * r + q] = Wcc * gc1[r] * gc1[q] + W11 * u1[r] * u1[q] +
-                               Wc1 * (gc1[r] * u1[q] + u1[r] * gc1[q]) + Wc * c11 +
-                               W1 * (I - u1[r] * u1[q]) * iL1;
+                               Wc1 * (gc1[r] * u1[q] + u1[r] * gc1[q]) +
+                               Wc * c11 + W1 * (I - u1[r] * u1[q]) * iL1;
               H22[3 * r + q] = Wcc * gc2[r] * gc2[q] + W22 * u2[r] * u2[q] +
-                               Wc2 * (gc2[r] * u2[q] + u2[r] * gc2[q]) + Wc * c22 +
-                               W2 * (I - u2[r] * u2[q]) * iL2;
+                               Wc2 * (gc2[r] * u2[q] + u2[r] * gc2[q]) +
+                               Wc * c22 + W2 * (I - u2[r] * u2[q]) * iL2;
               H12[3 * r + q] = Wcc * gc1[r] * gc2[q] + W12 * u1[r] * u2[q] +
-                               Wc1 * u1[r] * gc2[q] + Wc2 * gc1[r] * u2[q] + Wc * c12;
+                               Wc1 * u1[r] * gc2[q] + Wc2 * gc1[r] * u2[q] +
+                               Wc * c12;
             }
         for (int r = 0; r < 3; ++r)
           for (int q = 0; q < 3; ++q)

@@ -1,7 +1,7 @@
 // Bonds and bond angles of an N-particle unit cell: every pair of particles is
-// bonded, and every pair of bonds sharing a particle forms an angle. Derived from
-// N alone, so tetrahedra (N = 4), pyramids (5), wedges (6) and hexahedra (8) share
-// one code path.
+// bonded, and every pair of bonds sharing a particle forms an angle. Derived
+// from N alone, so tetrahedra (N = 4), pyramids (5), wedges (6) and hexahedra
+// (8) share one code path.
 #ifndef clbc_model_cell_topology_h
 #define clbc_model_cell_topology_h
 

@@ -3,11 +3,12 @@
 // Layout (decided here for the static solver and the explicit integrator that
 // follows): a bond's reference length is the same in every cell that holds it
 // and a cell's calibration only scales its two-body term, so the two-body force
-// and the radial factors G, G' are computed once per unique edge (a tet mesh has
-// about 1.2 edges per cell against 6 cell-edges), with the edge's two-body
-// coefficient the sum of its cells' a. Only the 12 angle terms are per cell; they
-// read the edge results. This requires one cut-off r0 for all cells sharing an
-// edge (TetLattice::build checks nothing about r0: it has a single potential).
+// and the radial factors G, G' are computed once per unique edge (a tet mesh
+// has about 1.2 edges per cell against 6 cell-edges), with the edge's two-body
+// coefficient the sum of its cells' a. Only the 12 angle terms are per cell;
+// they read the edge results. This requires one cut-off r0 for all cells
+// sharing an edge (TetLattice::build checks nothing about r0: it has a single
+// potential).
 //
 // Nothing here allocates per step or knows about deal.II: callers pass raw
 // arrays of current positions and receive raw arrays of forces.
@@ -27,19 +28,22 @@ namespace clbc::model
   /// numbering 0..n_nodes-1.
   struct TetLattice
   {
-    unsigned int n_nodes = 0;
-    std::vector<double> X;  ///< reference positions, 3 per node
+    unsigned int        n_nodes = 0;
+    std::vector<double> X; ///< reference positions, 3 per node
 
-    std::vector<int>    edge_nodes;   ///< 2 per edge, first < second
-    std::vector<double> edge_inv_l0;  ///< 1 / reference length
-    std::vector<double> edge_a;       ///< sum of the holding cells' a
+    std::vector<int>    edge_nodes;  ///< 2 per edge, first < second
+    std::vector<double> edge_inv_l0; ///< 1 / reference length
+    std::vector<double> edge_a;      ///< sum of the holding cells' a
 
-    std::vector<int>          cell_nodes;  ///< 4 per cell
-    std::vector<int>          cell_edges;  ///< 6 per cell, local edges (0,1)(0,2)(0,3)(1,2)(1,3)(2,3)
-    std::vector<std::uint8_t> cell_flip;   ///< bit e: edge e is stored from its higher local vertex
-    std::vector<double>       cell_a;      ///< two-body constant (J)
-    std::vector<double>       cell_b;      ///< three-body constant (J)
-    std::vector<double>       cell_c0;     ///< 12 per cell: reference cosines, CellTopology order
+    std::vector<int> cell_nodes; ///< 4 per cell
+    std::vector<int>
+      cell_edges; ///< 6 per cell, local edges (0,1)(0,2)(0,3)(1,2)(1,3)(2,3)
+    std::vector<std::uint8_t>
+      cell_flip; ///< bit e: edge e is stored from its higher local vertex
+    std::vector<double> cell_a; ///< two-body constant (J)
+    std::vector<double> cell_b; ///< three-body constant (J)
+    std::vector<double>
+      cell_c0; ///< 12 per cell: reference cosines, CellTopology order
 
     unsigned int
     n_cells() const
@@ -67,25 +71,31 @@ namespace clbc::model
   {
     struct Edge
     {
-      double u[3];  ///< unit vector from first to second node
+      double u[3]; ///< unit vector from first to second node
       double inv_L;
-      double G;     ///< radial factor of the angle terms
-      double dG;    ///< dG/dL
+      double G;  ///< radial factor of the angle terms
+      double dG; ///< dG/dL
     };
     std::vector<Edge>   edges;
-    std::vector<double> rt, dP, G, dG;  // SoA for the vectorised potential pass
+    std::vector<double> rt, dP, G, dG; // SoA for the vectorised potential pass
   };
 
   namespace internal
   {
     // For each local vertex: its three edges (toward other vertices in
     // increasing order) and whether the edge points away from it.
-    constexpr int  tet_vertex_edge[4][3] = {{0, 1, 2}, {0, 3, 4}, {1, 3, 5}, {2, 4, 5}};
-    constexpr bool tet_vertex_out[4][3]  = {{true, true, true},
-                                           {false, true, true},
-                                           {false, false, true},
-                                           {false, false, false}};
-    constexpr int  tet_vertex_other[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+    constexpr int  tet_vertex_edge[4][3]  = {{0, 1, 2},
+                                             {0, 3, 4},
+                                             {1, 3, 5},
+                                             {2, 4, 5}};
+    constexpr bool tet_vertex_out[4][3]   = {{true, true, true},
+                                             {false, true, true},
+                                             {false, false, true},
+                                             {false, false, false}};
+    constexpr int  tet_vertex_other[4][3] = {{1, 2, 3},
+                                             {0, 2, 3},
+                                             {0, 1, 3},
+                                             {0, 1, 2}};
   } // namespace internal
 
   /// Adds the internal forces f = -dW/dx of all cells to `force` (3 per node)
@@ -113,29 +123,32 @@ namespace clbc::model
     scratch.dG.resize(n_edges);
     for (unsigned int e = 0; e < n_edges; ++e)
       {
-        const int    n0 = en[2 * e], n1 = en[2 * e + 1];
-        const double d0 = x[3 * n1] - x[3 * n0];
-        const double d1 = x[3 * n1 + 1] - x[3 * n0 + 1];
-        const double d2 = x[3 * n1 + 2] - x[3 * n0 + 2];
-        const double L  = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
-        const double iL = 1. / L;
-        EdgeScratch::Edge &E = es[e];
-        E.u[0]               = d0 * iL;
-        E.u[1]               = d1 * iL;
-        E.u[2]               = d2 * iL;
-        E.inv_L              = iL;
-        scratch.rt[e]        = L * lat.edge_inv_l0[e];
+        const int          n0 = en[2 * e], n1 = en[2 * e + 1];
+        const double       d0 = x[3 * n1] - x[3 * n0];
+        const double       d1 = x[3 * n1 + 1] - x[3 * n0 + 1];
+        const double       d2 = x[3 * n1 + 2] - x[3 * n0 + 2];
+        const double       L  = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+        const double       iL = 1. / L;
+        EdgeScratch::Edge &E  = es[e];
+        E.u[0]                = d0 * iL;
+        E.u[1]                = d1 * iL;
+        E.u[2]                = d2 * iL;
+        E.inv_L               = iL;
+        scratch.rt[e]         = L * lat.edge_inv_l0[e];
       }
     // Edge pass 2: the potential's exponentials, vectorised.
-    potential.edge_terms_batch(scratch.rt.data(), n_edges, scratch.dP.data(), scratch.G.data(),
+    potential.edge_terms_batch(scratch.rt.data(),
+                               n_edges,
+                               scratch.dP.data(),
+                               scratch.G.data(),
                                scratch.dG.data());
     // Edge pass 3: two-body forces.
     for (unsigned int e = 0; e < n_edges; ++e)
       {
         const int          n0 = en[2 * e], n1 = en[2 * e + 1];
-        EdgeScratch::Edge &E  = es[e];
-        E.G                   = scratch.G[e];
-        E.dG                  = scratch.dG[e] * lat.edge_inv_l0[e];
+        EdgeScratch::Edge &E = es[e];
+        E.G                  = scratch.G[e];
+        E.dG                 = scratch.dG[e] * lat.edge_inv_l0[e];
         if constexpr (compute_energy)
           energy += lat.edge_a[e] * potential.pair(scratch.rt[e]).v;
         const double f = lat.edge_a[e] * scratch.dP[e] * lat.edge_inv_l0[e];
@@ -149,16 +162,18 @@ namespace clbc::model
     // The 12 angle terms, cells in batches of `lanes`: gathered into small
     // lane-major arrays so the arithmetic vectorises (AVX2: 4 cells at once);
     // the scatter to the nodes stays scalar (cells share nodes).
-    constexpr int             lanes = 4;
-    const int *const          cn    = lat.cell_nodes.data();
-    const int *const          ce    = lat.cell_edges.data();
-    const std::uint8_t *const cf    = lat.cell_flip.data();
-    const double *const       c0s   = lat.cell_c0.data();
+    constexpr int             lanes   = 4;
+    const int *const          cn      = lat.cell_nodes.data();
+    const int *const          ce      = lat.cell_edges.data();
+    const std::uint8_t *const cf      = lat.cell_flip.data();
+    const double *const       c0s     = lat.cell_c0.data();
     const unsigned int        n_cells = lat.n_cells();
     for (unsigned int c_begin = 0; c_begin < n_cells; c_begin += lanes)
       {
-        const unsigned int n_lanes = std::min<unsigned int>(lanes, n_cells - c_begin);
-        alignas(64) double v[6][3][lanes], iL[6][lanes], G[6][lanes], dG[6][lanes];
+        const unsigned int n_lanes =
+          std::min<unsigned int>(lanes, n_cells - c_begin);
+        alignas(64) double v[6][3][lanes], iL[6][lanes], G[6][lanes],
+          dG[6][lanes];
         alignas(64) double b[lanes], c0[12][lanes], g[4][3][lanes] = {};
         alignas(64) double en[lanes] = {};
         for (int l = 0; l < lanes; ++l)
@@ -185,29 +200,39 @@ namespace clbc::model
             constexpr int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
             for (int t = 0; t < 3; ++t)
               {
-                const int    p = pairs[t][0], q = pairs[t][1];
-                const int    ep = tet_vertex_edge[i][p], eq = tet_vertex_edge[i][q];
+                const int p = pairs[t][0], q = pairs[t][1];
+                const int ep    = tet_vertex_edge[i][p],
+                          eq    = tet_vertex_edge[i][q];
                 const double sp = tet_vertex_out[i][p] ? 1. : -1.;
                 const double sq = tet_vertex_out[i][q] ? 1. : -1.;
-                const int    jp = tet_vertex_other[i][p], jq = tet_vertex_other[i][q];
+                const int    jp = tet_vertex_other[i][p],
+                          jq    = tet_vertex_other[i][q];
 #pragma omp simd
                 for (int l = 0; l < lanes; ++l)
                   {
-                    const double wp[3] = {sp * v[ep][0][l], sp * v[ep][1][l], sp * v[ep][2][l]};
-                    const double wq[3] = {sq * v[eq][0][l], sq * v[eq][1][l], sq * v[eq][2][l]};
-                    const double cs    = wp[0] * wq[0] + wp[1] * wq[1] + wp[2] * wq[2];
-                    const double Gpq   = G[ep][l] * G[eq][l];
-                    // a broken bond has G = dG = 0: the term vanishes, no branch
-                    const Derivs2 F  = potential.angular(cs, c0[3 * i + t][l]);
+                    const double wp[3] = {sp * v[ep][0][l],
+                                          sp * v[ep][1][l],
+                                          sp * v[ep][2][l]};
+                    const double wq[3] = {sq * v[eq][0][l],
+                                          sq * v[eq][1][l],
+                                          sq * v[eq][2][l]};
+                    const double cs =
+                      wp[0] * wq[0] + wp[1] * wq[1] + wp[2] * wq[2];
+                    const double Gpq = G[ep][l] * G[eq][l];
+                    // a broken bond has G = dG = 0: the term vanishes, no
+                    // branch
+                    const Derivs2 F = potential.angular(cs, c0[3 * i + t][l]);
                     if constexpr (compute_energy)
                       en[l] += b[l] * F.v * Gpq;
-                    const double Wc  = b[l] * F.d1 * Gpq;
-                    const double Wp  = b[l] * F.v * dG[ep][l] * G[eq][l];
-                    const double Wq  = b[l] * F.v * G[ep][l] * dG[eq][l];
+                    const double Wc = b[l] * F.d1 * Gpq;
+                    const double Wp = b[l] * F.v * dG[ep][l] * G[eq][l];
+                    const double Wq = b[l] * F.v * G[ep][l] * dG[eq][l];
                     for (int k = 0; k < 3; ++k)
                       {
-                        const double gp = Wc * (wq[k] - cs * wp[k]) * iL[ep][l] + Wp * wp[k];
-                        const double gq = Wc * (wp[k] - cs * wq[k]) * iL[eq][l] + Wq * wq[k];
+                        const double gp =
+                          Wc * (wq[k] - cs * wp[k]) * iL[ep][l] + Wp * wp[k];
+                        const double gq =
+                          Wc * (wp[k] - cs * wq[k]) * iL[eq][l] + Wq * wq[k];
                         g[jp][k][l] += gp;
                         g[jq][k][l] += gq;
                         g[i][k][l] -= gp + gq;

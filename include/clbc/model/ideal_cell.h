@@ -12,7 +12,9 @@ namespace clbc::model
 {
   /// Gauss-Legendre nodes and weights on [-1, 1].
   void
-  gauss_legendre(int n, std::vector<double> &nodes, std::vector<double> &weights);
+  gauss_legendre(int                  n,
+                 std::vector<double> &nodes,
+                 std::vector<double> &weights);
 
   /// C_ijkl (index 27 i + 9 j + 3 k + l) of the ideal cell of N particles with
   /// volume V and constants a, b, for a potential with pair stiffness at rest

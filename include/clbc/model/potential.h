@@ -5,11 +5,12 @@
 //   Phi2(rt)          = a * P(rt)
 //   Phi3(rI, rJ, c)   = b * F(c, c0) * G(rI) * G(rJ)
 //
-// with rt a bond length divided by that bond's reference length and c the cosine
-// of the bond angle. a and b are the per-cell calibrated constants (calibration.h).
-// For the nonlinear potential the large exponential factors exp(1/h0), exp(2g/h0)
-// are folded into a and b, so P and G carry only the shifted exponentials
-// exp(1/h - 1/h0) and exp(g/h - g/h0), which stay O(1) near the reference state.
+// with rt a bond length divided by that bond's reference length and c the
+// cosine of the bond angle. a and b are the per-cell calibrated constants
+// (calibration.h). For the nonlinear potential the large exponential factors
+// exp(1/h0), exp(2g/h0) are folded into a and b, so P and G carry only the
+// shifted exponentials exp(1/h - 1/h0) and exp(g/h - g/h0), which stay O(1)
+// near the reference state.
 //
 // This header is free of deal.II on purpose: it is the inner loop of every run.
 #ifndef clbc_model_potential_h
@@ -32,10 +33,10 @@ namespace clbc::model
   /// The paper's shape parameters of the nonlinear potential (Eq. 3).
   struct NonlinearShape
   {
-    double p     = 12.;   ///< repulsive exponent, p > q
-    double q     = 6.;    ///< attractive exponent, q > 0
-    double r0    = 1.05;  ///< normalised cut-off, r0 > 1
-    double gamma = 0.8;   ///< angle-term decay, gamma > 0
+    double p     = 12.;  ///< repulsive exponent, p > q
+    double q     = 6.;   ///< attractive exponent, q > 0
+    double r0    = 1.05; ///< normalised cut-off, r0 > 1
+    double gamma = 0.8;  ///< angle-term decay, gamma > 0
   };
 
   /// Throws std::invalid_argument naming the constant and the valid range.
@@ -114,7 +115,7 @@ namespace clbc::model
       const double ih2 = ih * ih;
       r.v              = G;
       r.d1             = -s.gamma * ih2 * G;
-      r.d2             = G * (s.gamma * s.gamma * ih2 * ih2 + 2. * s.gamma * ih2 * ih);
+      r.d2 = G * (s.gamma * s.gamma * ih2 * ih2 + 2. * s.gamma * ih2 * ih);
       return r;
     }
 
@@ -153,8 +154,8 @@ namespace clbc::model
           rp = std::pow(rt, -s.p);
           rq = std::pow(rt, -s.q);
         }
-      const double f  = B_ * rp - rq;
-      const double f1 = (-s.p * B_ * rp + s.q * rq) * irt;
+      const double f   = B_ * rp - rq;
+      const double f1  = (-s.p * B_ * rp + s.q * rq) * irt;
       const double ih2 = ih * ih;
       dP               = e * (f1 - f * ih2);
       dG               = -s.gamma * ih2 * G;
@@ -163,7 +164,11 @@ namespace clbc::model
     /// edge_terms() for n bonds at once (the force loop's edge pass); uses
     /// glibc's vector exp (libmvec) four lanes at a time where AVX2 is there.
     void
-    edge_terms_batch(const double *rt, unsigned int n, double *dP, double *G, double *dG) const;
+    edge_terms_batch(const double *rt,
+                     unsigned int  n,
+                     double       *dP,
+                     double       *G,
+                     double       *dG) const;
 
     /// d2F/dtheta2 at the reference angle: 2 sin^2(t0).
     static double
@@ -180,7 +185,8 @@ namespace clbc::model
     }
 
     /// Per-cell a = A exp(1/h0) and b = lambda exp(2g/h0) (paper Eq. 22), for a
-    /// cell of N particles and reference volume V. Never forms A or lambda alone.
+    /// cell of N particles and reference volume V. Never forms A or lambda
+    /// alone.
     void
     calibrate(double  young_modulus,
               double  poisson_ratio,
@@ -201,7 +207,7 @@ namespace clbc::model
     }
 
     NonlinearShape s;
-    int            p_int = -1;  // p and q when both are integers in [1, 64]
+    int            p_int = -1; // p and q when both are integers in [1, 64]
     int            q_int = -1;
     double         h0;
     double         ih0;
@@ -210,7 +216,8 @@ namespace clbc::model
   };
 
   /// Linear modified Stillinger-Weber potential (paper Eq. 4):
-  /// Phi2 = a/2 (rt-1)^2 with a = A l0^2, Phi3 = b/2 (theta - t0)^2, no cut-off.
+  /// Phi2 = a/2 (rt-1)^2 with a = A l0^2, Phi3 = b/2 (theta - t0)^2, no
+  /// cut-off.
   class LinearSW
   {
   public:
@@ -240,11 +247,12 @@ namespace clbc::model
     static Derivs2
     angular(const double c, const double c0)
     {
-      const double cc  = std::fmax(-1., std::fmin(1., c));
-      const double s   = std::fmax(std::sqrt(1. - cc * cc), 1e-8);
-      const double dt  = std::acos(cc) - std::acos(std::fmax(-1., std::fmin(1., c0)));
-      const double th1 = -1. / s;            // dtheta/dc
-      const double th2 = -cc / (s * s * s);  // d2theta/dc2
+      const double cc = std::fmax(-1., std::fmin(1., c));
+      const double s  = std::fmax(std::sqrt(1. - cc * cc), 1e-8);
+      const double dt =
+        std::acos(cc) - std::acos(std::fmax(-1., std::fmin(1., c0)));
+      const double th1 = -1. / s;           // dtheta/dc
+      const double th2 = -cc / (s * s * s); // d2theta/dc2
       return {0.5 * dt * dt, dt * th1, th1 * th1 + dt * th2};
     }
 
@@ -257,7 +265,11 @@ namespace clbc::model
     }
 
     static void
-    edge_terms_batch(const double *rt, unsigned int n, double *dP, double *G, double *dG)
+    edge_terms_batch(const double *rt,
+                     unsigned int  n,
+                     double       *dP,
+                     double       *G,
+                     double       *dG)
     {
       for (unsigned int e = 0; e < n; ++e)
         edge_terms(rt[e], dP[e], G[e], dG[e]);

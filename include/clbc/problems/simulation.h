@@ -20,19 +20,23 @@ namespace clbc::problems
   class Simulation
   {
   public:
-    Simulation(const io::Parameters &prm, MPI_Comm comm, dealii::ConditionalOStream &log);
+    Simulation(const io::Parameters       &prm,
+               MPI_Comm                    comm,
+               dealii::ConditionalOStream &log);
 
-    const io::Parameters &prm;
-    MPI_Comm              comm;
-    dealii::ConditionalOStream &log;
-    mesh::MeshInfo        mesh_info;
+    const io::Parameters                                &prm;
+    MPI_Comm                                             comm;
+    dealii::ConditionalOStream                          &log;
+    mesh::MeshInfo                                       mesh_info;
     dealii::parallel::fullydistributed::Triangulation<3> tria;
-    std::unique_ptr<lattice::Lattice> lattice;
+    std::unique_ptr<lattice::Lattice>                    lattice;
 
     /// Locally relevant DoFs of `component` on faces with `boundary_id`,
     /// sorted and unique. Throws if no rank has any (naming `entry`).
     std::vector<global_dof_index>
-    boundary_dofs(unsigned int boundary_id, unsigned int component, const std::string &entry) const;
+    boundary_dofs(unsigned int       boundary_id,
+                  unsigned int       component,
+                  const std::string &entry) const;
 
     /// Locally relevant DoFs of `component` at the vertices on the plane
     /// x_axis = value (within 1e-8 of the mesh size).
@@ -42,12 +46,14 @@ namespace clbc::problems
     /// The locally relevant DoFs of the vertex at `p` (components listed);
     /// throws naming `entry` with the nearest vertex if there is none at p.
     std::vector<global_dof_index>
-    vertex_dofs(const dealii::Point<3> &p, const std::vector<unsigned int> &components,
-                const std::string &entry) const;
+    vertex_dofs(const dealii::Point<3>          &p,
+                const std::vector<unsigned int> &components,
+                const std::string               &entry) const;
 
     /// Mean over the locally owned DoFs in `dofs` of the vector's entries.
     double
-    mean(const lattice::Vector &u, const std::vector<global_dof_index> &dofs) const;
+    mean(const lattice::Vector               &u,
+         const std::vector<global_dof_index> &dofs) const;
 
     /// Records mesh size and ranks in the summary.
     void

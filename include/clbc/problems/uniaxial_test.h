@@ -17,12 +17,16 @@ namespace clbc::problems
 
   /// Apparent E* and nu* from one small prescribed displacement (spec §5).
   void
-  run_calibration_check(Simulation &sim, io::Json &results, RegressionLines &regression);
+  run_calibration_check(Simulation      &sim,
+                        io::Json        &results,
+                        RegressionLines &regression);
 
   /// Nominal stress-strain curve until past the peak; stress_strain.csv.
   /// Returns false when the load path could not be followed past the peak.
   bool
-  run_stress_strain(Simulation &sim, io::Json &results, RegressionLines &regression);
+  run_stress_strain(Simulation      &sim,
+                    io::Json        &results,
+                    RegressionLines &regression);
 } // namespace clbc::problems
 
 #endif

@@ -1,6 +1,7 @@
-// Static equilibrium of the lattice under prescribed displacements: Newton-Raphson
-// on the exact tangent with a backtracking line search, load stepping with
-// cut-back, CG + ML AMG (given the rigid-body modes) or a direct solver.
+// Static equilibrium of the lattice under prescribed displacements:
+// Newton-Raphson on the exact tangent with a backtracking line search, load
+// stepping with cut-back, CG + ML AMG (given the rigid-body modes) or a direct
+// solver.
 #ifndef clbc_solvers_static_solver_h
 #define clbc_solvers_static_solver_h
 
@@ -30,26 +31,26 @@ namespace clbc::solvers
   {
     unsigned int newton_iterations = 0;
     unsigned int linear_iterations = 0;
-    double       residual_ratio    = 0.;  // ||R_free|| / ||f_int|| at the end
+    double       residual_ratio    = 0.; // ||R_free|| / ||f_int|| at the end
   };
 
   struct PathStatistics
   {
-    unsigned int steps             = 0;
-    unsigned int cutbacks          = 0;
-    unsigned int newton_iterations = 0;
-    unsigned int linear_iterations = 0;
+    unsigned int              steps             = 0;
+    unsigned int              cutbacks          = 0;
+    unsigned int              newton_iterations = 0;
+    unsigned int              linear_iterations = 0;
     std::vector<unsigned int> newton_per_step;
   };
 
   class StaticSolver
   {
   public:
-    StaticSolver(lattice::Lattice               &lattice,
-                 const io::SolverParameters     &prm,
-                 const DirichletDofs            &dirichlet,
+    StaticSolver(lattice::Lattice                 &lattice,
+                 const io::SolverParameters       &prm,
+                 const DirichletDofs              &dirichlet,
                  const dealii::ConditionalOStream &log,
-                 unsigned int                    verbosity);
+                 unsigned int                      verbosity);
 
     /// Equilibrium with the loaded DoFs at `load_value` (m), starting from u.
     /// On failure u is left unchanged and false is returned.
@@ -62,11 +63,11 @@ namespace clbc::solvers
     /// called; it returns false to stop. Returns false if the path could not
     /// be followed.
     bool
-    follow_load_path(double                                         final_value,
-                     unsigned int                                   n_steps,
-                     Vector                                        &u,
+    follow_load_path(double       final_value,
+                     unsigned int n_steps,
+                     Vector      &u,
                      const std::function<bool(double, const Vector &)> &on_step,
-                     PathStatistics                                &stats);
+                     PathStatistics                                    &stats);
 
     /// Sum over the loaded DoFs of dW/du: the force the loading applies (N).
     double
@@ -76,7 +77,7 @@ namespace clbc::solvers
     /// (including the AMG set-up) and residual evaluations (force loop).
     struct Timings
     {
-      double assembly = 0., linear = 0., residual = 0.;
+      double       assembly = 0., linear = 0., residual = 0.;
       unsigned int n_assemblies = 0, n_residuals = 0;
     };
     const Timings &
@@ -94,7 +95,8 @@ namespace clbc::solvers
 
   private:
     double
-    make_constraints(double load_value, const Vector &u_ghosted,
+    make_constraints(double                             load_value,
+                     const Vector                      &u_ghosted,
                      dealii::AffineConstraints<double> &c) const;
     double
     free_residual(const Vector &u, double &internal_force_norm);
@@ -111,10 +113,10 @@ namespace clbc::solvers
     Vector                            ghosted, g, rhs, du;
     std::vector<double>               rigid_modes;
     std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> amg;
-    dealii::AffineConstraints<double> constraints;
-    std::vector<double>               history;
-    double                            current_load = 0.;
-    Timings                           time;
+    dealii::AffineConstraints<double>                          constraints;
+    std::vector<double>                                        history;
+    double  current_load = 0.;
+    Timings time;
   };
 } // namespace clbc::solvers
 

@@ -5,6 +5,7 @@
 //   build/benchmarks/bench_kernels --benchmark_counters_tabular=true
 #include <clbc/model/cell_kernel.h>
 #include <clbc/model/force_loop.h>
+#include <clbc/model/structured_lattice.h>
 
 #include <benchmark/benchmark.h>
 
@@ -14,41 +15,12 @@ using namespace clbc::model;
 
 namespace
 {
-  // n^3 jittered cubes, 6 tetrahedra each (Freudenthal), nodes in
-  // lexicographic order: 1.17 edges per cell, like an unstructured tet mesh.
-  struct Mesh
+  // the benchmark lattice: jitter 0.15, as distorted as a Gmsh mesh's cells
+  struct Mesh : StructuredTetMesh
   {
-    std::vector<double> X;
-    std::vector<int>    cells;
     explicit Mesh(int n)
-    {
-      std::mt19937                           rng(1);
-      std::uniform_real_distribution<double> jitter(-0.15, 0.15);
-      auto                                   id = [n](int i, int j, int k) {
-        return i + (n + 1) * (j + (n + 1) * k);
-      };
-      for (int k = 0; k <= n; ++k)
-        for (int j = 0; j <= n; ++j)
-          for (int i = 0; i <= n; ++i)
-            for (int c : {i, j, k})
-              X.push_back(c + jitter(rng));
-      const int perms[6][3] = {
-        {0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-      for (int k = 0; k < n; ++k)
-        for (int j = 0; j < n; ++j)
-          for (int i = 0; i < n; ++i)
-            for (const auto &p : perms)
-              {
-                int v[3] = {i, j, k}, t[4];
-                t[0]     = id(i, j, k);
-                for (int s = 0; s < 3; ++s)
-                  {
-                    ++v[p[s]];
-                    t[s + 1] = id(v[0], v[1], v[2]);
-                  }
-                cells.insert(cells.end(), t, t + 4);
-              }
-    }
+      : StructuredTetMesh(n, 0.15, 1)
+    {}
   };
 
   template <class Pot>
@@ -116,11 +88,7 @@ namespace
     for (auto _ : state)
       for (unsigned int c = 0; c < lat.n_cells(); ++c)
         {
-          for (int v = 0; v < 4; ++v)
-            for (int k = 0; k < 3; ++k)
-              xc[3 * v + k] = x[3 * lat.cell_nodes[4 * c + v] + k];
-          for (int e = 0; e < 6; ++e)
-            il[e] = lat.edge_inv_l0[lat.cell_edges[6 * c + e]];
+          lat.gather_cell(c, x.data(), xc, il);
           evaluate_cell(pot,
                         tet,
                         xc,

@@ -238,11 +238,7 @@ namespace clbc::lattice
       [&](const auto &pot) {
         for (unsigned int c = 0; c < lat.n_cells(); ++c)
           {
-            for (unsigned int v = 0; v < 4; ++v)
-              for (unsigned int k = 0; k < 3; ++k)
-                xc[3 * v + k] = x[3 * lat.cell_nodes[4 * c + v] + k];
-            for (unsigned int e = 0; e < 6; ++e)
-              il[e] = lat.edge_inv_l0[lat.cell_edges[6 * c + e]];
+            lat.gather_cell(c, x.data(), xc, il);
             model::evaluate_cell(pot,
                                  tet,
                                  xc,
@@ -313,19 +309,15 @@ namespace clbc::lattice
     F.rank                         = Utilities::MPI::this_mpi_process(comm);
     const double *const        uv  = u.trilinos_vector()[0];
     const model::CellTopology &tet = model::CellTopology::tetrahedron();
-    double                     xc[12], il[6];
+    std::vector<double>        xs(lat.X.size()); // output only: may allocate
+    for (unsigned int i = 0; i < xs.size(); ++i)
+      xs[i] = lat.X[i] + uv[node_ghost_lid[i]];
+    double xc[12], il[6];
     std::visit(
       [&](const auto &pot) {
         for (unsigned int c = 0; c < lat.n_cells(); ++c)
           {
-            for (unsigned int v = 0; v < 4; ++v)
-              for (unsigned int k = 0; k < 3; ++k)
-                {
-                  const int i   = 3 * lat.cell_nodes[4 * c + v] + k;
-                  xc[3 * v + k] = lat.X[i] + uv[node_ghost_lid[i]];
-                }
-            for (unsigned int e = 0; e < 6; ++e)
-              il[e] = lat.edge_inv_l0[lat.cell_edges[6 * c + e]];
+            lat.gather_cell(c, xs.data(), xc, il);
             const auto         d = model::evaluate_cell(pot,
                                                 tet,
                                                 xc,

@@ -1,6 +1,7 @@
 // The edge-based hot path against the generic cell kernel summed over cells.
 #include <clbc/model/cell_kernel.h>
 #include <clbc/model/force_loop.h>
+#include <clbc/model/structured_lattice.h>
 
 #include <gtest/gtest.h>
 
@@ -10,54 +11,15 @@ using namespace clbc::model;
 
 namespace
 {
-  // n^3 jittered cubes, 6 tetrahedra each (Freudenthal split), all positive.
-  void
-  make_mesh(int n, std::vector<double> &X, std::vector<int> &cells)
-  {
-    std::mt19937                           rng(3);
-    std::uniform_real_distribution<double> jitter(-0.12, 0.12);
-    auto                                   id = [n](int i, int j, int k) {
-      return i + (n + 1) * (j + (n + 1) * k);
-    };
-    for (int k = 0; k <= n; ++k)
-      for (int j = 0; j <= n; ++j)
-        for (int i = 0; i <= n; ++i)
-          for (int c : {i, j, k})
-            X.push_back(c + jitter(rng));
-    const int perms[6][3] = {
-      {0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-    for (int k = 0; k < n; ++k)
-      for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i)
-          for (const auto &p : perms)
-            {
-              int v[3] = {i, j, k};
-              int t[4];
-              t[0] = id(v[0], v[1], v[2]);
-              for (int s = 0; s < 3; ++s)
-                {
-                  ++v[p[s]];
-                  t[s + 1] = id(v[0], v[1], v[2]);
-                }
-              double Xc[12];
-              for (int a = 0; a < 4; ++a)
-                for (int c = 0; c < 3; ++c)
-                  Xc[3 * a + c] = X[3 * t[a] + c];
-              if (tetrahedron_volume(Xc) < 0.)
-                std::swap(t[2], t[3]);
-              cells.insert(cells.end(), t, t + 4);
-            }
-  }
-
   template <class Pot>
   void
   compare(const Pot &pot, double nu, double strain, double noise)
   {
-    std::vector<double> X;
-    std::vector<int>    cells;
-    make_mesh(3, X, cells);
-    const unsigned      n_nodes = X.size() / 3, n_cells = cells.size() / 4;
-    std::vector<double> a(n_cells), b(n_cells);
+    const StructuredTetMesh mesh(3, 0.12, 3);
+    const auto             &X       = mesh.X;
+    const auto             &cells   = mesh.cells;
+    const unsigned          n_nodes = X.size() / 3, n_cells = cells.size() / 4;
+    std::vector<double>     a(n_cells), b(n_cells);
     for (unsigned c = 0; c < n_cells; ++c)
       {
         double Xc[12];

@@ -56,6 +56,21 @@ namespace clbc::model
       return edge_inv_l0.size();
     }
 
+    /// Cell c's current positions xc[12] (from x, 3 per node) and its bonds'
+    /// inverse reference lengths il[6], as the generic cell kernel wants them.
+    void
+    gather_cell(const unsigned int c,
+                const double      *x,
+                double            *xc,
+                double            *il) const
+    {
+      for (int v = 0; v < 4; ++v)
+        for (int k = 0; k < 3; ++k)
+          xc[3 * v + k] = x[3 * cell_nodes[4 * c + v] + k];
+      for (int e = 0; e < 6; ++e)
+        il[e] = edge_inv_l0[cell_edges[6 * c + e]];
+    }
+
     /// Builds the arrays from reference positions and cell connectivity
     /// (4 local node indices per cell) and per-cell constants a, b.
     static TetLattice

@@ -547,5 +547,16 @@ namespace clbc::io
     solver.parse_parameters(prm);
     problem.parse_parameters(prm);
     output.parse_parameters(prm);
+    const double d = boundary_conditions.prescribed_displacement;
+    if (d == 0.)
+      reject(
+        "Boundary conditions/Prescribed displacement",
+        "0",
+        "the uniaxial problems need a nonzero displacement (m) to measure a response");
+    if (problem.type == "stress strain" && d < 0.)
+      reject(
+        "Boundary conditions/Prescribed displacement",
+        std::to_string(d),
+        "'stress strain' pulls the specimen: the displacement must be > 0 (m)");
   }
 } // namespace clbc::io

@@ -151,9 +151,19 @@ namespace clbc::mesh
         error = Utilities::MPI::broadcast(comm, error, 0);
         if (!error.empty())
           throw std::runtime_error(error);
-        msh = out;
+        try
+          {
+            read_msh_file(out, tria);
+          }
+        catch (const std::exception &e)
+          {
+            throw std::runtime_error(
+              "meshing '" + msh +
+              "' with Gmsh gave no usable volume mesh: " + e.what());
+          }
       }
-    read_msh_file(msh, tria);
+    else
+      read_msh_file(msh, tria);
     if (prm.boundary_ids_from_bounding_box)
       set_bounding_box_boundary_ids(tria);
   }

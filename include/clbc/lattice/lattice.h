@@ -112,7 +112,6 @@ namespace clbc::lattice
     CellFields
     cell_fields(const Vector &u_ghosted) const;
 
-    /// Total mass of the lattice nodes would go here for the explicit solver.
 
   private:
     void

@@ -6,7 +6,7 @@ each run the calibration check (parameters/calibration_check.prm).
 Writes doc/validation/calibration_study.csv and the table section of
 doc/validation/calibration_study.md, beside the paper's published values.
 
-    scripts/calibration_study.py [--ranks 2] [--lengths 0.25,0.15,...] [--nus ...]
+    scripts/calibration_study.py [--ranks 2] [--lengths 0.25,0.15,...] [--nus ...] [--merge]
 
 Each characteristic length is meshed once (its .geo run writes cube.msh to
 its output directory); the other Poisson ratios reuse that .msh.
@@ -52,9 +52,11 @@ def main():
     p = argparse.ArgumentParser()
     p.add_argument("--clbc", default=os.path.join(ROOT, "build", "clbc"))
     p.add_argument("--ranks", type=int, default=2)
-    p.add_argument("--lengths", default="0.25,0.15,0.1,0.07,0.05,0.035,0.028,0.022")
+    p.add_argument("--lengths", default="0.4,0.3,0.25,0.15,0.1,0.07,0.05,0.035,0.028,0.022")
     p.add_argument("--nus", default="0.05,0.10,0.15,0.20,0.25,0.30")
     p.add_argument("--work", default=os.path.join(ROOT, "output", "calibration_study"))
+    p.add_argument("--merge", action="store_true",
+                   help="keep the rows of the existing CSV for sizes and ratios not run now")
     a = p.parse_args()
     lengths = [float(x) for x in a.lengths.split(",")]
     nus = [float(x) for x in a.nus.split(",")]
@@ -80,6 +82,14 @@ def main():
             print(f"h={h} nu={nu}: {row['n_cells']} cells  E*={row['E_GPa']:.4f} GPa  "
                   f"nu_x*={row['nu_x']:.4f} nu_y*={row['nu_y']:.4f}  ({row['wall_s']} s)", flush=True)
     csv_path = os.path.join(ROOT, "doc", "validation", "calibration_study.csv")
+    if a.merge and os.path.exists(csv_path):
+        done = {(r["characteristic_length"], r["nu"]) for r in rows}
+        with open(csv_path) as f:
+            old = [dict(r, characteristic_length=float(r["characteristic_length"]), nu=float(r["nu"]),
+                        n_cells=int(r["n_cells"]), E_GPa=float(r["E_GPa"]), nu_x=float(r["nu_x"]),
+                        nu_y=float(r["nu_y"])) for r in csv.DictReader(f)]
+        rows += [r for r in old if (r["characteristic_length"], r["nu"]) not in done]
+        rows.sort(key=lambda r: (-r["characteristic_length"], r["nu"]))
     with open(csv_path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()

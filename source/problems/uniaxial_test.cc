@@ -148,6 +148,12 @@ namespace clbc::problems
             << char('x' + (k == 2 ? 1 : 2)) << "* = " << nus[1] << " (input "
             << prm.material.poisson_ratio << ")" << std::endl;
 
+    if (prm.mesh.input_file.empty())
+      sim.log
+        << "  (the built-in box's regular tetrahedra are far from the ideal cell of "
+           "the calibration: expect nu* well below nu; unstructured Gmsh meshes "
+           "give nu* 3-10 % below nu, see parameters/calibration_check.prm)"
+        << std::endl;
     if (prm.output.write_vtu)
       {
         io::VtuOutput vtu(prm.output.directory, sim.comm);

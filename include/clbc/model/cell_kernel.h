@@ -88,6 +88,12 @@ namespace clbc::model
         for (int c = 0; c < 3; ++c)
           H(3 * p + r, 3 * q + c) += s * M[3 * r + c];
     };
+    // Adds s * M^T to the block (p, q).
+    auto add_block_transposed = [&](int p, int q, const double *M, double s) {
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+          H(3 * p + r, 3 * q + c) += s * M[3 * c + r];
+    };
 
     for (unsigned int e = 0; e < edges.size(); ++e)
       {
@@ -216,22 +222,25 @@ namespace clbc::model
           for (int q = 0; q < 3; ++q)
             H21[3 * r + q] = H12[3 * q + r];
 
+        // x = (x_i, x_j, x_k) enters through v1 = x_j - x_i, v2 = x_k - x_i:
+        // (i,j) = -(H11 + H21), (i,k) = -(H12 + H22), (i,i) = their sum
+        // negated, and the transposes (H11, H22 symmetric, H21 = H12^T).
+        double Sj[9], Sk[9], Sii[9];
+        for (int m = 0; m < 9; ++m)
+          {
+            Sj[m]  = H11[m] + H21[m];
+            Sk[m]  = H12[m] + H22[m];
+            Sii[m] = Sj[m] + Sk[m];
+          }
         add_block(j, j, H11, 1.);
         add_block(k3, k3, H22, 1.);
         add_block(j, k3, H12, 1.);
-        add_block(k3, j, H21, 1.);
-        add_block(i, j, H11, -1.);
-        add_block(i, j, H21, -1.);
-        add_block(j, i, H11, -1.);
-        add_block(j, i, H12, -1.);
-        add_block(i, k3, H12, -1.);
-        add_block(i, k3, H22, -1.);
-        add_block(k3, i, H21, -1.);
-        add_block(k3, i, H22, -1.);
-        add_block(i, i, H11, 1.);
-        add_block(i, i, H12, 1.);
-        add_block(i, i, H21, 1.);
-        add_block(i, i, H22, 1.);
+        add_block_transposed(k3, j, H12, 1.);
+        add_block(i, j, Sj, -1.);
+        add_block_transposed(j, i, Sj, -1.);
+        add_block(i, k3, Sk, -1.);
+        add_block_transposed(k3, i, Sk, -1.);
+        add_block(i, i, Sii, 1.);
       }
     return diag;
   }

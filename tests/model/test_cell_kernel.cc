@@ -100,38 +100,8 @@ namespace
     const CellTopology  topo(cell.N);
     const int           n = 3 * cell.N;
     std::vector<double> g(n), H(n * n), gp(n);
-    evaluate_cell(pot,
-                  topo,
-                  x.data(),
-                  cell.inv_l0.data(),
-                  cell.c0.data(),
-                  cell.a,
-                  cell.b,
-                  g.data(),
-                  H.data());
-    // the energy returned with and without derivatives is the same
-    const double W = evaluate_cell(pot,
-                                   topo,
-                                   x.data(),
-                                   cell.inv_l0.data(),
-                                   cell.c0.data(),
-                                   cell.a,
-                                   cell.b,
-                                   nullptr,
-                                   nullptr)
-                       .energy;
-    const double W2 = evaluate_cell(pot,
-                                    topo,
-                                    x.data(),
-                                    cell.inv_l0.data(),
-                                    cell.c0.data(),
-                                    cell.a,
-                                    cell.b,
-                                    g.data(),
-                                    H.data())
-                        .energy;
-    EXPECT_EQ(W, W2);
-    auto energy = [&](std::vector<double> &y) {
+    // the kernel at positions y, with the cell's constants
+    auto eval = [&](const std::vector<double> &y, double *grad, double *hess) {
       return evaluate_cell(pot,
                            topo,
                            y.data(),
@@ -139,9 +109,15 @@ namespace
                            cell.c0.data(),
                            cell.a,
                            cell.b,
-                           nullptr,
-                           nullptr)
-        .energy;
+                           grad,
+                           hess);
+    };
+    // the energy returned with and without derivatives is the same
+    const double W  = eval(x, nullptr, nullptr).energy;
+    const double W2 = eval(x, g.data(), H.data()).energy;
+    EXPECT_EQ(W, W2);
+    auto energy = [&](std::vector<double> &y) {
+      return eval(y, nullptr, nullptr).energy;
     };
     const double h     = 2e-6;
     double       g_max = 0., H_max = 0., g_err = 0., H_err = 0.;
@@ -152,15 +128,7 @@ namespace
         for (int m = 0; m < n; ++m)
           {
             auto grad_m = [&](std::vector<double> &y) {
-              evaluate_cell(pot,
-                            topo,
-                            y.data(),
-                            cell.inv_l0.data(),
-                            cell.c0.data(),
-                            cell.a,
-                            cell.b,
-                            gp.data(),
-                            nullptr);
+              eval(y, gp.data(), nullptr);
               return gp[m];
             };
             H_max = std::max(H_max, std::abs(H[n * k + m]));

@@ -136,6 +136,10 @@ namespace clbc::problems
     results.set("apparent_poisson_ratio", 0.5 * (nus[0] + nus[1]));
     results.set("n_cells", sim.mesh_info.n_cells);
     results.set("reaction_force", force);
+    // Clapeyron: W = F delta / 2 for a linear response (a check of energy,
+    // forces and reaction against each other)
+    results.set("strain_energy", solver.strain_energy(u));
+    results.set("work_of_load", 0.5 * force * bc.prescribed_displacement);
     record_path(results, stats, solver);
     regression.emplace_back("n_cells", std::to_string(sim.mesh_info.n_cells));
     std::string ids;

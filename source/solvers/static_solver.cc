@@ -304,6 +304,13 @@ namespace clbc::solvers
   }
 
   double
+  StaticSolver::strain_energy(const Vector &u)
+  {
+    ghosted = u;
+    return lat.gradient(ghosted, g, true);
+  }
+
+  double
   StaticSolver::reaction(const Vector &u)
   {
     ghosted = u;

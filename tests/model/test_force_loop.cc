@@ -69,7 +69,14 @@ namespace
       }
     EXPECT_GT(f_max, 0.);
     EXPECT_LT(err, 1e-11 * f_max);
-    EXPECT_NEAR(W, W_ref, 1e-11 * std::abs(W_ref));
+    // the loop returns the strain energy: W minus the bonds' energy at rest
+    double W_rest = 0.;
+    for (unsigned c = 0; c < n_cells; ++c)
+      W_rest += 6. * a[c] * pot.pair(1.).v;
+    EXPECT_NEAR(W,
+                W_ref - W_rest,
+                1e-9 * std::abs(W_ref - W_rest) + 1e-13 * std::abs(W_rest));
+    EXPECT_GT(W, 0.);
 
     // force-only evaluation agrees with the energy-and-force evaluation
     std::vector<double> f2(X.size(), 0.);

@@ -85,7 +85,8 @@ namespace clbc::lattice
     make_ghosted_vector() const;
 
     /// gradient = dW/du (the internal force's negative) over the locally owned
-    /// cells, summed over ranks. Returns the global energy when asked.
+    /// cells, summed over ranks. Returns the global strain energy W - W(rest)
+    /// (J) when asked.
     double
     gradient(const Vector &u_ghosted,
              Vector       &gradient,

@@ -114,8 +114,8 @@ namespace clbc::model
   } // namespace internal
 
   /// Adds the internal forces f = -dW/dx of all cells to `force` (3 per node)
-  /// for current positions x (3 per node). Returns the energy when
-  /// compute_energy, else 0.
+  /// for current positions x (3 per node). Returns the strain energy
+  /// W - W(rest) when compute_energy, else 0.
   template <class Potential, bool compute_energy = false>
   double
   add_internal_forces(const Potential  &potential,
@@ -129,6 +129,10 @@ namespace clbc::model
     scratch.edges.resize(lat.n_edges());
     EdgeScratch::Edge *const es = scratch.edges.data();
     const int *const         en = lat.edge_nodes.data();
+
+    // the energy is the strain energy, W - W(rest): each bond's term taken
+    // relative to its (cohesive, negative) value at rest, where it is small
+    const double P_rest = compute_energy ? potential.pair(1.).v : 0.;
 
     // Edge pass 1: geometry.
     const unsigned int n_edges = lat.n_edges();
@@ -165,7 +169,7 @@ namespace clbc::model
         E.G                  = scratch.G[e];
         E.dG                 = scratch.dG[e] * lat.edge_inv_l0[e];
         if constexpr (compute_energy)
-          energy += lat.edge_a[e] * potential.pair(scratch.rt[e]).v;
+          energy += lat.edge_a[e] * (potential.pair(scratch.rt[e]).v - P_rest);
         const double f = lat.edge_a[e] * scratch.dP[e] * lat.edge_inv_l0[e];
         for (int k = 0; k < 3; ++k)
           {

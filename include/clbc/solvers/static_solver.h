@@ -69,6 +69,10 @@ namespace clbc::solvers
                      const std::function<bool(double, const Vector &)> &on_step,
                      PathStatistics                                    &stats);
 
+    /// The strain energy W(u) - W(rest) of the lattice (J).
+    double
+    strain_energy(const Vector &u);
+
     /// Sum over the loaded DoFs of dW/du: the force the loading applies (N).
     double
     reaction(const Vector &u);

@@ -120,7 +120,6 @@ namespace clbc::mesh
   void
   make_serial_mesh(const io::MeshParameters &prm,
                    Triangulation<3>         &tria,
-                   MPI_Comm                  comm,
                    const std::string        &scratch_directory)
   {
     if (prm.input_file.empty())
@@ -137,20 +136,7 @@ namespace clbc::mesh
           (std::filesystem::path(scratch_directory) /
            (std::filesystem::path(msh).stem().string() + ".msh"))
             .string();
-        // Rank 0 meshes; the others wait and learn whether it worked.
-        std::string error;
-        if (Utilities::MPI::this_mpi_process(comm) == 0)
-          try
-            {
-              mesh_geo_file(msh, prm.characteristic_length, out);
-            }
-          catch (const std::exception &e)
-            {
-              error = e.what();
-            }
-        error = Utilities::MPI::broadcast(comm, error, 0);
-        if (!error.empty())
-          throw std::runtime_error(error);
+        mesh_geo_file(msh, prm.characteristic_length, out);
         try
           {
             read_msh_file(out, tria);
@@ -252,15 +238,23 @@ namespace clbc::mesh
              dealii::parallel::fullydistributed::Triangulation<3> &tria,
              const std::string                                    &partitioner)
   {
-    const MPI_Comm     comm    = tria.get_communicator();
-    const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
-    GridTools::partition_triangulation(n_ranks,
-                                       serial,
-                                       partitioner == "zoltan" ?
-                                         SparsityTools::Partitioner::zoltan :
-                                         SparsityTools::Partitioner::metis);
-    const auto description = TriangulationDescription::Utilities::
-      create_description_from_triangulation(serial, comm);
+    const MPI_Comm     comm        = tria.get_communicator();
+    const unsigned int n_ranks     = Utilities::MPI::n_mpi_processes(comm);
+    const auto         description = TriangulationDescription::Utilities::
+      create_description_from_triangulation_in_groups<3, 3>(
+        [&](Triangulation<3> &t) {
+          t.copy_triangulation(serial);
+          serial.clear();
+        },
+        [&](Triangulation<3> &t, const MPI_Comm &, const unsigned int) {
+          GridTools::partition_triangulation(
+            n_ranks,
+            t,
+            partitioner == "zoltan" ? SparsityTools::Partitioner::zoltan :
+                                      SparsityTools::Partitioner::metis);
+        },
+        comm,
+        n_ranks);
     tria.create_triangulation(description);
   }
 } // namespace clbc::mesh

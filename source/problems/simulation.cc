@@ -1,3 +1,4 @@
+#include <clbc/io/files.h>
 #include <clbc/problems/simulation.h>
 
 #include <deal.II/base/mpi.h>
@@ -29,9 +30,13 @@ namespace clbc::problems
         log << " (meshing with Gmsh at characteristic length "
             << prm.mesh.characteristic_length << " m)";
       log << std::endl;
-      mesh::make_serial_mesh(prm.mesh, serial, comm, prm.output.directory);
-      mesh_info =
-        mesh::check_cells(serial, prm.mesh.degenerate_tolerance, source);
+      // rank 0 alone reads (or meshes) and checks the whole mesh
+      io::on_root(comm, [&]() {
+        mesh::make_serial_mesh(prm.mesh, serial, prm.output.directory);
+        mesh_info =
+          mesh::check_cells(serial, prm.mesh.degenerate_tolerance, source);
+      });
+      mesh_info = Utilities::MPI::broadcast(comm, mesh_info, 0);
       log << "  " << mesh_info.n_cells << " tetrahedra, "
           << mesh_info.n_vertices << " vertices, volume "
           << mesh_info.total_volume << " m^3, bounding box " << mesh_info.lower

@@ -8,6 +8,8 @@
 #include <deal.II/distributed/fully_distributed_tria.h>
 #include <deal.II/grid/tria.h>
 
+#include <boost/serialization/string.hpp>
+#include <boost/serialization/vector.hpp>
 #include <ostream>
 
 namespace clbc::mesh
@@ -25,15 +27,22 @@ namespace clbc::mesh
     dealii::Point<3>          lower, upper; // bounding box
     std::string               source;       // file name or "built-in box"
     std::vector<unsigned int> material_ids; // distinct, sorted
+
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int)
+    {
+      ar &n_cells &n_vertices &total_volume &min_volume &max_volume &lower
+        &upper &source &material_ids;
+    }
   };
 
-  /// Builds the whole (serial) mesh on every rank. A .geo file is meshed by
-  /// rank 0 through the Gmsh API into `scratch_directory`. Throws
+  /// Builds the whole (serial) mesh on the calling rank alone; a .geo file is
+  /// meshed through the Gmsh API into `scratch_directory`. Throws
   /// std::runtime_error naming the file and what is wrong.
   void
   make_serial_mesh(const io::MeshParameters &prm,
                    Triangulation<3>         &tria,
-                   MPI_Comm                  comm,
                    const std::string        &scratch_directory);
 
   /// Boundary ids of the bounding-box faces: 0 x-min, 1 x-max, 2 y-min, 3
@@ -49,8 +58,9 @@ namespace clbc::mesh
               double                  tolerance,
               const std::string      &source);
 
-  /// Partitions the serial mesh (METIS or Zoltan) and builds the fully
-  /// distributed triangulation from it.
+  /// Partitions the serial mesh (METIS or Zoltan), which only rank 0 holds,
+  /// and builds the fully distributed triangulation from it: the other ranks
+  /// never hold the whole mesh. `serial` is emptied.
   void
   distribute(Triangulation<3>                                     &serial,
              dealii::parallel::fullydistributed::Triangulation<3> &tria,

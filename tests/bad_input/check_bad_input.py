@@ -96,6 +96,13 @@ CASES = {
                                        ["Output/Directory", "blocker/out"]),
 }
 
+# The same inputs on 2 MPI ranks: rank 0 alone reads the mesh and writes the
+# output, and its errors must end every rank (no hang in a collective call).
+MPI_CASES = ["degenerate_cell", "broken_geo_file", "pinned_point_off_mesh", "output_directory_not_creatable",
+             "missing_boundary_id"]
+for name in MPI_CASES:
+    CASES[name + "_2_ranks"] = CASES[name]
+
 
 def main():
     p = argparse.ArgumentParser()
@@ -117,6 +124,8 @@ def main():
         with open(os.path.join(a.work, name), "w") as f:
             f.write(text)
     cmd = [a.clbc]
+    if a.case.endswith("_2_ranks"):
+        cmd = [a.mpiexec, "-n", "2", "--allow-run-as-root", "--oversubscribe"] + cmd
     if prm is not None:
         with open(os.path.join(a.work, "input.prm"), "w") as f:
             f.write(prm)

@@ -18,15 +18,14 @@ endif()
 option(CLBC_NATIVE "Compile for this machine's CPU (-march=native)" ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-# Program version and git revision for summary.json.
-execute_process(COMMAND git describe --always --dirty
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-  OUTPUT_VARIABLE CLBC_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
-  ERROR_QUIET)
-if(NOT CLBC_GIT_REVISION)
-  set(CLBC_GIT_REVISION "unknown")
-endif()
-configure_file(include/clbc/version.h.in ${CMAKE_BINARY_DIR}/include/clbc/version.h)
+# Program version and git revision for summary.json, refreshed at every build.
+add_custom_target(clbc_version ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -DOUTPUT=${CMAKE_BINARY_DIR}/include/clbc/version.h
+          -DPROJECT_VERSION=${PROJECT_VERSION}
+          -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/include/clbc/version.h
+  COMMENT "git revision")
 
 # deal.II empties CMAKE_CXX_FLAGS_RELEASE and brings its own flags only to the
 # targets it sets up: the plain C++ targets get theirs here.
@@ -63,6 +62,7 @@ file(GLOB CLBC_SOURCES CONFIGURE_DEPENDS
 add_library(clbc_lib STATIC ${CLBC_SOURCES})
 target_include_directories(clbc_lib PUBLIC include ${CMAKE_BINARY_DIR}/include)
 target_link_libraries(clbc_lib clbc_model)
+add_dependencies(clbc_lib clbc_version)
 deal_ii_setup_target(clbc_lib)
 # the force loop and the cell kernel are instantiated here: give them -O3
 set_source_files_properties(source/lattice/lattice.cc PROPERTIES COMPILE_OPTIONS "-O3")

@@ -25,7 +25,7 @@ for h in 0.035 0.022; do
       --set "Mesh/Input file=$mesh/cube.msh" --set "Output/Directory=$out"
     /usr/bin/python3 - "$out/summary.json" "$out.time" "$ranks" <<'PY'
 import json, sys
-s = json.load(open(sys.argv[1])); r = s["results"]; t = r["timings_rank0"]
+s = json.load(open(sys.argv[1])); r = s; t = r["timings_rank0"]
 wall, rss_kb = open(sys.argv[2]).read().split()
 print(f"cells {r['n_cells']:>7}  ranks {sys.argv[3]}  wall {float(wall):6.1f} s (clbc {s['wall_time_s']:.1f} s)  "
       f"Newton {r['newton_iterations']}  CG {r['linear_iterations']}  assembly {t['assembly_s']:.2f} s / {t['assemblies']}  "

@@ -73,7 +73,7 @@ def main():
             s = run(a.clbc, a.ranks, out, sets)
             if not mesh:
                 mesh = os.path.join(out, "cube.msh")
-            r = s["results"]
+            r = s
             row = dict(characteristic_length=h, nu=nu, n_cells=r["n_cells"],
                        E_GPa=r["apparent_young_modulus"] / 1e9, nu_x=r["apparent_poisson_ratio_x"],
                        nu_y=r["apparent_poisson_ratio_y"], newton=r["newton_iterations"],

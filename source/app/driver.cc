@@ -199,7 +199,7 @@ namespace clbc::app
         problems::Simulation      sim(prm, comm, log);
         problems::RegressionLines regression;
         sim.describe(summary);
-        io::Json &results = summary.object("results");
+        io::Json &results = summary; // key results at the top level, for scripts
         bool      ok      = true;
         if (prm.problem.type == "calibration check")
           problems::run_calibration_check(sim, results, regression);

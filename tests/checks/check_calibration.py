@@ -20,7 +20,7 @@ args = arguments()
 reference = {0.05: (9.764, 0.0448, 0.0453), 0.20: (9.785, 0.1875, 0.1876), 0.25: (9.662, 0.2381, 0.2376)}
 for nu, (E_ref, nux_ref, nuy_ref) in reference.items():
     s = run(args, "parameters/calibration_check.prm", [f"Material/Poisson ratio={nu}", "Output/Write VTU=false"], f"nu{nu}")
-    r = s["results"]
+    r = s
     check(r["n_cells"] == 36842, f"nu={nu}: mesh has {r['n_cells']} cells (36842 expected from Gmsh 4.8.4)")
     E = r["apparent_young_modulus"] / 1e9
     check(abs(E - E_ref) <= 1e-3 * E_ref, f"nu={nu}: E* = {E:.4f} GPa vs {E_ref}")

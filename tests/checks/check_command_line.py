@@ -31,5 +31,5 @@ s = run(args, None, ["Material/Poisson ratio=0.1", "Mesh/Input file=", "Output/W
 check("Material/Poisson ratio=0.1" in s["overrides"], "overrides are recorded in summary.json")
 for key in ("version", "git_revision", "input_file", "n_cells", "n_ranks", "wall_time_s"):
     check(key in s, f"summary.json has {key}")
-check(abs(s["results"]["apparent_poisson_ratio"] - 0.1) < 0.03, "--set Material/Poisson ratio takes effect")
+check(abs(s["apparent_poisson_ratio"] - 0.1) < 0.03, "--set Material/Poisson ratio takes effect")
 finish()

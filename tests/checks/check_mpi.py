@@ -14,9 +14,9 @@ cases = {
                   "Solver/Linear solver=cg-amg"],
 }
 for name, sets in cases.items():
-    serial = run(args, None, sets, name + "1")["results"]
+    serial = run(args, None, sets, name + "1")
     parallel_summary = run(args, None, sets, name + "2", ranks=2)
-    parallel = parallel_summary["results"]
+    parallel = parallel_summary
     check(parallel_summary["n_ranks"] == 2, f"{name}: ran on 2 ranks")
     for key in ("apparent_young_modulus", "apparent_poisson_ratio_x", "apparent_poisson_ratio_y"):
         rel = abs(parallel[key] - serial[key]) / abs(serial[key])

@@ -11,12 +11,12 @@ args = arguments()
 s = run(args, None, ["Material/Young modulus=50e9", "Potential/Cut-off=1.0114",
                      "Boundary conditions/Prescribed displacement=1.2e-4", "Solver/Linear solver=direct",
                      "Output/Write VTU=false"], "newton")
-h = s["results"]["last_newton_residual_history"]
+h = s["last_newton_residual_history"]
 print("residual history:", h)
 pairs = [(a, b) for a, b in zip(h[1:], h[2:]) if a < 1e-1 and b > 1e-10]
 check(len(pairs) >= 2, f"{len(pairs)} iterations in the quadratic range (>= 2 needed)")
 for a, b in pairs:
     order = math.log(b) / math.log(a)
     check(order >= 1.8, f"r = {a:.3e} -> {b:.3e}: order {order:.2f}")
-check(s["results"]["newton_iterations"] <= 6, f"{s['results']['newton_iterations']} Newton iterations (<= 6)")
+check(s["newton_iterations"] <= 6, f"{s['newton_iterations']} Newton iterations (<= 6)")
 finish()

@@ -13,7 +13,7 @@ from common import arguments, run, check, finish
 
 args = arguments()
 s = run(args, "parameters/stress_strain_case_I.prm", ["Output/Write VTU=false"], "case_I")
-r = s["results"]
+r = s
 peak, eps = r["peak_stress"] / 1e6, r["strain_at_peak"]
 check(r["n_cells"] == 4994, f"{r['n_cells']} cells")
 check(r["past_peak"], "the curve passed its peak")

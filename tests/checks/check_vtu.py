@@ -46,7 +46,7 @@ for name in ("energy_density", "max_bond_stretch", "broken_bonds", "material_id"
     check(np.all(v == v[:, :1]), f"{name} is constant on each cell")
     cell_values[name] = v[:, 0]
 e = cell_values["energy_density"]
-E, strain = s["results"]["apparent_young_modulus"], delta
+E, strain = s["apparent_young_modulus"], delta
 # mean energy density = 1/2 sigma eps = 1/2 E* eps^2 for the whole specimen (volume 1)
 check(abs(e.mean() - 0.5 * E * strain ** 2) < 0.25 * 0.5 * E * strain ** 2 and (e >= -1e-12).all(),
       f"energy density mean {e.mean():.4g} J/m^3 near E* eps^2/2 = {0.5 * E * strain ** 2:.4g}")

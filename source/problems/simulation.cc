@@ -2,6 +2,7 @@
 #include <clbc/problems/simulation.h>
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/timer.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -20,6 +21,7 @@ namespace clbc::problems
     , log(log)
     , tria(comm)
   {
+    Timer timer; // progress: the set-up of a large mesh takes a while
     {
       Triangulation<3>  serial;
       const std::string source = prm.mesh.input_file.empty() ?
@@ -40,13 +42,17 @@ namespace clbc::problems
       log << "  " << mesh_info.n_cells << " tetrahedra, "
           << mesh_info.n_vertices << " vertices, volume "
           << mesh_info.total_volume << " m^3, bounding box " << mesh_info.lower
-          << " to " << mesh_info.upper << std::endl;
+          << " to " << mesh_info.upper << " (" << timer.wall_time() << " s)"
+          << std::endl;
       mesh::distribute(serial, tria, prm.mesh.partitioner);
+      log << "  partitioned over " << Utilities::MPI::n_mpi_processes(comm)
+          << " rank(s) with " << prm.mesh.partitioner << " ("
+          << timer.wall_time() << " s)" << std::endl;
     }
     lattice = std::make_unique<lattice::Lattice>(tria, prm);
-    log << "  " << lattice->dof_handler().n_dofs() << " degrees of freedom on "
-        << Utilities::MPI::n_mpi_processes(comm) << " MPI rank(s); "
-        << lattice->arrays().n_edges() << " bonds on rank 0" << std::endl;
+    log << "  lattice: " << lattice->dof_handler().n_dofs()
+        << " degrees of freedom, " << lattice->arrays().n_edges()
+        << " bonds on rank 0 (" << timer.wall_time() << " s)" << std::endl;
   }
 
   std::vector<global_dof_index>

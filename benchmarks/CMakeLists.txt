@@ -3,3 +3,9 @@ find_package(benchmark REQUIRED)
 add_executable(bench_kernels bench_kernels.cc)
 target_link_libraries(bench_kernels clbc_model benchmark::benchmark)
 target_compile_options(bench_kernels PRIVATE ${CLBC_PLAIN_FLAGS})
+
+# the force loop on a Gmsh mesh inside the application's data structures
+add_executable(bench_lattice bench_lattice.cc)
+target_link_libraries(bench_lattice clbc_lib)
+deal_ii_setup_target(bench_lattice)
+set_source_files_properties(bench_lattice.cc PROPERTIES COMPILE_OPTIONS "-O3")

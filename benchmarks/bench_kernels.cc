@@ -80,24 +80,14 @@ namespace
   void
   stiffness(benchmark::State &state, const Pot &pot)
   {
-    const Mesh          m(state.range(0));
-    const TetLattice    lat = make_lattice(pot, m);
-    const auto          x   = strained(m.X, 1e-4);
-    const CellTopology &tet = CellTopology::tetrahedron();
-    double              xc[12], il[6], g[12], H[144];
+    const Mesh       m(state.range(0));
+    const TetLattice lat = make_lattice(pot, m);
+    const auto       x   = strained(m.X, 1e-4);
+    double           g[12], H[144];
     for (auto _ : state)
       for (unsigned int c = 0; c < lat.n_cells(); ++c)
         {
-          lat.gather_cell(c, x.data(), xc, il);
-          evaluate_cell(pot,
-                        tet,
-                        xc,
-                        il,
-                        &lat.cell_c0[12 * c],
-                        lat.cell_a[c],
-                        lat.cell_b[c],
-                        g,
-                        H);
+          evaluate_tet(pot, lat, c, x.data(), g, H);
           benchmark::DoNotOptimize(H);
         }
     state.counters["cells"] = lat.n_cells();

@@ -227,27 +227,17 @@ namespace clbc::lattice
                     Vector                          &rhs)
   {
     gather_positions(u);
-    K                                 = 0.;
-    rhs                               = 0.;
-    const model::CellTopology    &tet = model::CellTopology::tetrahedron();
+    K   = 0.;
+    rhs = 0.;
     FullMatrix<double>            Kc(12, 12);
     dealii::Vector<double>        rc(12);
     std::vector<global_dof_index> ld(12);
-    double                        xc[12], g[12], H[144], il[6];
+    double                        g[12], H[144];
     std::visit(
       [&](const auto &pot) {
         for (unsigned int c = 0; c < lat.n_cells(); ++c)
           {
-            lat.gather_cell(c, x.data(), xc, il);
-            model::evaluate_cell(pot,
-                                 tet,
-                                 xc,
-                                 il,
-                                 &lat.cell_c0[12 * c],
-                                 lat.cell_a[c],
-                                 lat.cell_b[c],
-                                 g,
-                                 H);
+            model::evaluate_tet(pot, lat, c, x.data(), g, H);
             for (unsigned int i = 0; i < 12; ++i)
               {
                 rc(i) = -g[i];
@@ -306,27 +296,17 @@ namespace clbc::lattice
     F.n_broken.reinit(n_active);
     F.material_id.reinit(n_active);
     F.rank.reinit(n_active);
-    F.rank                         = Utilities::MPI::this_mpi_process(comm);
-    const double *const        uv  = u.trilinos_vector()[0];
-    const model::CellTopology &tet = model::CellTopology::tetrahedron();
-    std::vector<double>        xs(lat.X.size()); // output only: may allocate
+    F.rank                 = Utilities::MPI::this_mpi_process(comm);
+    const double *const uv = u.trilinos_vector()[0];
+    std::vector<double> xs(lat.X.size()); // output only: may allocate
     for (unsigned int i = 0; i < xs.size(); ++i)
       xs[i] = lat.X[i] + uv[node_ghost_lid[i]];
-    double xc[12], il[6];
     std::visit(
       [&](const auto &pot) {
         for (unsigned int c = 0; c < lat.n_cells(); ++c)
           {
-            lat.gather_cell(c, xs.data(), xc, il);
-            const auto         d = model::evaluate_cell(pot,
-                                                tet,
-                                                xc,
-                                                il,
-                                                &lat.cell_c0[12 * c],
-                                                lat.cell_a[c],
-                                                lat.cell_b[c],
-                                                nullptr,
-                                                nullptr);
+            const auto d =
+              model::evaluate_tet(pot, lat, c, xs.data(), nullptr, nullptr);
             const unsigned int k = cell_active_index[c];
             // strain energy: relative to the (cohesive, negative) energy at
             // rest

@@ -49,18 +49,31 @@ namespace clbc::problems
       return d;
     }
 
-    // Specimen dimensions from the bounding box: length along the load, and
-    // the cross-section area.
-    void
-    specimen(const Simulation &sim, double &length, double &area)
+    // What both problems set up: the Dirichlet DoFs, the solver, the
+    // displacement, and the specimen's length along the load and its
+    // cross-section from the bounding box.
+    struct Specimen
     {
-      const unsigned int k = sim.prm.boundary_conditions.loaded_component;
-      length               = sim.mesh_info.upper[k] - sim.mesh_info.lower[k];
-      area                 = 1.;
-      for (unsigned int d = 0; d < 3; ++d)
-        if (d != k)
-          area *= sim.mesh_info.upper[d] - sim.mesh_info.lower[d];
-    }
+      explicit Specimen(Simulation &sim)
+        : solver(*sim.lattice,
+                 sim.prm.solver,
+                 dirichlet_dofs(sim),
+                 sim.log,
+                 sim.prm.output.verbosity)
+        , u(sim.lattice->make_vector())
+      {
+        const unsigned int k = sim.prm.boundary_conditions.loaded_component;
+        length               = sim.mesh_info.upper[k] - sim.mesh_info.lower[k];
+        area                 = 1.;
+        for (unsigned int d = 0; d < 3; ++d)
+          if (d != k)
+            area *= sim.mesh_info.upper[d] - sim.mesh_info.lower[d];
+      }
+
+      solvers::StaticSolver solver;
+      lattice::Vector       u;
+      double                length, area;
+    };
 
     void
     record_path(io::Json                      &results,
@@ -87,12 +100,11 @@ namespace clbc::problems
                         io::Json        &results,
                         RegressionLines &regression)
   {
-    const auto           &prm  = sim.prm;
-    const auto           &bc   = prm.boundary_conditions;
-    const auto            dofs = dirichlet_dofs(sim);
-    solvers::StaticSolver solver(
-      *sim.lattice, prm.solver, dofs, sim.log, prm.output.verbosity);
-    auto                    u = sim.lattice->make_vector();
+    const auto             &prm = sim.prm;
+    const auto             &bc  = prm.boundary_conditions;
+    Specimen                specimen(sim);
+    auto                   &solver = specimen.solver;
+    auto                   &u      = specimen.u;
     solvers::PathStatistics stats;
     sim.log << "Calibration check: displacement " << bc.prescribed_displacement
             << " m on boundary " << bc.loaded_boundary << " along "
@@ -107,8 +119,7 @@ namespace clbc::problems
         "the calibration check did not converge; see the Newton report above "
         "(Solver/Max Newton iterations, Solver/Linear solver)");
 
-    double length, area;
-    specimen(sim, length, area);
+    const double length = specimen.length, area = specimen.area;
     const double strain = bc.prescribed_displacement / length;
     const double force  = solver.reaction(u);
     const double E      = force / area / strain;
@@ -172,15 +183,13 @@ namespace clbc::problems
                     io::Json        &results,
                     RegressionLines &regression)
   {
-    const auto           &prm  = sim.prm;
-    const auto           &bc   = prm.boundary_conditions;
-    const auto            dofs = dirichlet_dofs(sim);
-    solvers::StaticSolver solver(
-      *sim.lattice, prm.solver, dofs, sim.log, prm.output.verbosity);
-    auto   u  = sim.lattice->make_vector();
-    auto   ug = sim.lattice->make_ghosted_vector();
-    double length, area;
-    specimen(sim, length, area);
+    const auto  &prm = sim.prm;
+    const auto  &bc  = prm.boundary_conditions;
+    Specimen     specimen(sim);
+    auto        &solver = specimen.solver;
+    auto        &u      = specimen.u;
+    auto         ug     = sim.lattice->make_ghosted_vector();
+    const double length = specimen.length, area = specimen.area;
 
     std::unique_ptr<io::VtuOutput> vtu;
     if (prm.output.write_vtu)

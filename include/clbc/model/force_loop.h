@@ -15,6 +15,7 @@
 #ifndef clbc_model_force_loop_h
 #define clbc_model_force_loop_h
 
+#include <clbc/model/cell_kernel.h>
 #include <clbc/model/potential.h>
 
 #include <algorithm>
@@ -112,6 +113,30 @@ namespace clbc::model
                                              {0, 1, 3},
                                              {0, 1, 2}};
   } // namespace internal
+
+  /// The generic cell kernel (energy, and gradient / exact Hessian when the
+  /// pointers are given) for cell c of the lattice at positions x (3 per node).
+  template <class Potential>
+  CellDiagnostics
+  evaluate_tet(const Potential   &potential,
+               const TetLattice  &lat,
+               const unsigned int c,
+               const double      *x,
+               double            *grad,
+               double            *hess)
+  {
+    double xc[12], il[6];
+    lat.gather_cell(c, x, xc, il);
+    return evaluate_cell(potential,
+                         CellTopology::tetrahedron(),
+                         xc,
+                         il,
+                         &lat.cell_c0[12 * c],
+                         lat.cell_a[c],
+                         lat.cell_b[c],
+                         grad,
+                         hess);
+  }
 
   /// Adds the internal forces f = -dW/dx of all cells to `force` (3 per node)
   /// for current positions x (3 per node). Returns the strain energy

@@ -133,8 +133,7 @@ namespace clbc::lattice
           },
           potential);
       }
-    lat            = model::TetLattice::build(n_nodes, X, cell_nodes, a, b);
-    n_cells_global = Utilities::MPI::sum(n_cells, comm);
+    lat = model::TetLattice::build(n_nodes, X, cell_nodes, a, b);
 
     const Vector ghosted = make_ghosted_vector();
     const auto  &map     = ghosted.trilinos_vector().Map();

@@ -173,7 +173,6 @@ namespace clbc::solvers
         if (max_inh == 0. && (ratio <= prm.residual_tolerance || stagnated))
           {
             stats.newton_iterations = it;
-            stats.residual_ratio    = ratio;
             current_load            = load_value;
             return true;
           }
@@ -211,7 +210,6 @@ namespace clbc::solvers
               {
                 u.add(1., du);
                 stats.newton_iterations = it + 1;
-                stats.residual_ratio    = ratio;
                 current_load            = load_value;
                 return true;
               }
@@ -273,7 +271,6 @@ namespace clbc::solvers
             ++stats.steps;
             stats.newton_iterations += s.newton_iterations;
             stats.linear_iterations += s.linear_iterations;
-            stats.newton_per_step.push_back(s.newton_iterations);
             if (verbosity >= 1)
               log << "    load " << std::setprecision(6) << target
                   << " m: " << s.newton_iterations << " Newton, "

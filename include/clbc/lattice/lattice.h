@@ -72,11 +72,6 @@ namespace clbc::lattice
     {
       return lat;
     }
-    unsigned int
-    n_global_cells() const
-    {
-      return n_cells_global;
-    }
 
     /// A distributed vector (owned entries) and a ghosted one (relevant).
     Vector
@@ -125,7 +120,6 @@ namespace clbc::lattice
     Potential             potential;
     model::TetLattice     lat;
     model::EdgeScratch    scratch;
-    unsigned int          n_cells_global = 0;
 
     // per node: 3 global DoFs, and their local ids in a ghosted vector's map
     std::vector<global_dof_index> node_dofs;

@@ -31,16 +31,14 @@ namespace clbc::solvers
   {
     unsigned int newton_iterations = 0;
     unsigned int linear_iterations = 0;
-    double       residual_ratio    = 0.; // ||R_free|| / ||f_int|| at the end
   };
 
   struct PathStatistics
   {
-    unsigned int              steps             = 0;
-    unsigned int              cutbacks          = 0;
-    unsigned int              newton_iterations = 0;
-    unsigned int              linear_iterations = 0;
-    std::vector<unsigned int> newton_per_step;
+    unsigned int steps             = 0;
+    unsigned int cutbacks          = 0;
+    unsigned int newton_iterations = 0;
+    unsigned int linear_iterations = 0;
   };
 
   class StaticSolver

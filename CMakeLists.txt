@@ -57,11 +57,12 @@ target_compile_options(clbc_model PRIVATE -Wall -Wextra ${CLBC_PLAIN_FLAGS})
 
 # The deal.II layer: mesh, lattice, solvers, problems, io.
 file(GLOB CLBC_SOURCES CONFIGURE_DEPENDS
-  source/mesh/*.cc source/lattice/*.cc source/solvers/*.cc
+  source/mesh/*.cc source/lattice/*.cc source/loads/*.cc source/solvers/*.cc source/fracture/*.cc
   source/problems/*.cc source/io/*.cc source/app/*.cc)
 add_library(clbc_lib STATIC ${CLBC_SOURCES})
 target_include_directories(clbc_lib PUBLIC include ${CMAKE_BINARY_DIR}/include)
-target_link_libraries(clbc_lib clbc_model)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(clbc_lib clbc_model nlohmann_json::nlohmann_json)
 add_dependencies(clbc_lib clbc_version)
 deal_ii_setup_target(clbc_lib)
 # the force loop and the cell kernel are instantiated here: give them -O3

@@ -8,9 +8,9 @@
 //   mpirun -np 1 build/benchmarks/bench_lattice mesh.msh [repetitions]
 // (mesh.msh e.g. from benchmarks/calibration_check.sh:
 // output/benchmarks/mesh_0.035/cube.msh)
-#include <clbc/io/parameters.h>
 #include <clbc/lattice/lattice.h>
 #include <clbc/mesh/mesh_builder.h>
+#include <clbc/problems/problem_parameters.h>
 
 #include <deal.II/base/mpi.h>
 
@@ -30,7 +30,7 @@ main(int argc, char **argv)
     }
   const int        reps = argc > 2 ? std::atoi(argv[2]) : 20;
   ParameterHandler handler;
-  clbc::io::Parameters::declare_parameters(handler);
+  clbc::problems::Parameters::declare_parameters(handler);
   handler.enter_subsection("Mesh");
   handler.set("Input file", std::string(argv[1]));
   handler.set("Boundary ids", "bounding box");
@@ -41,23 +41,24 @@ main(int argc, char **argv)
   handler.enter_subsection("Potential");
   handler.set("Cut-off", "1.0114");
   handler.leave_subsection();
-  clbc::io::Parameters prm;
+  clbc::problems::Parameters prm;
   prm.parse_parameters(handler, "");
 
   Triangulation<3> serial;
   clbc::mesh::make_serial_mesh(prm.mesh, serial, ".");
   parallel::fullydistributed::Triangulation<3> tria(MPI_COMM_WORLD);
   clbc::mesh::distribute(serial, tria, prm.mesh.partitioner);
-  clbc::lattice::Lattice lat(tria, prm);
+  const clbc::lattice::DofLayout layout(tria, prm.mesh.cuthill_mckee);
+  clbc::lattice::Lattice         lat(layout, prm.material, {0});
 
   // a small uniform stretch: every bond in the cut-off's range, none broken
-  auto u = lat.make_vector();
-  for (const auto d : lat.locally_owned_dofs())
+  auto u = layout.make_vector();
+  for (const auto d : layout.locally_owned_dofs())
     u(d) = 1e-4 * (d % 3 == 2 ? 1. : -0.2) * (d % 7) / 7.;
   u.compress(VectorOperation::insert);
-  auto ug = lat.make_ghosted_vector();
+  auto ug = layout.make_ghosted_vector();
   ug      = u;
-  auto g  = lat.make_vector();
+  auto g  = layout.make_vector();
 
   const auto                    &A = lat.arrays();
   std::vector<double>            x(A.X), f(A.X.size());

@@ -10,7 +10,8 @@ build="${CLBC_BUILD_DIR:-$here/build}"
 mode="${1:-run}"
 
 packages=(build-essential cmake git libdeal.ii-dev gmsh numdiff openmpi-bin
-          python3 python3-vtk9 python3-numpy libgtest-dev libbenchmark-dev ccache)
+          python3 python3-vtk9 python3-numpy python3-matplotlib libgtest-dev
+          libbenchmark-dev nlohmann-json3-dev ccache)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,7 +1,7 @@
 #include <clbc/app/driver.h>
 #include <clbc/io/files.h>
-#include <clbc/io/parameters.h>
 #include <clbc/io/summary.h>
+#include <clbc/problems/dynamic_fracture.h>
 #include <clbc/problems/simulation.h>
 #include <clbc/problems/uniaxial_test.h>
 #include <clbc/version.h>
@@ -83,8 +83,8 @@ namespace clbc::app
     const auto       t0   = std::chrono::steady_clock::now();
     CommandLine      cl;
     ParameterHandler handler;
-    io::Parameters   prm;
-    io::Parameters::declare_parameters(handler);
+    problems::Parameters prm;
+    problems::Parameters::declare_parameters(handler);
 
     try
       {
@@ -149,33 +149,35 @@ namespace clbc::app
 
     ConditionalOStream log(std::cout, root && prm.output.verbosity > 0);
     io::Json           summary;
-    summary.set("program", "clbc");
-    summary.set("version", CLBC_VERSION);
-    summary.set("git_revision", CLBC_GIT_REVISION);
-    summary.set("started", now_utc());
-    summary.set("input_file",
-                cl.input_file.empty() ?
-                  std::string("(built-in defaults)") :
-                  std::filesystem::absolute(cl.input_file).string());
-    summary.set("overrides", cl.overrides);
-    summary.set("problem", prm.problem.type);
-    summary.set("n_ranks", Utilities::MPI::n_mpi_processes(comm));
+    summary["program"] = "clbc";
+    summary["version"] = CLBC_VERSION;
+    summary["git_revision"] = CLBC_GIT_REVISION;
+    summary["started"] = now_utc();
+    summary["input_file"] =
+      cl.input_file.empty() ?
+        std::string("(built-in defaults)") :
+        std::filesystem::absolute(cl.input_file).string();
+    summary["overrides"] = cl.overrides;
+    summary["problem"] = prm.problem.type;
+    summary["n_ranks"] = Utilities::MPI::n_mpi_processes(comm);
+    // The summary's collective part (the memory sum) runs on every rank; the
+    // write runs on rank 0 through on_root, so a failed write ends every rank
+    // alike and no rank is left alone in a collective.
     auto write_summary = [&](const std::string &status) {
-      summary.set("status", status);
-      summary.set("wall_time_s",
-                  std::chrono::duration<double>(
-                    std::chrono::steady_clock::now() - t0)
-                    .count());
+      summary["status"]      = status;
+      summary["wall_time_s"] = std::chrono::duration<double>(
+                                 std::chrono::steady_clock::now() - t0)
+                                 .count();
       Utilities::System::MemoryStats mem;
       Utilities::System::get_memory_stats(mem);
-      summary.set("peak_memory_MiB_all_ranks",
-                  Utilities::MPI::sum(static_cast<double>(mem.VmHWM), comm) /
-                    1024.);
-      if (root)
+      summary["peak_memory_MiB_all_ranks"] =
+        Utilities::MPI::sum(static_cast<double>(mem.VmHWM), comm) / 1024.;
+      io::on_root(comm, [&]() {
         io::write_file_atomically(prm.output.directory + "/summary.json",
                                   [&](std::ostream &o) {
-                                    o << summary.dump() << "\n";
-                                  }); // the last act
+                                    o << summary.dump(2) << "\n";
+                                  });
+      });
     };
 
     int exit_code = 0;
@@ -199,27 +201,37 @@ namespace clbc::app
         problems::Simulation      sim(prm, comm, log);
         problems::RegressionLines regression;
         sim.describe(summary);
-        io::Json &results = summary; // key results at the top level, for scripts
-        bool      ok      = true;
+        io::Json   &results = summary; // key results at the top level, for scripts
+        bool        ok      = true;
+        std::string why_incomplete;
         if (prm.problem.type == "calibration check")
           problems::run_calibration_check(sim, results, regression);
+        else if (prm.problem.type == "stress strain")
+          {
+            ok = problems::run_stress_strain(sim, results, regression);
+            why_incomplete = "the stress-strain curve did not pass its peak (see " +
+                             prm.output.directory + "/stress_strain.csv)";
+          }
         else
-          ok = problems::run_stress_strain(sim, results, regression);
-        write_summary(ok ? "completed" : "incomplete");
+          {
+            ok = problems::run_dynamic_fracture(sim, results, regression);
+            why_incomplete = results.value("stop_reason", std::string("stopped early"));
+          }
+        if (!prm.output.regression_file.empty())
+          io::on_root(comm, [&]() {
+            io::write_file_atomically(prm.output.regression_file,
+                                      [&](std::ostream &o) {
+                                        for (const auto &[k, v] : regression)
+                                          o << k << " " << v << "\n";
+                                      });
+          });
+        write_summary(ok ? "completed" : "incomplete"); // the last file
         if (!ok)
           {
             exit_code = 2;
             if (root)
-              std::cerr
-                << "clbc: the stress-strain curve did not pass its peak (see "
-                << prm.output.directory << "/stress_strain.csv)" << std::endl;
+              std::cerr << "clbc: " << why_incomplete << std::endl;
           }
-        if (root && !prm.output.regression_file.empty())
-          io::write_file_atomically(prm.output.regression_file,
-                                    [&](std::ostream &o) {
-                                      for (const auto &[k, v] : regression)
-                                        o << k << " " << v << "\n";
-                                    });
         log << "Results in "
             << std::filesystem::absolute(prm.output.directory).string()
             << "/ (summary.json"
@@ -232,16 +244,27 @@ namespace clbc::app
       }
     catch (const std::exception &e)
       {
+        // No collective here: the ranks may have got here for different
+        // reasons. Rank 0 records the failure if it can.
         if (root)
-          std::cerr << "clbc: error: " << message_of(e) << std::endl;
-        summary.set("error", message_of(e));
-        try
           {
-            if (std::filesystem::is_directory(prm.output.directory))
-              write_summary("failed");
+            std::cerr << "clbc: error: " << message_of(e) << std::endl;
+            summary["status"] = "failed";
+            summary["error"]  = message_of(e);
+            summary["wall_time_s"] =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                            t0)
+                .count();
+            try
+              {
+                if (std::filesystem::is_directory(prm.output.directory))
+                  io::write_file_atomically(
+                    prm.output.directory + "/summary.json",
+                    [&](std::ostream &o) { o << summary.dump(2) << "\n"; });
+              }
+            catch (...)
+              {}
           }
-        catch (...)
-          {}
         const bool input_error =
           dynamic_cast<const std::invalid_argument *>(&e) != nullptr;
         return input_error ?

@@ -1,5 +1,6 @@
 #include <clbc/io/files.h>
 #include <clbc/io/vtu_output.h>
+#include <clbc/lattice/fields.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/fe/fe_simplex_p.h>
@@ -27,24 +28,62 @@ namespace clbc::io
                    const unsigned int      step,
                    const double            time)
   {
-    const unsigned int rank    = Utilities::MPI::this_mpi_process(comm);
-    const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
-    const auto         fields  = lat.cell_fields(u);
+    write_step<lattice::Vector>(lat, u, nullptr, step, time);
+  }
+
+  void
+  VtuOutput::write(const lattice::Lattice           &lat,
+                   const lattice::DistributedVector &u,
+                   const lattice::DistributedVector &v,
+                   const unsigned int                step,
+                   const double                      time)
+  {
+    write_step(lat, u, &v, step, time);
+  }
+
+  template <class VectorType>
+  void
+  VtuOutput::write_step(const lattice::Lattice &lat,
+                        const VectorType       &u,
+                        const VectorType       *v,
+                        const unsigned int      step,
+                        const double            time)
+  {
+    const unsigned int  rank    = Utilities::MPI::this_mpi_process(comm);
+    const unsigned int  n_ranks = Utilities::MPI::n_mpi_processes(comm);
+    std::vector<double> x;
+    lat.positions(u, x);
+    const auto fields = lattice::cell_fields(lat, x);
 
     DataOut<3> data_out;
-    data_out.attach_dof_handler(lat.dof_handler());
-    const std::vector<std::string> names(3, "displacement");
+    data_out.attach_dof_handler(lat.layout().dof_handler());
     const std::vector<DataComponentInterpretation::DataComponentInterpretation>
       kinds(3, DataComponentInterpretation::component_is_part_of_vector);
-    data_out.add_data_vector(u, names, DataOut<3>::type_dof_data, kinds);
+    data_out.add_data_vector(u,
+                             std::vector<std::string>(3, "displacement"),
+                             DataOut<3>::type_dof_data,
+                             kinds);
+    if (v)
+      data_out.add_data_vector(*v,
+                               std::vector<std::string>(3, "velocity"),
+                               DataOut<3>::type_dof_data,
+                               kinds);
     data_out.add_data_vector(fields.energy_density,
                              "energy_density",
                              DataOut<3>::type_cell_data);
     data_out.add_data_vector(fields.max_stretch,
                              "max_bond_stretch",
                              DataOut<3>::type_cell_data);
+    // bonds at or past the potential's cut-off (they carry nothing)
     data_out.add_data_vector(fields.n_broken,
                              "broken_bonds",
+                             DataOut<3>::type_cell_data);
+    // bonds past the crack criterion's 1 + 10 eps_t (Eq. 39)
+    data_out.add_data_vector(fields.n_overstretched,
+                             "overstretched_bonds",
+                             DataOut<3>::type_cell_data);
+    data_out.add_data_vector(fields.damage,
+                             "damage",
                              DataOut<3>::type_cell_data);
     data_out.add_data_vector(fields.material_id,
                              "material_id",

@@ -20,19 +20,33 @@ namespace clbc::mesh
   namespace
   {
     // Meshes a .geo file with the Gmsh API and writes an ASCII msh 4 file.
+    // The file is read through a small wrapper that first defines
+    // 'characteristic_length', Gmsh's Min/Max sizes and the user's geometry
+    // variables, so that a graded .geo can override the sizes itself.
     void
-    mesh_geo_file(const std::string &geo,
-                  const double       h,
-                  const std::string &msh)
+    mesh_geo_file(const MeshParameters &prm, const std::string &msh)
     {
+      const std::string &geo     = prm.input_file_resolved;
+      const std::string  wrapper = msh.substr(0, msh.size() - 4) + ".wrapper.geo";
+      {
+        std::ofstream w(wrapper);
+        w.precision(17);
+        const double h = prm.characteristic_length;
+        w << "characteristic_length = " << h << ";\n"
+          << "Mesh.CharacteristicLengthMin = " << h << ";\n"
+          << "Mesh.CharacteristicLengthMax = " << h << ";\n";
+        for (const auto &[name, value] : prm.geometry_parameters)
+          w << name << " = " << value << ";\n";
+        w << "Include \"" << std::filesystem::absolute(geo).string() << "\";\n";
+        if (!w)
+          throw std::runtime_error("cannot write '" + wrapper + "'");
+      }
       gmsh::initialize();
       try
         {
           gmsh::option::setNumber("General.Terminal", 0);
           gmsh::option::setNumber("General.NumThreads", 1);
-          gmsh::open(geo);
-          gmsh::option::setNumber("Mesh.CharacteristicLengthMin", h);
-          gmsh::option::setNumber("Mesh.CharacteristicLengthMax", h);
+          gmsh::open(wrapper);
           gmsh::model::mesh::generate(3);
           gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
           gmsh::option::setNumber("Mesh.Binary", 0);
@@ -50,10 +64,12 @@ namespace clbc::mesh
           catch (...)
             {}
           gmsh::finalize();
+          std::filesystem::remove(wrapper);
           throw std::runtime_error("Gmsh could not mesh '" + geo + "': " +
                                    (err.empty() ? "unknown error" : err));
         }
       gmsh::finalize();
+      std::filesystem::remove(wrapper);
     }
 
     void
@@ -118,7 +134,7 @@ namespace clbc::mesh
   }
 
   void
-  make_serial_mesh(const io::MeshParameters &prm,
+  make_serial_mesh(const MeshParameters   &prm,
                    Triangulation<3>         &tria,
                    const std::string        &scratch_directory)
   {
@@ -136,7 +152,7 @@ namespace clbc::mesh
           (std::filesystem::path(scratch_directory) /
            (std::filesystem::path(msh).stem().string() + ".msh"))
             .string();
-        mesh_geo_file(msh, prm.characteristic_length, out);
+        mesh_geo_file(prm, out);
         try
           {
             read_msh_file(out, tria);

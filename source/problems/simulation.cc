@@ -13,7 +13,7 @@ namespace clbc::problems
 {
   using namespace dealii;
 
-  Simulation::Simulation(const io::Parameters &prm,
+  Simulation::Simulation(const Parameters    &prm,
                          MPI_Comm              comm,
                          ConditionalOStream   &log)
     : prm(prm)
@@ -49,8 +49,11 @@ namespace clbc::problems
           << " rank(s) with " << prm.mesh.partitioner << " ("
           << timer.wall_time() << " s)" << std::endl;
     }
-    lattice = std::make_unique<lattice::Lattice>(tria, prm);
-    log << "  lattice: " << lattice->dof_handler().n_dofs()
+    layout  = std::make_unique<lattice::DofLayout>(tria, prm.mesh.cuthill_mckee);
+    lattice = std::make_unique<lattice::Lattice>(*layout,
+                                                 prm.material,
+                                                 mesh_info.material_ids);
+    log << "  lattice: " << layout->dof_handler().n_dofs()
         << " degrees of freedom, " << lattice->arrays().n_edges()
         << " bonds on rank 0 (" << timer.wall_time() << " s)" << std::endl;
   }
@@ -61,7 +64,7 @@ namespace clbc::problems
                             const std::string &entry) const
   {
     std::vector<global_dof_index> d;
-    for (const auto &cell : lattice->dof_handler().active_cell_iterators())
+    for (const auto &cell : layout->dof_handler().active_cell_iterators())
       if (!cell->is_artificial())
         for (const auto f : cell->face_indices())
           if (cell->face(f)->at_boundary() &&
@@ -80,13 +83,49 @@ namespace clbc::problems
   }
 
   std::vector<global_dof_index>
+  Simulation::node_set_dofs(const std::string &name,
+                            const unsigned int component,
+                            const std::string &entry) const
+  {
+    const auto *box = prm.mesh.node_set(name);
+    if (box == nullptr)
+      throw std::invalid_argument("entry '" + entry + "': no node set '" +
+                                  name + "' in 'Mesh/Node sets'");
+    const double tol = 1e-6 * mesh_info.lower.distance(mesh_info.upper);
+    std::vector<global_dof_index> d;
+    for (const auto &cell : layout->dof_handler().active_cell_iterators())
+      if (!cell->is_artificial())
+        for (const auto v : cell->vertex_indices())
+          {
+            bool inside = true;
+            for (unsigned int k = 0; k < 3; ++k)
+              inside = inside && cell->vertex(v)[k] >= box->lower[k] - tol &&
+                       cell->vertex(v)[k] <= box->upper[k] + tol;
+            if (inside)
+              d.push_back(cell->vertex_dof_index(v, component));
+          }
+    std::sort(d.begin(), d.end());
+    d.erase(std::unique(d.begin(), d.end()), d.end());
+    if (Utilities::MPI::sum(d.size(), comm) == 0)
+      {
+        std::ostringstream m;
+        m << "entry '" << entry << "': node set '" << name << "' (box "
+          << box->lower << " to " << box->upper
+          << " m in 'Mesh/Node sets') selects no mesh vertex; the mesh spans "
+          << mesh_info.lower << " to " << mesh_info.upper << " m";
+        throw std::invalid_argument(m.str());
+      }
+    return d;
+  }
+
+  std::vector<global_dof_index>
   Simulation::plane_dofs(const unsigned int axis,
                          const double       value,
                          const unsigned int component) const
   {
     const double tol = 1e-8 * mesh_info.lower.distance(mesh_info.upper);
     std::vector<global_dof_index> d;
-    for (const auto &cell : lattice->dof_handler().active_cell_iterators())
+    for (const auto &cell : layout->dof_handler().active_cell_iterators())
       if (!cell->is_artificial())
         for (const auto v : cell->vertex_indices())
           if (std::abs(cell->vertex(v)[axis] - value) <= tol)
@@ -105,7 +144,7 @@ namespace clbc::problems
     double       nearest = std::numeric_limits<double>::max();
     Point<3>     nearest_point;
     std::vector<global_dof_index> d;
-    for (const auto &cell : lattice->dof_handler().active_cell_iterators())
+    for (const auto &cell : layout->dof_handler().active_cell_iterators())
       if (!cell->is_artificial())
         for (const auto v : cell->vertex_indices())
           {
@@ -138,7 +177,7 @@ namespace clbc::problems
     double       sum = 0.;
     unsigned int n   = 0;
     for (const auto d : dofs)
-      if (lattice->locally_owned_dofs().is_element(d))
+      if (layout->locally_owned_dofs().is_element(d))
         sum += u(d), ++n;
     return Utilities::MPI::sum(sum, comm) / Utilities::MPI::sum(n, comm);
   }
@@ -146,14 +185,12 @@ namespace clbc::problems
   void
   Simulation::describe(io::Json &s) const
   {
-    s.set("n_cells", mesh_info.n_cells);
-    s.set("n_vertices", mesh_info.n_vertices);
-    s.set("n_dofs", static_cast<double>(lattice->dof_handler().n_dofs()));
-    s.set("n_ranks", Utilities::MPI::n_mpi_processes(comm));
-    s.set("mesh_source", mesh_info.source);
-    s.set("mesh_volume", mesh_info.total_volume);
-    s.set("material_ids",
-          std::vector<double>(mesh_info.material_ids.begin(),
-                              mesh_info.material_ids.end()));
+    s["n_cells"] = mesh_info.n_cells;
+    s["n_vertices"] = mesh_info.n_vertices;
+    s["n_dofs"] = static_cast<double>(layout->dof_handler().n_dofs());
+    s["n_ranks"] = Utilities::MPI::n_mpi_processes(comm);
+    s["mesh_source"] = mesh_info.source;
+    s["mesh_volume"] = mesh_info.total_volume;
+    s["material_ids"] = std::vector<double>(mesh_info.material_ids.begin(), mesh_info.material_ids.end());
   }
 } // namespace clbc::problems

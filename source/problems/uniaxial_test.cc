@@ -5,6 +5,9 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <algorithm>
+#include <iterator>
+
 #include <cstdio>
 #include <iomanip>
 #include <sstream>
@@ -46,7 +49,81 @@ namespace clbc::problems
       d.loaded = sim.boundary_dofs(bc.loaded_boundary,
                                    bc.loaded_component,
                                    "Boundary conditions/Loaded boundary");
+      // one condition per DoF: a loaded DoF that is also held fixed (an edge
+      // shared by a fixed and the loaded face, a pinned vertex on the loaded
+      // face) would silently change the test
+      std::vector<global_dof_index> fixed = d.fixed, both;
+      std::sort(fixed.begin(), fixed.end());
+      std::set_intersection(fixed.begin(),
+                            fixed.end(),
+                            d.loaded.begin(),
+                            d.loaded.end(),
+                            std::back_inserter(both));
+      if (Utilities::MPI::sum(both.size(), sim.comm) > 0)
+        throw std::invalid_argument(
+          "entries 'Boundary conditions/Fixed' or 'Pinned points' and "
+          "'Loaded boundary' = " + std::to_string(bc.loaded_boundary) +
+          ": " + std::to_string(Utilities::MPI::sum(both.size(), sim.comm)) +
+          " degree(s) of freedom along " +
+          std::string(1, char('x' + bc.loaded_component)) +
+          " are both fixed and loaded; a degree of freedom takes one "
+          "condition (fix the other components, or other boundaries)");
       return d;
+    }
+
+    // The uniaxial measurements take length, cross-section and lateral
+    // planes from the bounding box: the specimen must be a box, and the
+    // loaded boundary one of its faces normal to the load.
+    bool
+    check_box_specimen(const Simulation &sim)
+    {
+      const auto  &info   = sim.mesh_info;
+      const auto  &bc     = sim.prm.boundary_conditions;
+      const double box_volume = (info.upper[0] - info.lower[0]) *
+                                (info.upper[1] - info.lower[1]) *
+                                (info.upper[2] - info.lower[2]);
+      if (std::abs(info.total_volume - box_volume) > 1e-6 * box_volume)
+        {
+          std::ostringstream m;
+          m << sim.prm.problem.type << ": the specimen (" << info.source
+            << ", volume " << info.total_volume
+            << " m^3) is not a box: its bounding box holds " << box_volume
+            << " m^3. The apparent constants and the nominal stress are "
+               "defined for a box-shaped specimen (length, cross-section and "
+               "lateral faces from the bounding box)";
+          throw std::invalid_argument(m.str());
+        }
+      const unsigned int k   = bc.loaded_component;
+      const double       tol = 1e-8 * info.lower.distance(info.upper);
+      unsigned int       off_plane = 0, on_upper = 0, on_lower = 0;
+      for (const auto &cell : sim.layout->dof_handler().active_cell_iterators())
+        if (cell->is_locally_owned())
+          for (const auto f : cell->face_indices())
+            if (cell->face(f)->at_boundary() &&
+                cell->face(f)->boundary_id() == bc.loaded_boundary)
+              for (const auto v : cell->face(f)->vertex_indices())
+                {
+                  const double c = cell->face(f)->vertex(v)[k];
+                  if (std::abs(c - info.upper[k]) <= tol)
+                    ++on_upper;
+                  else if (std::abs(c - info.lower[k]) <= tol)
+                    ++on_lower;
+                  else
+                    ++off_plane;
+                }
+      off_plane = Utilities::MPI::sum(off_plane, sim.comm);
+      on_upper  = Utilities::MPI::sum(on_upper, sim.comm);
+      on_lower  = Utilities::MPI::sum(on_lower, sim.comm);
+      if (off_plane > 0 || (on_upper > 0 && on_lower > 0))
+        throw std::invalid_argument(
+          "entry 'Boundary conditions/Loaded boundary' = " +
+          std::to_string(bc.loaded_boundary) +
+          ": the loaded boundary must be a face of the specimen's bounding "
+          "box normal to 'Loaded component' = " + std::string(1, char('x' + k)) +
+          "; " + std::to_string(off_plane) +
+          " of its face vertices lie off the planes " +
+          std::string(1, char('x' + k)) + " = min or max");
+      return true;
     }
 
     // What both problems set up: the Dirichlet DoFs, the solver, the
@@ -55,12 +132,13 @@ namespace clbc::problems
     struct Specimen
     {
       explicit Specimen(Simulation &sim)
-        : solver(*sim.lattice,
+        : box_checked(check_box_specimen(sim))
+        , solver(*sim.lattice,
                  sim.prm.solver,
                  dirichlet_dofs(sim),
                  sim.log,
                  sim.prm.output.verbosity)
-        , u(sim.lattice->make_vector())
+        , u(sim.layout->make_vector())
       {
         const unsigned int k = sim.prm.boundary_conditions.loaded_component;
         length               = sim.mesh_info.upper[k] - sim.mesh_info.lower[k];
@@ -70,6 +148,7 @@ namespace clbc::problems
             area *= sim.mesh_info.upper[d] - sim.mesh_info.lower[d];
       }
 
+      bool                  box_checked;
       solvers::StaticSolver solver;
       lattice::Vector       u;
       double                length, area;
@@ -80,18 +159,18 @@ namespace clbc::problems
                 const solvers::PathStatistics &s,
                 const solvers::StaticSolver   &solver)
     {
-      results.set("load_steps", s.steps);
-      results.set("cutbacks", s.cutbacks);
-      results.set("newton_iterations", s.newton_iterations);
-      results.set("linear_iterations", s.linear_iterations);
-      results.set("last_newton_residual_history", solver.residual_history());
+      results["load_steps"] = s.steps;
+      results["cutbacks"] = s.cutbacks;
+      results["newton_iterations"] = s.newton_iterations;
+      results["linear_iterations"] = s.linear_iterations;
+      results["last_newton_residual_history"] = solver.residual_history();
       const auto &t     = solver.timings();
-      io::Json   &times = results.object("timings_rank0");
-      times.set("assembly_s", t.assembly);
-      times.set("assemblies", t.n_assemblies);
-      times.set("linear_solve_s", t.linear);
-      times.set("residual_s", t.residual);
-      times.set("residual_evaluations", t.n_residuals);
+      io::Json   &times = results["timings_rank0"];
+      times["assembly_s"] = t.assembly;
+      times["assemblies"] = t.n_assemblies;
+      times["linear_solve_s"] = t.linear;
+      times["residual_s"] = t.residual;
+      times["residual_evaluations"] = t.n_residuals;
     }
   } // namespace
 
@@ -123,7 +202,7 @@ namespace clbc::problems
     const double strain = bc.prescribed_displacement / length;
     const double force  = solver.reaction(u);
     const double E      = force / area / strain;
-    results.set("apparent_young_modulus", E);
+    results["apparent_young_modulus"] = E;
     regression.emplace_back("apparent_young_modulus_GPa",
                             fixed_format("%.4f", E / 1e9));
     std::vector<double> nus;
@@ -140,17 +219,17 @@ namespace clbc::problems
           const double nu    = -(hi - lo) / width / strain;
           const std::string name =
             std::string("apparent_poisson_ratio_") + char('x' + l);
-          results.set(name, nu);
+          results[name] = nu;
           regression.emplace_back(name, fixed_format("%.5f", nu));
           nus.push_back(nu);
         }
-    results.set("apparent_poisson_ratio", 0.5 * (nus[0] + nus[1]));
-    results.set("n_cells", sim.mesh_info.n_cells);
-    results.set("reaction_force", force);
+    results["apparent_poisson_ratio"] = 0.5 * (nus[0] + nus[1]);
+    results["n_cells"] = sim.mesh_info.n_cells;
+    results["reaction_force"] = force;
     // Clapeyron: W = F delta / 2 for a linear response (a check of energy,
     // forces and reaction against each other)
-    results.set("strain_energy", solver.strain_energy(u));
-    results.set("work_of_load", 0.5 * force * bc.prescribed_displacement);
+    results["strain_energy"] = solver.strain_energy(u);
+    results["work_of_load"] = 0.5 * force * bc.prescribed_displacement;
     record_path(results, stats, solver);
     regression.emplace_back("n_cells", std::to_string(sim.mesh_info.n_cells));
     std::string ids;
@@ -158,10 +237,10 @@ namespace clbc::problems
       ids += (ids.empty() ? "" : ",") + std::to_string(id);
     regression.emplace_back("material_ids", ids);
     sim.log << "  E* = " << E / 1e9 << " GPa (input "
-            << prm.material.young_modulus / 1e9 << "), nu_"
+            << prm.material.default_material.young_modulus / 1e9 << "), nu_"
             << char('x' + (k == 0 ? 1 : 0)) << "* = " << nus[0] << ", nu_"
             << char('x' + (k == 2 ? 1 : 2)) << "* = " << nus[1] << " (input "
-            << prm.material.poisson_ratio << ")" << std::endl;
+            << prm.material.default_material.poisson_ratio << ")" << std::endl;
 
     if (prm.mesh.input_file.empty())
       sim.log
@@ -172,7 +251,7 @@ namespace clbc::problems
     if (prm.output.write_vtu)
       {
         io::VtuOutput vtu(prm.output.directory, sim.comm);
-        auto          ug = sim.lattice->make_ghosted_vector();
+        auto          ug = sim.layout->make_ghosted_vector();
         ug               = u;
         vtu.write(*sim.lattice, ug, 1, bc.prescribed_displacement);
       }
@@ -188,7 +267,7 @@ namespace clbc::problems
     Specimen     specimen(sim);
     auto        &solver = specimen.solver;
     auto        &u      = specimen.u;
-    auto         ug     = sim.lattice->make_ghosted_vector();
+    auto         ug     = sim.layout->make_ghosted_vector();
     const double length = specimen.length, area = specimen.area;
 
     std::unique_ptr<io::VtuOutput> vtu;
@@ -243,11 +322,11 @@ namespace clbc::problems
       },
       stats);
     write_curve();
-    results.set("peak_stress", peak);
-    results.set("strain_at_peak", strain_at_peak);
-    results.set("past_peak", past_peak);
-    results.set("load_path_completed", followed);
-    results.set("n_cells", sim.mesh_info.n_cells);
+    results["peak_stress"] = peak;
+    results["strain_at_peak"] = strain_at_peak;
+    results["past_peak"] = past_peak;
+    results["load_path_completed"] = followed;
+    results["n_cells"] = sim.mesh_info.n_cells;
     record_path(results, stats, solver);
     regression.emplace_back("peak_stress_MPa",
                             fixed_format("%.3f", peak / 1e6));

@@ -17,7 +17,7 @@ namespace clbc::solvers
   using namespace dealii;
 
   StaticSolver::StaticSolver(lattice::Lattice           &lattice,
-                             const io::SolverParameters &prm,
+                             const SolverParameters     &prm,
                              const DirichletDofs        &dirichlet,
                              const ConditionalOStream   &log,
                              const unsigned int          verbosity)
@@ -27,18 +27,18 @@ namespace clbc::solvers
     , log(log)
     , verbosity(verbosity)
   {
-    const auto n_dofs = lat.dof_handler().n_dofs();
+    const auto n_dofs = lat.layout().dof_handler().n_dofs();
     use_direct =
       prm.linear_solver == "direct" ||
       (prm.linear_solver == "auto" && n_dofs <= prm.direct_solver_max_dofs);
-    ghosted = lat.make_ghosted_vector();
-    g       = lat.make_vector();
-    rhs     = lat.make_vector();
-    du      = lat.make_vector();
+    ghosted = lat.layout().make_ghosted_vector();
+    g       = lat.layout().make_vector();
+    rhs     = lat.layout().make_vector();
+    du      = lat.layout().make_vector();
     make_constraints(0., ghosted, constraints);
-    lat.reinit_matrix(constraints, K);
+    lattice::reinit_matrix(lat.layout(), constraints, K);
     if (!use_direct)
-      rigid_modes = lat.rigid_body_modes();
+      rigid_modes = lattice::rigid_body_modes(lat.layout());
   }
 
   namespace
@@ -64,7 +64,7 @@ namespace clbc::solvers
                                  AffineConstraints<double> &c) const
   {
     c.clear();
-    c.reinit(lat.locally_relevant_dofs());
+    c.reinit(lat.layout().locally_relevant_dofs());
     double max_inh = 0.;
     auto   add     = [&](global_dof_index d, double target) {
       if (c.is_constrained(d))
@@ -80,7 +80,7 @@ namespace clbc::solvers
     for (const auto d : dirichlet.loaded)
       add(d, load_value);
     c.close();
-    return Utilities::MPI::max(max_inh, lat.communicator());
+    return Utilities::MPI::max(max_inh, lat.layout().communicator());
   }
 
   double
@@ -181,7 +181,7 @@ namespace clbc::solvers
 
         {
           ScopedTimer t{time.assembly};
-          lat.assemble(ghosted, constraints, K, rhs);
+          lattice::assemble(lat, ghosted, constraints, K, rhs);
           ++time.n_assemblies;
         }
         try
@@ -314,8 +314,8 @@ namespace clbc::solvers
     lat.gradient(ghosted, g);
     double sum = 0.;
     for (const auto d : dirichlet.loaded)
-      if (lat.locally_owned_dofs().is_element(d))
+      if (lat.layout().locally_owned_dofs().is_element(d))
         sum += g(d);
-    return Utilities::MPI::sum(sum, lat.communicator());
+    return Utilities::MPI::sum(sum, lat.layout().communicator());
   }
 } // namespace clbc::solvers

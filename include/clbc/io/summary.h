@@ -1,56 +1,14 @@
-// summary.json: a run's key results and what produced them. A small ordered
-// JSON object writer (values: numbers, strings, booleans, arrays, objects).
+// summary.json: a run's key results and what produced them, as one ordered
+// JSON object (nlohmann::json, Debian's nlohmann-json3-dev).
 #ifndef clbc_io_summary_h
 #define clbc_io_summary_h
 
-#include <memory>
-#include <string>
-#include <utility>
-#include <vector>
+#include <nlohmann/json.hpp>
 
 namespace clbc::io
 {
-  class Json
-  {
-  public:
-    Json &
-    set(const std::string &key, double value);
-    Json &
-    set(const std::string &key, int value);
-    Json &
-    set(const std::string &key, unsigned int value);
-    Json &
-    set(const std::string &key, bool value);
-    Json &
-    set(const std::string &key, const std::string &value);
-    Json &
-    set(const std::string &key, const char *value);
-    Json &
-    set(const std::string &key, const std::vector<double> &values);
-    Json &
-    set(const std::string &key, const std::vector<std::string> &values);
-    /// A nested object, created on first use.
-    Json &
-    object(const std::string &key);
-
-    std::string
-    dump(int indent = 0) const;
-
-  private:
-    // key, and either a ready JSON text or a nested object
-    struct Item
-    {
-      std::string           key;
-      std::string           text;
-      std::unique_ptr<Json> child;
-    };
-    std::vector<Item> items;
-    Item &
-    slot(const std::string &key);
-  };
-
-  std::string
-  json_string(const std::string &s);
+  /// Keys keep their insertion order, so summary.json reads top-down.
+  using Json = nlohmann::ordered_json;
 } // namespace clbc::io
 
 #endif

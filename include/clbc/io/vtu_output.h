@@ -17,14 +17,29 @@ namespace clbc::io
     /// Files go to `directory`/vtu, the series to `directory`/solution.pvd.
     VtuOutput(const std::string &directory, MPI_Comm comm);
 
-    /// Writes step `step` at pseudo-time `time` (load value or time).
+    /// Writes step `step` at pseudo-time `time` (load value or time): the
+    /// displacement, the per-cell fields and (dynamic runs) the velocity.
     void
     write(const lattice::Lattice &lattice,
           const lattice::Vector  &u_ghosted,
           unsigned int            step,
           double                  time);
+    void
+    write(const lattice::Lattice             &lattice,
+          const lattice::DistributedVector   &u_ghosted,
+          const lattice::DistributedVector   &v_ghosted,
+          unsigned int                        step,
+          double                              time);
 
   private:
+    template <class VectorType>
+    void
+    write_step(const lattice::Lattice &lattice,
+               const VectorType       &u_ghosted,
+               const VectorType       *v_ghosted,
+               unsigned int            step,
+               double                  time);
+
     std::string                                 directory;
     MPI_Comm                                    comm;
     std::vector<std::pair<double, std::string>> series;

@@ -1,143 +1,116 @@
-// The bridge between deal.II and the model: DoF distribution on the simplex
-// mesh, and the flat per-cell arrays the force loop and the stiffness assembly
-// run on. Built once; the hot loops never touch the triangulation again.
+// The lattice on the mesh: per-cell and per-edge flat arrays (the model's
+// TetLattice) with the cells' materials, calibrated constants and lumped
+// masses, and the internal forces on them. The hot loops never touch the
+// triangulation again.
 #ifndef clbc_lattice_lattice_h
 #define clbc_lattice_lattice_h
 
-#include <clbc/io/parameters.h>
+#include <clbc/lattice/dof_layout.h>
+#include <clbc/lattice/material_parameters.h>
 #include <clbc/model/force_loop.h>
 #include <clbc/model/potential.h>
 
-#include <deal.II/distributed/fully_distributed_tria.h>
-#include <deal.II/dofs/dof_handler.h>
-#include <deal.II/fe/fe_system.h>
-#include <deal.II/lac/affine_constraints.h>
-#include <deal.II/lac/trilinos_sparse_matrix.h>
-#include <deal.II/lac/trilinos_vector.h>
-
-#include <memory>
 #include <variant>
+#include <vector>
 
 namespace clbc::lattice
 {
-  using dealii::types::global_dof_index;
-  using Vector = dealii::TrilinosWrappers::MPI::Vector;
-  using Matrix = dealii::TrilinosWrappers::SparseMatrix;
-
-  using Potential = std::variant<model::NonlinearSW, model::LinearSW>;
-
-  Potential
-  make_potential(const io::PotentialParameters &prm);
-
-  /// Per-cell results for output and crack identification, indexed by the
-  /// triangulation's active cell index (non-owned cells hold zeros).
-  struct CellFields
-  {
-    dealii::Vector<float>
-      energy_density; // strain energy (W - W at rest) / V, J/m^3
-    dealii::Vector<float> max_stretch; // largest rt
-    dealii::Vector<float> n_broken;    // bonds past the cut-off
-    dealii::Vector<float> material_id;
-    dealii::Vector<float> rank;
-  };
+  /// One potential per material group; one potential type for all.
+  using Potentials =
+    std::variant<std::vector<model::NonlinearSW>, std::vector<model::LinearSW>>;
 
   class Lattice
   {
   public:
-    Lattice(const dealii::parallel::fullydistributed::Triangulation<3> &tria,
-            const io::Parameters                                       &prm);
+    /// `mesh_material_ids`: the distinct material ids of the whole mesh.
+    Lattice(const DofLayout                 &layout,
+            const MaterialParameters        &materials,
+            const std::vector<unsigned int> &mesh_material_ids);
 
-    const dealii::DoFHandler<3> &
-    dof_handler() const
+    const DofLayout &
+    layout() const
     {
-      return dofs;
-    }
-    const dealii::IndexSet &
-    locally_owned_dofs() const
-    {
-      return owned;
-    }
-    const dealii::IndexSet &
-    locally_relevant_dofs() const
-    {
-      return relevant;
-    }
-    MPI_Comm
-    communicator() const
-    {
-      return comm;
+      return dof_layout;
     }
     const model::TetLattice &
     arrays() const
     {
       return lat;
     }
+    const Potentials &
+    potentials() const
+    {
+      return pots;
+    }
+    /// Constants per material group (cell c is of group arrays().cell_group[c]).
+    const std::vector<MaterialConstants> &
+    materials() const
+    {
+      return groups;
+    }
+    /// The mesh material id of each group.
+    const std::vector<unsigned int> &
+    group_material_ids() const
+    {
+      return group_ids;
+    }
+    /// Per flat cell: the deal.II active cell index, reference volume |V|.
+    const std::vector<unsigned int> &
+    cell_active_index() const
+    {
+      return active_index;
+    }
+    const std::vector<double> &
+    cell_volume() const
+    {
+      return volume;
+    }
+    /// Per flat cell: the mass rho V / 4 it gives each of its particles (kg).
+    const std::vector<double> &
+    cell_particle_mass() const
+    {
+      return particle_mass;
+    }
 
-    /// A distributed vector (owned entries) and a ghosted one (relevant).
-    Vector
-    make_vector() const;
-    Vector
-    make_ghosted_vector() const;
+    /// Current positions x = X + u (3 per particle) from a ghosted vector.
+    void
+    positions(const Vector &u_ghosted, std::vector<double> &x) const;
+    void
+    positions(const DistributedVector &u_ghosted, std::vector<double> &x) const;
 
-    /// gradient = dW/du (the internal force's negative) over the locally owned
-    /// cells, summed over ranks. Returns the global strain energy W - W(rest)
-    /// (J) when asked.
+    /// Adds the internal forces -dW/dx at positions x (3 per particle) to f.
+    /// Returns the strain energy W - W(rest) of the local cells (J) when
+    /// `compute_energy`, else 0.
+    double
+    add_internal_forces(const double *x, double *f, bool compute_energy);
+
+    /// gradient = dW/du over the locally owned cells, summed over ranks (the
+    /// static solver's residual). Returns the global strain energy when
+    /// asked.
     double
     gradient(const Vector &u_ghosted,
              Vector       &gradient,
              bool          compute_energy = false);
 
-    /// The exact tangent stiffness K = d2W/du2 and rhs = -dW/du, with the
-    /// constraints applied (deal.II's distribute_local_to_global).
-    void
-    assemble(const Vector                            &u_ghosted,
-             const dealii::AffineConstraints<double> &constraints,
-             Matrix                                  &K,
-             Vector                                  &rhs);
-
-    /// Initialises K's sparsity for the given constraints.
-    void
-    reinit_matrix(const dealii::AffineConstraints<double> &constraints,
-                  Matrix                                  &K) const;
-
-    /// The six rigid-body modes at the locally owned DoFs, in the row map's
-    /// local order: 6 x n_owned doubles (what ML's null space wants).
-    std::vector<double>
-    rigid_body_modes() const;
-
-    CellFields
-    cell_fields(const Vector &u_ghosted) const;
-
+    /// The lumped mass of each DoF (kg): rho V / 4 from each cell of its
+    /// particle, summed over ranks (owned entries valid).
+    DistributedVector
+    lumped_mass() const;
 
   private:
-    void
-    gather_positions(const Vector &u_ghosted);
-
-    MPI_Comm              comm;
-    dealii::FESystem<3>   fe;
-    dealii::DoFHandler<3> dofs;
-    dealii::IndexSet      owned, relevant;
-    Potential             potential;
-    model::TetLattice     lat;
-    model::EdgeScratch    scratch;
-
-    // per node: 3 global DoFs, and their local ids in a ghosted vector's map
-    std::vector<global_dof_index> node_dofs;
-    std::vector<int>              node_ghost_lid;
-    // scatter: local index in an owned vector's map (-1 for DoFs owned
-    // elsewhere, which go through ghost_dofs / ghost_entries)
-    std::vector<int>              node_owned_lid;
+    const DofLayout               &dof_layout;
+    Potentials                     pots;
+    std::vector<MaterialConstants> groups;
+    std::vector<unsigned int>      group_ids;
+    model::TetLattice              lat;
+    model::EdgeScratch             scratch;
+    std::vector<unsigned int>      active_index;
+    std::vector<double>            volume, particle_mass;
+    std::vector<double>            x, f; // scratch of gradient()
+    // scatter of gradient(): DoFs owned elsewhere
     std::vector<global_dof_index> ghost_dofs;
     std::vector<unsigned int>     ghost_entries;
     std::vector<double>           ghost_values;
-    // per flat cell: 12 global DoFs, the deal.II active cell index, |V|
-    std::vector<global_dof_index> cell_dofs;
-    std::vector<unsigned int>     cell_active_index;
-    std::vector<double>           cell_volume;
-    std::vector<unsigned char>    cell_material;
-
-    std::vector<double> x; // current positions, 3 per node
-    std::vector<double> f; // scratch forces, 3 per node
   };
 } // namespace clbc::lattice
 

@@ -3,7 +3,7 @@
 #ifndef clbc_mesh_mesh_builder_h
 #define clbc_mesh_mesh_builder_h
 
-#include <clbc/io/parameters.h>
+#include <clbc/mesh/mesh_parameters.h>
 
 #include <deal.II/distributed/fully_distributed_tria.h>
 #include <deal.II/grid/tria.h>
@@ -41,7 +41,7 @@ namespace clbc::mesh
   /// meshed through the Gmsh API into `scratch_directory`. Throws
   /// std::runtime_error naming the file and what is wrong.
   void
-  make_serial_mesh(const io::MeshParameters &prm,
+  make_serial_mesh(const MeshParameters &prm,
                    Triangulation<3>         &tria,
                    const std::string        &scratch_directory);
 

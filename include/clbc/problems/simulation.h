@@ -3,9 +3,10 @@
 #ifndef clbc_problems_simulation_h
 #define clbc_problems_simulation_h
 
-#include <clbc/io/parameters.h>
 #include <clbc/io/summary.h>
+#include <clbc/lattice/dof_layout.h>
 #include <clbc/lattice/lattice.h>
+#include <clbc/problems/problem_parameters.h>
 #include <clbc/mesh/mesh_builder.h>
 
 #include <deal.II/base/conditional_ostream.h>
@@ -20,21 +21,30 @@ namespace clbc::problems
   class Simulation
   {
   public:
-    Simulation(const io::Parameters       &prm,
+    Simulation(const Parameters           &prm,
                MPI_Comm                    comm,
                dealii::ConditionalOStream &log);
 
-    const io::Parameters                                &prm;
+    const Parameters                                    &prm;
     MPI_Comm                                             comm;
     dealii::ConditionalOStream                          &log;
     mesh::MeshInfo                                       mesh_info;
     dealii::parallel::fullydistributed::Triangulation<3> tria;
+    std::unique_ptr<lattice::DofLayout>                  layout;
     std::unique_ptr<lattice::Lattice>                    lattice;
 
     /// Locally relevant DoFs of `component` on faces with `boundary_id`,
     /// sorted and unique. Throws if no rank has any (naming `entry`).
     std::vector<global_dof_index>
     boundary_dofs(unsigned int       boundary_id,
+                  unsigned int       component,
+                  const std::string &entry) const;
+
+    /// Locally relevant DoFs of `component` at the vertices of node set
+    /// `name` ('Mesh/Node sets'). Throws naming `entry` if the set is unknown
+    /// or selects no vertex on any rank.
+    std::vector<global_dof_index>
+    node_set_dofs(const std::string &name,
                   unsigned int       component,
                   const std::string &entry) const;
 

@@ -5,8 +5,9 @@
 #ifndef clbc_solvers_static_solver_h
 #define clbc_solvers_static_solver_h
 
-#include <clbc/io/parameters.h>
 #include <clbc/lattice/lattice.h>
+#include <clbc/lattice/stiffness.h>
+#include <clbc/solvers/static_solver_parameters.h>
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/lac/trilinos_precondition.h>
@@ -45,7 +46,7 @@ namespace clbc::solvers
   {
   public:
     StaticSolver(lattice::Lattice                 &lattice,
-                 const io::SolverParameters       &prm,
+                 const SolverParameters           &prm,
                  const DirichletDofs              &dirichlet,
                  const dealii::ConditionalOStream &log,
                  unsigned int                      verbosity);
@@ -106,7 +107,7 @@ namespace clbc::solvers
     solve_linear(Vector &du, const Vector &rhs);
 
     lattice::Lattice                 &lat;
-    const io::SolverParameters       &prm;
+    const SolverParameters           &prm;
     DirichletDofs                     dirichlet;
     const dealii::ConditionalOStream &log;
     unsigned int                      verbosity;

@@ -1,0 +1,114 @@
+// The crack bookkeeping of a dynamic run (paper Eq. 39, post-processing only:
+// it never changes the forces). Every few steps: the over-stretched cells (at
+// least 3 of 6 bonds beyond rt = 1 + 10 eps_t of the cell's material), their
+// crack facets (model::crack_facet, in the reference configuration, so the
+// area is a material measure), the crack area A(t), the apparent crack speed
+// dA/dt over 15 steps divided by the thickness, the crack tip and the
+// initiation time and place.
+#ifndef clbc_fracture_crack_tracker_h
+#define clbc_fracture_crack_tracker_h
+
+#include <clbc/fracture/fracture_parameters.h>
+#include <clbc/lattice/lattice.h>
+#include <clbc/model/crack_facet.h>
+
+#include <deal.II/base/point.h>
+
+#include <deque>
+#include <utility>
+#include <vector>
+
+namespace clbc::fracture
+{
+  /// A crack facet of a local cell.
+  struct Facet
+  {
+    model::CrackFacet geometry;
+    double            time_appeared; // s, when the cell was first over-stretched
+    double            damage;        // fraction of the cell's bonds past the cut-off
+    unsigned int      cell;          // flat cell index
+  };
+
+  class CrackTracker
+  {
+  public:
+    CrackTracker(const lattice::Lattice   &lattice,
+                 const FractureParameters &prm,
+                 double                    dt);
+
+    /// Checks every local cell at positions x (3 per particle) at time t
+    /// after `step` steps; collective. Call every 'Check interval' steps.
+    void
+    observe(const std::vector<double> &x, double t, unsigned int step);
+
+    // Global results of the last observation.
+    double
+    area() const
+    {
+      return area_;
+    }
+    unsigned int
+    n_overstretched() const
+    {
+      return n_over;
+    }
+    /// (A(t) - A(t - 15 dt)) / (15 dt) / thickness (m/s); 0 until 15 steps
+    /// have been observed.
+    double
+    speed() const
+    {
+      return speed_;
+    }
+    double
+    max_speed() const
+    {
+      return max_speed_;
+    }
+    /// The facet centroid farthest from the notch tip along the tip
+    /// direction; NaN while there is no crack.
+    const dealii::Point<3> &
+    tip() const
+    {
+      return tip_;
+    }
+    bool
+    initiated() const
+    {
+      return initiated_;
+    }
+    double
+    initiation_time() const
+    {
+      return initiation_time_;
+    }
+    /// Area-weighted centroid of the first observed facets.
+    const dealii::Point<3> &
+    initiation_position() const
+    {
+      return initiation_position_;
+    }
+    /// The local cells' facets at the last observation.
+    const std::vector<Facet> &
+    facets() const
+    {
+      return local_facets;
+    }
+
+  private:
+    const lattice::Lattice        &lat;
+    const FractureParameters      &prm;
+    const double                   dt;
+    std::vector<double>            threshold, cutoff; // per material group
+    std::vector<double>            first_time;        // per cell, NaN: never
+    std::vector<Facet>             local_facets;
+    std::deque<std::pair<unsigned int, double>> history; // (step, area)
+    double                         area_ = 0., speed_ = 0., max_speed_ = 0.;
+    unsigned int                   n_over = 0;
+    dealii::Point<3>               tip_;
+    bool                           initiated_       = false;
+    double                         initiation_time_ = 0.;
+    dealii::Point<3>               initiation_position_;
+  };
+} // namespace clbc::fracture
+
+#endif

@@ -1,0 +1,25 @@
+// The "Fracture" subsection: the crack bookkeeping (post-processing only).
+#ifndef clbc_fracture_fracture_parameters_h
+#define clbc_fracture_fracture_parameters_h
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+
+namespace clbc::fracture
+{
+  struct FractureParameters
+  {
+    double            thickness;      // m, for the apparent crack speed
+    dealii::Point<3>  notch_tip;      // m
+    dealii::Tensor<1, 3> tip_direction; // unit vector
+    unsigned int      check_interval; // steps between crack checks, divides 15
+
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+    void
+    parse_parameters(dealii::ParameterHandler &prm);
+  };
+} // namespace clbc::fracture
+
+#endif

@@ -1,0 +1,29 @@
+// The "Output" subsection: where and how often results are written.
+#ifndef clbc_io_output_parameters_h
+#define clbc_io_output_parameters_h
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <string>
+
+namespace clbc::io
+{
+  struct OutputParameters
+  {
+    std::string  directory;
+    bool         write_vtu;
+    unsigned int vtu_interval;          // load steps or time steps
+    double       output_time_interval;  // s of simulated time, 0: off
+    unsigned int series_interval;       // time steps between CSV rows
+    double       progress_interval;     // s of wall time between progress lines
+    std::string  regression_file;
+    unsigned int verbosity;
+
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+    void
+    parse_parameters(dealii::ParameterHandler &prm);
+  };
+} // namespace clbc::io
+
+#endif

@@ -1,0 +1,65 @@
+// The "Material" and "Potential" subsections: the constants a cell is
+// calibrated from, a default and per mesh material id.
+#ifndef clbc_lattice_material_parameters_h
+#define clbc_lattice_material_parameters_h
+
+#include <clbc/model/potential.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace clbc::lattice
+{
+  /// Everything a cell of one material is calibrated and identified from.
+  struct MaterialConstants
+  {
+    double                young_modulus = 10e9; // Pa
+    double                poisson_ratio = 0.2;
+    double                density       = 2400.; // kg/m^3
+    double                crack_strain  = 1.3e-4; // eps_t
+    model::NonlinearShape shape;                  // p, q, cut-off, gamma
+
+    /// A bond is over-stretched beyond rt = 1 + 10 eps_t (paper Eq. 39).
+    double
+    overstretch_threshold() const
+    {
+      return 1. + 10. * crack_strain;
+    }
+    /// c_s = sqrt(E / (2 (1 + nu) rho)) (m/s)
+    double
+    shear_wave_speed() const;
+    /// c_R = 0.9 c_s, the paper's estimate (m/s)
+    double
+    rayleigh_wave_speed() const
+    {
+      return 0.9 * shear_wave_speed();
+    }
+  };
+
+  struct MaterialParameters
+  {
+    std::string       potential_type; // "nonlinear" or "linear"
+    MaterialConstants default_material;
+    /// constants of cells with these material ids (unlisted keys inherit the
+    /// default's)
+    std::map<unsigned int, MaterialConstants> per_id;
+
+    /// The materials of a mesh whose distinct material ids are `mesh_ids`:
+    /// group index per id (in `group_of`) and the constants per group. Ids
+    /// listed in 'Per material id' get theirs; at most one id may be left
+    /// unlisted (it takes the default); throws naming the entry otherwise.
+    std::vector<MaterialConstants>
+    resolve(const std::vector<unsigned int>     &mesh_ids,
+            std::map<unsigned int, unsigned int> &group_of) const;
+
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+    void
+    parse_parameters(dealii::ParameterHandler &prm);
+  };
+} // namespace clbc::lattice
+
+#endif

@@ -1,0 +1,114 @@
+// The loads of a dynamic run mapped onto the locally owned DoFs: prescribed
+// displacements and velocities (muParser functions of x, y, z, t), tractions
+// as consistent nodal forces, and the initial velocity. Built once; each step
+// evaluates the functions only at the DoFs they act on.
+#ifndef clbc_loads_dynamic_loads_h
+#define clbc_loads_dynamic_loads_h
+
+#include <clbc/lattice/dof_layout.h>
+#include <clbc/loads/load_parameters.h>
+
+#include <deal.II/base/function_parser.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace clbc::loads
+{
+  using lattice::DistributedVector;
+  using lattice::global_dof_index;
+
+  class DynamicLoads
+  {
+  public:
+    /// Maps each item of `prm` onto DoFs. `dofs_of(target, component,
+    /// entry)` returns the locally relevant DoFs of a target (throwing naming
+    /// the entry if no rank has any). Throws if a DoF is prescribed twice.
+    DynamicLoads(const LoadParameters            &prm,
+                 const lattice::DofLayout        &layout,
+                 const std::function<std::vector<global_dof_index>(
+                   const Target &, unsigned int, const std::string &)> &dofs_of);
+
+    /// A prescribed DoF (locally owned), by its local index in a
+    /// distributed vector.
+    struct Prescribed
+    {
+      unsigned int     local;
+      unsigned int     item; // index into the functions
+      bool             is_velocity;
+      dealii::Point<3> position;
+    };
+    const std::vector<Prescribed> &
+    prescribed() const
+    {
+      return held;
+    }
+
+    /// Sets the prescribed DoFs of u and v at time t: displacement items
+    /// u = g(t), v = (g(t + dt) - g(t - dt)) / 2dt; velocity items v = h(t)
+    /// and, when `advance` (the central-difference update from t - dt), u
+    /// advanced by dt h(t - dt / 2).
+    void
+    apply_prescribed(double             t,
+                     double             dt,
+                     DistributedVector &u,
+                     DistributedVector &v,
+                     bool               advance) const;
+
+    /// The prescribed acceleration of each held DoF at t (m/s^2), by central
+    /// differences of its velocity: for the reaction's power.
+    double
+    prescribed_acceleration(const Prescribed &p, double t, double dt) const;
+
+    /// An owned DoF carrying traction: its share of the loaded area.
+    struct TractionDof
+    {
+      unsigned int     local;
+      unsigned int     item;
+      double           area; // m^2, a third of each adjacent triangle's
+      dealii::Point<3> position;
+    };
+    const std::vector<TractionDof> &
+    traction_dofs() const
+    {
+      return tractions;
+    }
+    /// The nodal force of a traction DoF at time t (N).
+    double
+    traction_force(const TractionDof &d, double t) const
+    {
+      return d.area * value(d.item, d.position, t);
+    }
+
+    /// The initial velocity at the owned DoFs (prescribed DoFs excluded).
+    void
+    initial_velocity(DistributedVector &v) const;
+
+    /// Per owned local index: true where the DoF is prescribed.
+    const std::vector<bool> &
+    is_prescribed() const
+    {
+      return held_mask;
+    }
+
+    /// Global count of prescribed DoFs and of traction DoFs.
+    unsigned int n_prescribed_global = 0, n_traction_global = 0;
+
+  private:
+    double
+    value(unsigned int item, const dealii::Point<3> &p, double t) const;
+
+    const lattice::DofLayout                               &layout;
+    std::vector<std::unique_ptr<dealii::FunctionParser<3>>> functions;
+    std::vector<Prescribed>                                 held;
+    std::vector<bool>                                       held_mask;
+    std::vector<TractionDof> tractions;
+    std::unique_ptr<dealii::FunctionParser<3>> v0;
+    std::vector<dealii::Point<3>>              owned_position; // per owned local index
+    std::vector<unsigned char>                 owned_component;
+  };
+} // namespace clbc::loads
+
+#endif

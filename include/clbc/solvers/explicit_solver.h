@@ -1,0 +1,161 @@
+// Explicit central differences (velocity Verlet) with lumped mass on the
+// lattice's flat arrays:
+//   v(n+1/2) = v(n) + dt/2 a(n),  u(n+1) = u(n) + dt v(n+1/2),
+//   a(n+1) = (f_int(u(n+1)) + f_ext(t(n+1))) / m,  v(n+1) = v(n+1/2) + dt/2 a(n+1)
+// with the prescribed DoFs set from their functions of time. One ghost
+// exchange of u and one of f per step, both built once. Knows nothing of
+// cracks or files.
+#ifndef clbc_solvers_explicit_solver_h
+#define clbc_solvers_explicit_solver_h
+
+#include <clbc/lattice/lattice.h>
+#include <clbc/loads/dynamic_loads.h>
+
+#include <deal.II/base/point.h>
+
+#include <vector>
+
+namespace clbc::solvers
+{
+  using lattice::DistributedVector;
+
+  /// Wall time (s, this rank) of the parts of a step.
+  struct ExplicitTimings
+  {
+    double forces = 0., communication = 0., update = 0., stability = 0.;
+  };
+
+  /// The stable time step estimate and where it is set.
+  struct StableStep
+  {
+    double           dt = 0.;       // 2 / omega_max (s)
+    dealii::Point<3> worst_cell;    // centroid of the cell with the largest bound
+    unsigned int     worst_material = 0;
+  };
+
+  class ExplicitSolver
+  {
+  public:
+    /// Integrates with the fixed time step `dt` (s).
+    ExplicitSolver(lattice::Lattice          &lattice,
+                   const loads::DynamicLoads &loads,
+                   double                     dt);
+
+    /// Changes the time step (s); call initialize() after.
+    void
+    set_time_step(double new_dt)
+    {
+      dt = new_dt;
+    }
+    double
+    time_step() const
+    {
+      return dt;
+    }
+
+    /// The state at t = 0: u = 0 but for prescribed displacements, v the
+    /// initial velocity, and the forces and accelerations there.
+    void
+    initialize();
+
+    /// One step t -> t + dt; with `compute_energy` the strain energy of the
+    /// new state is evaluated too (a little more work: output steps only).
+    void
+    step(bool compute_energy);
+
+    double
+    time() const
+    {
+      return t;
+    }
+    unsigned int
+    step_number() const
+    {
+      return n_steps;
+    }
+
+    /// Displacement with current ghosts, and velocity (owned entries).
+    const DistributedVector &
+    displacement() const
+    {
+      return u;
+    }
+    const DistributedVector &
+    velocity() const
+    {
+      return v;
+    }
+    /// A copy of the velocity with its ghosts, for output.
+    DistributedVector
+    ghosted_velocity() const;
+
+    /// Current positions X + u of the local particles (3 per particle).
+    const std::vector<double> &
+    positions() const
+    {
+      return x;
+    }
+
+    /// Global energies (collective): kinetic 1/2 v.M.v, strain W - W(rest)
+    /// of the last step computed with energy, and the work done on the body
+    /// by the prescribed DoFs' reactions and the tractions since t = 0.
+    double
+    kinetic_energy() const;
+    double
+    strain_energy() const;
+    double
+    external_work() const;
+
+    /// False when a force of the last step was NaN or infinite on any rank
+    /// (collective, checked every step).
+    bool
+    state_is_finite() const
+    {
+      return finite;
+    }
+
+    /// The stable time step of the current state (collective): 2 / omega_max
+    /// with omega_max^2 <= max over cells of (stiffness bound / particle mass).
+    StableStep
+    stable_time_step();
+
+    const ExplicitTimings &
+    timings() const
+    {
+      return time_spent;
+    }
+
+    /// Cell-steps done on this rank (cells x steps).
+    double
+    cell_steps() const
+    {
+      return double(lat.arrays().n_cells()) * n_steps;
+    }
+
+  private:
+    void
+    compute_accelerations(bool compute_energy);
+
+    lattice::Lattice          &lat;
+    const loads::DynamicLoads &loads;
+    unsigned int               n_owned;
+    DistributedVector          u, v, f;
+    std::vector<double>        inv_mass, mass, a;
+    std::vector<double>        x, f_node;
+    std::vector<unsigned int>  node_local;
+    std::vector<bool>          free_dof;
+    // the external work: the DoFs where external forces act, their
+    // displacement and force at the previous step
+    std::vector<unsigned int> work_dofs;
+    std::vector<double>       work_u, work_force;
+    double                    work_local = 0.;
+    double                    energy_local = 0.;
+    double                    dt;
+    double                    t            = 0.;
+    unsigned int              n_steps      = 0;
+    bool                      finite       = true;
+    ExplicitTimings           time_spent;
+  };
+} // namespace clbc::solvers
+
+#endif

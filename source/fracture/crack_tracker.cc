@@ -1,0 +1,113 @@
+#include <clbc/fracture/crack_tracker.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <cmath>
+#include <limits>
+
+namespace clbc::fracture
+{
+  using namespace dealii;
+
+  CrackTracker::CrackTracker(const lattice::Lattice   &lattice,
+                             const FractureParameters &prm,
+                             const double              dt)
+    : lat(lattice)
+    , prm(prm)
+    , dt(dt)
+  {
+    for (const auto &m : lat.materials())
+      {
+        threshold.push_back(m.overstretch_threshold());
+        cutoff.push_back(std::holds_alternative<std::vector<model::LinearSW>>(
+                           lat.potentials()) ?
+                           std::numeric_limits<double>::infinity() :
+                           m.shape.r0);
+      }
+    first_time.assign(lat.arrays().n_cells(),
+                      std::numeric_limits<double>::quiet_NaN());
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    tip_             = Point<3>(nan, nan, nan);
+  }
+
+  void
+  CrackTracker::observe(const std::vector<double> &x,
+                        const double               t,
+                        const unsigned int         step)
+  {
+    const auto &A = lat.arrays();
+    local_facets.clear();
+    double local_area = 0.;
+    double best_reach = -std::numeric_limits<double>::infinity();
+    Point<3> best_tip;
+    Point<3> weighted_centroid;
+    for (unsigned int c = 0; c < A.n_cells(); ++c)
+      {
+        double xc[12], il[6], rt[6];
+        A.gather_cell(c, x.data(), xc, il);
+        const int g      = A.cell_group[c];
+        int       n_over_c = 0, n_broken = 0;
+        const auto &edges = model::CellTopology::tetrahedron().edges();
+        for (int e = 0; e < 6; ++e)
+          {
+            const int i = edges[e].first, j = edges[e].second;
+            const double d0 = xc[3 * j] - xc[3 * i],
+                         d1 = xc[3 * j + 1] - xc[3 * i + 1],
+                         d2 = xc[3 * j + 2] - xc[3 * i + 2];
+            rt[e] = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2) * il[e];
+            n_over_c += rt[e] > threshold[g];
+            n_broken += rt[e] >= cutoff[g];
+          }
+        if (n_over_c < 3)
+          continue;
+        // the facet in the reference configuration
+        double Xc[12];
+        A.gather_cell(c, A.X.data(), Xc, il);
+        Facet f;
+        if (!model::crack_facet(Xc, rt, threshold[g], f.geometry))
+          continue;
+        if (std::isnan(first_time[c]))
+          first_time[c] = t;
+        f.time_appeared = first_time[c];
+        f.damage        = n_broken / 6.;
+        f.cell          = c;
+        local_area += f.geometry.area;
+        const Point<3> centroid(f.geometry.centroid[0],
+                                f.geometry.centroid[1],
+                                f.geometry.centroid[2]);
+        weighted_centroid += f.geometry.area * centroid;
+        const double reach = (centroid - prm.notch_tip) * prm.tip_direction;
+        if (reach > best_reach)
+          best_reach = reach, best_tip = centroid;
+        local_facets.push_back(f);
+      }
+
+    const MPI_Comm comm = lat.layout().communicator();
+    area_  = Utilities::MPI::sum(local_area, comm);
+    n_over = Utilities::MPI::sum(static_cast<unsigned int>(local_facets.size()), comm);
+    const auto reach = Utilities::MPI::min_max_avg(best_reach, comm);
+    if (n_over > 0)
+      {
+        std::vector<double> p{best_tip[0], best_tip[1], best_tip[2]};
+        p    = Utilities::MPI::broadcast(comm, p, reach.max_index);
+        tip_ = Point<3>(p[0], p[1], p[2]);
+      }
+    if (n_over > 0 && !initiated_)
+      {
+        initiated_       = true;
+        initiation_time_ = t;
+        for (unsigned int k = 0; k < 3; ++k)
+          initiation_position_[k] =
+            Utilities::MPI::sum(weighted_centroid[k], comm) / area_;
+      }
+
+    // speed over 15 steps: the observation 15 steps back
+    history.emplace_back(step, area_);
+    while (history.size() > 1 && history.front().first + 15 < step)
+      history.pop_front();
+    speed_ = 0.;
+    if (history.front().first + 15 == step)
+      speed_ = (area_ - history.front().second) / (15. * dt) / prm.thickness;
+    max_speed_ = std::max(max_speed_, speed_);
+  }
+} // namespace clbc::fracture

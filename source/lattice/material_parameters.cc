@@ -1,0 +1,227 @@
+#include <clbc/io/parameter_parsing.h>
+#include <clbc/lattice/material_parameters.h>
+
+#include <deal.II/base/utilities.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace clbc::lattice
+{
+  using namespace dealii::Patterns;
+  using dealii::ParameterHandler;
+
+  double
+  MaterialConstants::shear_wave_speed() const
+  {
+    return std::sqrt(young_modulus / (2. * (1. + poisson_ratio) * density));
+  }
+
+  namespace
+  {
+    // Physically possible constants; `where` names the entry.
+    void
+    validate(const MaterialConstants &m,
+             const std::string       &type,
+             const std::string       &where)
+    {
+      try
+        {
+          model::validate_elastic_constants(m.young_modulus, m.poisson_ratio);
+          if (type == "nonlinear")
+            model::validate(m.shape);
+        }
+      catch (const std::exception &e)
+        {
+          throw std::invalid_argument(where + ": " + e.what());
+        }
+      if (!(m.density > 0.) || !std::isfinite(m.density))
+        io::reject(where + "Density",
+                   std::to_string(m.density),
+                   "must be a finite number > 0 (kg/m^3)");
+      if (!(m.crack_strain > 0.) || !std::isfinite(m.crack_strain))
+        io::reject(where + "Crack strain",
+                   std::to_string(m.crack_strain),
+                   "must be a finite number > 0 (eps_t, dimensionless)");
+    }
+  } // namespace
+
+  void
+  MaterialParameters::declare_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Material");
+    prm.declare_entry(
+      "Young modulus",
+      "10e9",
+      Double(),
+      "Young's modulus E of the continuum the lattice reproduces (Pa), > 0.");
+    prm.declare_entry(
+      "Poisson ratio",
+      "0.2",
+      Double(),
+      "Poisson's ratio nu (dimensionless), -1 < nu < 1/2. The three-body "
+      "constant vanishes at nu = 1/4 and is negative above.");
+    prm.declare_entry("Density",
+                      "2400",
+                      Double(),
+                      "Mass density (kg/m^3), > 0; gives the lumped mass "
+                      "rho V / 4 per particle of each cell.");
+    prm.declare_entry(
+      "Crack strain",
+      "1.3e-4",
+      Double(),
+      "eps_t, the strain at the peak of the uniaxial stress-strain curve "
+      "(dimensionless, > 0): a cell with at least 3 of its 6 bonds stretched "
+      "beyond rt = 1 + 10 eps_t is over-stretched and holds a crack facet "
+      "(paper Eq. 39). Post-processing only: it never changes the forces.");
+    prm.declare_entry(
+      "Per material id",
+      "",
+      Anything(),
+      "Constants of other materials, by the mesh's material id (Gmsh physical "
+      "volume tag): a semicolon-separated list of 'id: key = value, key = "
+      "value', keys among Young modulus, Poisson ratio, Density, Crack strain "
+      "and the Potential entries p, q, Cut-off, gamma; unlisted keys take the "
+      "values above. E.g. '2: Young modulus = 31.4e9, Cut-off = 1.0144'. Cells "
+      "of an id not listed take the values above; at most one id of the mesh "
+      "may be unlisted.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Potential");
+    prm.declare_entry(
+      "Type",
+      "nonlinear",
+      Selection("nonlinear|linear"),
+      "'nonlinear': the modified Stillinger-Weber potential with cut-off "
+      "(paper Eq. 3), which fractures; 'linear': its harmonic version "
+      "(Eq. 4), purely elastic. One type for all materials.");
+    prm.declare_entry("p",
+                      "12",
+                      Double(),
+                      "Repulsive exponent of the two-body term, p > q.");
+    prm.declare_entry("q",
+                      "6",
+                      Double(),
+                      "Attractive exponent of the two-body term, q > 0.");
+    prm.declare_entry(
+      "Cut-off",
+      "1.05",
+      Double(),
+      "Normalised cut-off r0 (bond length / reference length), > 1: a bond "
+      "at or beyond it carries no force, nor do the angles it spans.");
+    prm.declare_entry("gamma",
+                      "0.8",
+                      Double(),
+                      "Decay constant of the three-body term, > 0.");
+    prm.leave_subsection();
+  }
+
+  void
+  MaterialParameters::parse_parameters(ParameterHandler &prm)
+  {
+    MaterialConstants &m = default_material;
+    prm.enter_subsection("Potential");
+    potential_type = prm.get("Type");
+    m.shape.p      = prm.get_double("p");
+    m.shape.q      = prm.get_double("q");
+    m.shape.r0     = prm.get_double("Cut-off");
+    m.shape.gamma  = prm.get_double("gamma");
+    prm.leave_subsection();
+    prm.enter_subsection("Material");
+    m.young_modulus = prm.get_double("Young modulus");
+    m.poisson_ratio = prm.get_double("Poisson ratio");
+    m.density       = prm.get_double("Density");
+    m.crack_strain  = prm.get_double("Crack strain");
+    const std::string list = prm.get("Per material id");
+    prm.leave_subsection();
+    validate(m, potential_type, "Material/");
+
+    per_id.clear();
+    const std::string entry = "Material/Per material id";
+    for (const auto &f :
+         io::split_items(list, 2, entry, "2: Young modulus = 31.4e9, Cut-off = 1.0144"))
+      {
+        unsigned int id = 0;
+        try
+          {
+            const int i = std::stoi(f[0]);
+            if (i < 0 || i > 255 || std::to_string(i) != f[0])
+              throw std::invalid_argument("");
+            id = i;
+          }
+        catch (...)
+          {
+            io::reject(entry, f[0], "'" + f[0] + "' is not a material id (0 to 255)");
+          }
+        if (per_id.count(id))
+          io::reject(entry, f[0], "material id " + f[0] + " is listed twice");
+        MaterialConstants c = m;
+        for (const auto &kv : dealii::Utilities::split_string_list(f[1], ','))
+          {
+            const auto        eq  = kv.find('=');
+            const std::string key = dealii::Utilities::trim(kv.substr(0, eq));
+            if (eq == std::string::npos)
+              io::reject(entry, kv, "expected 'key = value'");
+            const double v = io::parse_number(kv.substr(eq + 1), entry, kv);
+            if (key == "Young modulus")
+              c.young_modulus = v;
+            else if (key == "Poisson ratio")
+              c.poisson_ratio = v;
+            else if (key == "Density")
+              c.density = v;
+            else if (key == "Crack strain")
+              c.crack_strain = v;
+            else if (key == "p")
+              c.shape.p = v;
+            else if (key == "q")
+              c.shape.q = v;
+            else if (key == "Cut-off")
+              c.shape.r0 = v;
+            else if (key == "gamma")
+              c.shape.gamma = v;
+            else
+              io::reject(entry,
+                         kv,
+                         "unknown key '" + key +
+                           "'; valid: Young modulus, Poisson ratio, Density, "
+                           "Crack strain, p, q, Cut-off, gamma");
+          }
+        validate(c, potential_type, entry + " (id " + f[0] + ") ");
+        per_id[id] = c;
+      }
+  }
+
+  std::vector<MaterialConstants>
+  MaterialParameters::resolve(const std::vector<unsigned int>      &mesh_ids,
+                              std::map<unsigned int, unsigned int> &group_of) const
+  {
+    std::vector<MaterialConstants> groups;
+    std::vector<unsigned int>      unlisted;
+    group_of.clear();
+    for (const unsigned int id : mesh_ids)
+      {
+        const auto it = per_id.find(id);
+        if (it == per_id.end())
+          unlisted.push_back(id);
+        group_of[id] = groups.size();
+        groups.push_back(it == per_id.end() ? default_material : it->second);
+      }
+    for (const auto &[id, c] : per_id)
+      if (group_of.count(id) == 0)
+        throw std::invalid_argument(
+          "entry 'Material/Per material id' lists material id " +
+          std::to_string(id) + ", but no cell of the mesh has it");
+    if (unlisted.size() > 1)
+      {
+        std::string ids;
+        for (const auto id : unlisted)
+          ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+        throw std::invalid_argument(
+          "the mesh has cells of material ids " + ids +
+          " and none of them is listed in 'Material/Per material id': give "
+          "each material its constants there (at most one id may take the "
+          "default 'Material/...' values)");
+      }
+    return groups;
+  }
+} // namespace clbc::lattice

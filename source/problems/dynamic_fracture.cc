@@ -1,0 +1,366 @@
+#include <clbc/fracture/crack_tracker.h>
+#include <clbc/io/crack_surface_output.h>
+#include <clbc/io/csv_series.h>
+#include <clbc/io/vtu_output.h>
+#include <clbc/loads/dynamic_loads.h>
+#include <clbc/problems/dynamic_fracture.h>
+#include <clbc/solvers/explicit_solver.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+
+namespace clbc::problems
+{
+  using namespace dealii;
+
+  namespace
+  {
+    using Clock = std::chrono::steady_clock;
+
+    double
+    seconds_since(const Clock::time_point t0)
+    {
+      return std::chrono::duration<double>(Clock::now() - t0).count();
+    }
+
+    std::string
+    fixed_format(const char *format, double v)
+    {
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), format, v);
+      return buf;
+    }
+
+    std::string
+    describe_point(const Point<3> &p)
+    {
+      std::ostringstream m;
+      m << "(" << p[0] << ", " << p[1] << ", " << p[2] << ") m";
+      return m.str();
+    }
+  } // namespace
+
+  bool
+  run_dynamic_fracture(Simulation      &sim,
+                       io::Json        &results,
+                       RegressionLines &regression)
+  {
+    const auto    &prm  = sim.prm;
+    const MPI_Comm comm = sim.comm;
+    auto          &log  = sim.log;
+
+    const loads::DynamicLoads loads(
+      prm.loads,
+      *sim.layout,
+      [&](const loads::Target &target, unsigned int c, const std::string &entry) {
+        return target.is_boundary ?
+                 sim.boundary_dofs(target.boundary_id, c, entry) :
+                 sim.node_set_dofs(target.node_set, c, entry);
+      });
+    log << "Dynamic fracture: " << loads.n_prescribed_global
+        << " prescribed degrees of freedom, " << loads.n_traction_global
+        << " loaded by tractions" << std::endl;
+
+    // the time step: the user's, checked against the initial state's bound
+    const auto            &tp = prm.time;
+    solvers::ExplicitSolver solver(*sim.lattice,
+                                   loads,
+                                   tp.time_step > 0. ? tp.time_step : 1e-12);
+    solver.initialize();
+    const auto initial = solver.stable_time_step();
+    double     dt      = tp.time_step;
+    if (dt == 0.)
+      dt = tp.safety_factor * initial.dt;
+    else if (dt > tp.safety_factor * initial.dt)
+      {
+        std::ostringstream m;
+        m << "entry 'Time/Time step' = " << dt << " s is above the stable "
+          << "estimate of the initial state: " << tp.safety_factor
+          << " ('Time/Safety factor') x " << initial.dt << " s = "
+          << tp.safety_factor * initial.dt << " s, set by the cell at "
+          << describe_point(initial.worst_cell) << " (material id "
+          << initial.worst_material
+          << "); choose a step at most that, or 0 for it";
+        if (!tp.allow_unstable)
+          throw std::invalid_argument(m.str() +
+                                      " ('Time/Allow unstable time step' "
+                                      "runs it anyway)");
+        log << "  warning: " << m.str() << std::endl;
+      }
+    solver.set_time_step(dt);
+    solver.initialize();
+    const unsigned int n_steps_total =
+      static_cast<unsigned int>(std::ceil(tp.end_time / dt - 1e-9));
+    const double n_cells = sim.mesh_info.n_cells;
+    log << "  time step " << dt << " s (stable estimate " << initial.dt
+        << " s), " << n_steps_total << " steps to " << tp.end_time << " s"
+        << std::endl;
+
+    const auto &material = sim.lattice->materials();
+    double      c_R      = material.front().rayleigh_wave_speed();
+    for (const auto &m : material)
+      c_R = std::min(c_R, m.rayleigh_wave_speed());
+
+    fracture::CrackTracker tracker(*sim.lattice, prm.fracture, dt);
+    std::unique_ptr<io::VtuOutput>          vtu;
+    std::unique_ptr<io::CrackSurfaceOutput> crack_vtu;
+    if (prm.output.write_vtu)
+      {
+        vtu       = std::make_unique<io::VtuOutput>(prm.output.directory, comm);
+        crack_vtu = std::make_unique<io::CrackSurfaceOutput>(prm.output.directory, comm);
+      }
+    io::CsvSeries energy_csv(prm.output.directory + "/energy.csv",
+                             {"time", "kinetic", "strain", "external_work", "residual"});
+    io::CsvSeries crack_csv(prm.output.directory + "/crack.csv",
+                            {"time",
+                             "crack_area",
+                             "n_overstretched_cells",
+                             "crack_speed",
+                             "tip_x",
+                             "tip_y",
+                             "tip_z"});
+
+    double       output_time = 0.; // in output steps
+    unsigned int n_outputs   = 0;
+    auto         write_output = [&]() {
+      const auto t0 = Clock::now();
+      if (vtu)
+        {
+          vtu->write(*sim.lattice,
+                     solver.displacement(),
+                     solver.ghosted_velocity(),
+                     solver.step_number(),
+                     solver.time());
+          crack_vtu->write(tracker.facets(), solver.step_number(), solver.time());
+          ++n_outputs;
+        }
+      energy_csv.write(comm);
+      crack_csv.write(comm);
+      output_time += seconds_since(t0);
+    };
+
+    const double K0 = solver.kinetic_energy(), U0 = solver.strain_energy();
+    double       max_relative_residual = 0., max_work = 0.;
+    auto         energy_row = [&]() {
+      const double K = solver.kinetic_energy(), U = solver.strain_energy(),
+                   W = solver.external_work();
+      const double residual = K + U - K0 - U0 - W;
+      energy_csv.add_row({solver.time(), K, U, W, residual});
+      max_work = std::max(max_work, std::abs(W));
+      const double scale = std::max({std::abs(W), K0 + U0, 1e-300});
+      max_relative_residual = std::max(max_relative_residual, std::abs(residual) / scale);
+      return std::make_pair(residual, scale);
+    };
+    double last_crack_row_area = -1.;
+    auto   crack_row           = [&]() {
+      const auto &tip = tracker.tip();
+      crack_csv.add_row({solver.time(),
+                         tracker.area(),
+                         double(tracker.n_overstretched()),
+                         tracker.speed(),
+                         tip[0],
+                         tip[1],
+                         tip[2]});
+      last_crack_row_area = tracker.area();
+    };
+
+    tracker.observe(solver.positions(), 0., 0);
+    energy_row();
+    crack_row();
+    write_output();
+
+    const unsigned int series = prm.output.series_interval;
+    const unsigned int check  = prm.fracture.check_interval;
+    const unsigned int vtu_steps =
+      prm.output.output_time_interval > 0. ? 0 : prm.output.vtu_interval;
+    double             next_output_time = prm.output.output_time_interval;
+    std::string        stop_reason;
+    bool               warned_dt  = false;
+    double             fracture_s = 0.;
+    const auto         loop_start = Clock::now();
+    auto               last_progress = loop_start;
+    unsigned int       last_progress_step = 0;
+
+    log << "  step        time (s)    steps/s   cell-steps/s   crack area (m^2)   ETA" << std::endl;
+    while (solver.step_number() < n_steps_total)
+      {
+        const unsigned int next = solver.step_number() + 1;
+        const bool is_series = next % series == 0 || next == n_steps_total;
+        const bool is_output =
+          vtu_steps > 0 ?
+            next % vtu_steps == 0 :
+            solver.time() + dt >= next_output_time * (1. - 1e-12);
+        solver.step(is_series || is_output || next == n_steps_total);
+        const unsigned int step = solver.step_number();
+        const double       t    = solver.time();
+
+        if (!solver.state_is_finite())
+          {
+            stop_reason = "a force became NaN or infinite at step " +
+                          std::to_string(step) + ", t = " +
+                          fixed_format("%.6e", t) +
+                          " s: the state of that step is not written; reduce "
+                          "'Time/Time step'";
+            break;
+          }
+        if (step % tp.check_interval == 0)
+          {
+            const auto s = solver.stable_time_step();
+            if (dt > s.dt || (dt > tp.safety_factor * s.dt && !warned_dt))
+              {
+                std::ostringstream m;
+                m << "at step " << step << ", t = " << t
+                  << " s, the stable time step fell to " << s.dt
+                  << " s (time step " << dt << " s), set by the cell at "
+                  << describe_point(s.worst_cell) << ", material id "
+                  << s.worst_material << " (bonds stiffen steeply in compression)";
+                if (dt > s.dt && !tp.allow_unstable)
+                  {
+                    stop_reason = m.str() + "; stopped before the state can "
+                                            "blow up; reduce 'Time/Time step'";
+                    break;
+                  }
+                if (!warned_dt)
+                  log << "  warning: " << m.str() << std::endl;
+                warned_dt = true;
+              }
+          }
+        if (step % check == 0 || is_series || is_output)
+          {
+            const auto t0 = Clock::now();
+            tracker.observe(solver.positions(), t, step);
+            if (tracker.area() != last_crack_row_area && !is_series)
+              crack_row();
+            fracture_s += seconds_since(t0);
+          }
+        if (is_series)
+          {
+            crack_row();
+            const auto [residual, scale] = energy_row();
+            if (tp.max_energy_growth > 0. && residual > tp.max_energy_growth * scale)
+              {
+                stop_reason = "the energy balance residual K + U - K0 - U0 - W_ext = " +
+                              fixed_format("%.3e", residual) + " J exceeds " +
+                              fixed_format("%g", tp.max_energy_growth) +
+                              " ('Time/Max energy growth') of " +
+                              fixed_format("%.3e", scale) + " J at step " +
+                              std::to_string(step) + ", t = " +
+                              fixed_format("%.6e", t) +
+                              " s: energy is being created (an instability)";
+                break;
+              }
+          }
+        if (is_output)
+          {
+            write_output();
+            if (vtu_steps == 0)
+              while (next_output_time <= t * (1. + 1e-12))
+                next_output_time += prm.output.output_time_interval;
+          }
+        const double since = seconds_since(last_progress);
+        if ((since >= prm.output.progress_interval && is_series) ||
+            step == n_steps_total)
+          {
+            const double rate = (step - last_progress_step) / std::max(since, 1e-9);
+            const double eta  = (n_steps_total - step) / std::max(rate, 1e-9);
+            log << "  " << std::setw(7) << step << "  " << std::scientific
+                << std::setprecision(4) << t << std::defaultfloat << "  "
+                << std::setw(9) << std::setprecision(4) << rate << "  "
+                << std::setw(12) << std::setprecision(4) << rate * n_cells
+                << "   " << std::setw(14) << std::setprecision(4)
+                << tracker.area() << "   " << std::setprecision(3) << eta
+                << " s" << std::endl;
+            last_progress      = Clock::now();
+            last_progress_step = step;
+            energy_csv.write(comm);
+            crack_csv.write(comm);
+          }
+      }
+    const double loop_s = seconds_since(loop_start);
+    const bool   completed = stop_reason.empty();
+    if (!completed)
+      log << "  stopped: " << stop_reason << std::endl;
+    // the last state, unless it is not finite
+    if (solver.state_is_finite())
+      {
+        if (solver.step_number() % series != 0)
+          {
+            tracker.observe(solver.positions(), solver.time(), solver.step_number());
+            crack_row();
+            energy_row();
+          }
+        write_output();
+      }
+    else
+      {
+        energy_csv.write(comm);
+        crack_csv.write(comm);
+      }
+
+    // results
+    const unsigned int steps   = solver.step_number();
+    const double       n_ranks = Utilities::MPI::n_mpi_processes(comm);
+    const auto        &tm      = solver.timings();
+    const double       stepping_s = loop_s - output_time - fracture_s;
+    results["time_step"]                 = dt;
+    results["stable_time_step_initial"]  = initial.dt;
+    results["n_time_steps"]              = steps;
+    results["end_time"]                  = tp.end_time;
+    results["time_reached"]              = solver.time();
+    results["end_time_reached"]          = completed;
+    results["stop_reason"]               = completed ? std::string("") : stop_reason;
+    results["rayleigh_wave_speed"]       = c_R;
+    results["crack_initiated"]           = tracker.initiated();
+    if (tracker.initiated())
+      {
+        const auto &p = tracker.initiation_position();
+        results["crack_initiation_time"]     = tracker.initiation_time();
+        results["crack_initiation_position"] = std::vector<double>{p[0], p[1], p[2]};
+      }
+    else
+      {
+        results["crack_initiation_time"]     = nullptr;
+        results["crack_initiation_position"] = nullptr;
+      }
+    results["final_crack_area"]            = tracker.area();
+    results["final_overstretched_cells"]   = tracker.n_overstretched();
+    results["max_crack_speed"]             = tracker.max_speed();
+    results["max_crack_speed_over_rayleigh"] = tracker.max_speed() / c_R;
+    results["final_kinetic_energy"]        = solver.kinetic_energy();
+    results["final_strain_energy"]         = solver.strain_energy();
+    results["final_external_work"]         = solver.external_work();
+    results["max_energy_residual_relative"] = max_relative_residual;
+    results["ns_per_cell_step"] =
+      steps > 0 ? 1e9 * stepping_s * n_ranks / (n_cells * steps) : 0.;
+    results["stepping_wall_time_s"] = stepping_s;
+    results["n_vtu_outputs"]        = n_outputs;
+    auto &times = results["timings_rank0"];
+    times["forces_s"]        = tm.forces;
+    times["communication_s"] = tm.communication;
+    times["update_s"]        = tm.update;
+    times["stability_checks_s"] = tm.stability;
+    times["fracture_s"]      = fracture_s;
+    times["output_s"]        = output_time;
+    times["loop_s"]          = loop_s;
+
+    regression.emplace_back("n_time_steps", std::to_string(steps));
+    regression.emplace_back("crack_initiated", tracker.initiated() ? "yes" : "no");
+    log << "  " << steps << " steps in " << loop_s << " s ("
+        << results["ns_per_cell_step"].get<double>()
+        << " ns per cell-step and core, output excluded); crack "
+        << (tracker.initiated() ?
+              "initiated at t = " + fixed_format("%.4e", tracker.initiation_time()) +
+                " s at " + describe_point(tracker.initiation_position()) :
+              std::string("not initiated"))
+        << "; final crack area " << tracker.area() << " m^2, max speed "
+        << tracker.max_speed() << " m/s (" << tracker.max_speed() / c_R
+        << " c_R)" << std::endl;
+    return completed;
+  }
+} // namespace clbc::problems

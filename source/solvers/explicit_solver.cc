@@ -1,0 +1,246 @@
+#include <clbc/model/stable_time_step.h>
+#include <clbc/solvers/explicit_solver.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace clbc::solvers
+{
+  using namespace dealii;
+
+  namespace
+  {
+    // Adds the wall time of its scope to `t`.
+    struct ScopedTimer
+    {
+      double                               &t;
+      std::chrono::steady_clock::time_point start =
+        std::chrono::steady_clock::now();
+      ~ScopedTimer()
+      {
+        t += std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                           start)
+               .count();
+      }
+    };
+  } // namespace
+
+  ExplicitSolver::ExplicitSolver(lattice::Lattice          &lattice,
+                                 const loads::DynamicLoads &loads,
+                                 const double               dt)
+    : lat(lattice)
+    , loads(loads)
+    , n_owned(lattice.layout().partitioner()->locally_owned_size())
+    , dt(dt)
+  {
+    const auto &layout = lat.layout();
+    u                  = layout.make_distributed_vector();
+    v                  = layout.make_distributed_vector();
+    f                  = layout.make_distributed_vector();
+    const DistributedVector m = lat.lumped_mass();
+    mass.resize(n_owned);
+    inv_mass.resize(n_owned);
+    for (unsigned int l = 0; l < n_owned; ++l)
+      {
+        mass[l]     = m.local_element(l);
+        inv_mass[l] = 1. / mass[l];
+      }
+    a.assign(n_owned, 0.);
+    node_local = layout.node_local_index();
+    f_node.assign(node_local.size(), 0.);
+    free_dof.assign(n_owned, true);
+    for (const auto &p : loads.prescribed())
+      {
+        free_dof[p.local] = false;
+        work_dofs.push_back(p.local);
+      }
+    for (const auto &d : loads.traction_dofs())
+      work_dofs.push_back(d.local);
+    work_u.assign(work_dofs.size(), 0.);
+    work_force.assign(work_dofs.size(), 0.);
+  }
+
+  void
+  ExplicitSolver::initialize()
+  {
+    t       = 0.;
+    n_steps = 0;
+    u       = 0.;
+    v       = 0.;
+    loads.initial_velocity(v);
+    loads.apply_prescribed(0., dt, u, v, false);
+    u.update_ghost_values();
+    compute_accelerations(true);
+    work_local = 0.;
+    for (unsigned int k = 0; k < work_dofs.size(); ++k)
+      work_u[k] = u.local_element(work_dofs[k]);
+  }
+
+  void
+  ExplicitSolver::compute_accelerations(const bool compute_energy)
+  {
+    {
+      ScopedTimer timer{time_spent.forces};
+      lat.positions(u, x);
+      std::fill(f_node.begin(), f_node.end(), 0.);
+      energy_local = lat.add_internal_forces(x.data(), f_node.data(), compute_energy);
+      f.zero_out_ghost_values();
+      std::fill(f.begin(), f.end(), 0.);
+      double *const fl = f.begin();
+      for (unsigned int i = 0; i < f_node.size(); ++i)
+        fl[node_local[i]] += f_node[i];
+    }
+    {
+      ScopedTimer timer{time_spent.communication};
+      f.compress(VectorOperation::add);
+    }
+    ScopedTimer   timer{time_spent.update};
+    const double *fl = f.begin();
+    // the external forces and their work since the last step (trapezoidal):
+    // reactions R = m a_prescribed - f_int at held DoFs, tractions elsewhere
+    const auto &held = loads.prescribed();
+    const auto &trac = loads.traction_dofs();
+    for (unsigned int k = 0; k < work_dofs.size(); ++k)
+      {
+        const unsigned int l = work_dofs[k];
+        const double F = k < held.size() ?
+                           mass[l] * loads.prescribed_acceleration(held[k], t, dt) - fl[l] :
+                           loads.traction_force(trac[k - held.size()], t);
+        const double ul = u.local_element(l);
+        if (n_steps > 0)
+          work_local += 0.5 * (work_force[k] + F) * (ul - work_u[k]);
+        work_force[k] = F;
+        work_u[k]     = ul;
+      }
+    double sum = 0.;
+    for (unsigned int l = 0; l < n_owned; ++l)
+      {
+        a[l] = free_dof[l] ? fl[l] * inv_mass[l] : 0.;
+        sum += a[l];
+      }
+    for (unsigned int k = held.size(); k < work_dofs.size(); ++k)
+      {
+        const unsigned int l = work_dofs[k];
+        a[l] += work_force[k] * inv_mass[l];
+        sum += a[l];
+      }
+    // one collective flag per step: every rank stops at the same step
+    finite = Utilities::MPI::min(std::isfinite(sum) ? 1 : 0,
+                                 lat.layout().communicator()) == 1;
+  }
+
+  void
+  ExplicitSolver::step(const bool compute_energy)
+  {
+    {
+      ScopedTimer   timer{time_spent.update};
+      double *const uv = u.begin();
+      double *const vv = v.begin();
+      // held DoFs keep their u here; apply_prescribed moves them
+      for (unsigned int k = 0; k < loads.prescribed().size(); ++k)
+        work_u[k] = uv[work_dofs[k]];
+      for (unsigned int l = 0; l < n_owned; ++l)
+        {
+          vv[l] += 0.5 * dt * a[l];
+          uv[l] += dt * vv[l];
+        }
+      for (unsigned int k = 0; k < loads.prescribed().size(); ++k)
+        uv[work_dofs[k]] = work_u[k];
+      t += dt;
+      ++n_steps;
+      loads.apply_prescribed(t, dt, u, v, true);
+    }
+    {
+      ScopedTimer timer{time_spent.communication};
+      u.update_ghost_values();
+    }
+    compute_accelerations(compute_energy);
+    ScopedTimer   timer{time_spent.update};
+    double *const vv = v.begin();
+    for (unsigned int l = 0; l < n_owned; ++l)
+      vv[l] += 0.5 * dt * a[l];
+  }
+
+  DistributedVector
+  ExplicitSolver::ghosted_velocity() const
+  {
+    DistributedVector w = v;
+    w.update_ghost_values();
+    return w;
+  }
+
+  double
+  ExplicitSolver::kinetic_energy() const
+  {
+    const double *vv = v.begin();
+    double        K  = 0.;
+    for (unsigned int l = 0; l < n_owned; ++l)
+      K += mass[l] * vv[l] * vv[l];
+    return 0.5 * Utilities::MPI::sum(K, lat.layout().communicator());
+  }
+
+  double
+  ExplicitSolver::strain_energy() const
+  {
+    return Utilities::MPI::sum(energy_local, lat.layout().communicator());
+  }
+
+  double
+  ExplicitSolver::external_work() const
+  {
+    return Utilities::MPI::sum(work_local, lat.layout().communicator());
+  }
+
+  StableStep
+  ExplicitSolver::stable_time_step()
+  {
+    ScopedTimer        timer{time_spent.stability};
+    const auto        &A     = lat.arrays();
+    double             w2    = 0.;
+    unsigned int       worst = 0;
+    std::visit(
+      [&](const auto &pots) {
+        for (unsigned int c = 0; c < A.n_cells(); ++c)
+          {
+            double xc[12], il[6];
+            A.gather_cell(c, x.data(), xc, il);
+            const double bound =
+              model::cell_stiffness_bound(pots[A.cell_group[c]],
+                                          xc,
+                                          il,
+                                          &A.cell_c0[12 * c],
+                                          A.cell_a[c],
+                                          A.cell_b[c]);
+            const double w = bound / lat.cell_particle_mass()[c];
+            if (!(w <= w2)) // NaN or larger
+              {
+                w2    = std::isnan(w) ? std::numeric_limits<double>::infinity() : w;
+                worst = c;
+              }
+          }
+      },
+      lat.potentials());
+    StableStep s;
+    const double local_dt =
+      w2 > 0. ? 2. / std::sqrt(w2) : std::numeric_limits<double>::max();
+    const MPI_Comm comm = lat.layout().communicator();
+    const auto     mm   = Utilities::MPI::min_max_avg(local_dt, comm);
+    s.dt                = mm.min;
+    // the rank with the smallest step tells where it is
+    std::vector<double> where(4, 0.);
+    if (Utilities::MPI::this_mpi_process(comm) == mm.min_index && A.n_cells() > 0)
+      {
+        for (int vtx = 0; vtx < 4; ++vtx)
+          for (int k = 0; k < 3; ++k)
+            where[k] += 0.25 * A.X[3 * A.cell_nodes[4 * worst + vtx] + k];
+        where[3] = lat.group_material_ids()[A.cell_group[worst]];
+      }
+    where = Utilities::MPI::broadcast(comm, where, mm.min_index);
+    s.worst_cell     = Point<3>(where[0], where[1], where[2]);
+    s.worst_material = static_cast<unsigned int>(where[3]);
+    return s;
+  }
+} // namespace clbc::solvers

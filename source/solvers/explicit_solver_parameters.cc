@@ -1,0 +1,83 @@
+#include <clbc/io/parameter_parsing.h>
+#include <clbc/solvers/explicit_solver_parameters.h>
+
+namespace clbc::solvers
+{
+  using namespace dealii::Patterns;
+  using dealii::ParameterHandler;
+
+  void
+  TimeParameters::declare_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Time");
+    prm.declare_entry("End time",
+                      "1e-5",
+                      Double(),
+                      "Dynamic problems: simulated time to reach (s), > 0; "
+                      "the run starts at t = 0.");
+    prm.declare_entry(
+      "Time step",
+      "5e-8",
+      Double(),
+      "Dynamic problems: time step of the central-difference integration "
+      "(s), > 0. Refused at the start if above 'Safety factor' times the "
+      "stable estimate of the initial state (unless 'Allow unstable time "
+      "step'); 0 picks that bound.");
+    prm.declare_entry(
+      "Safety factor",
+      "0.9",
+      Double(0., 1.),
+      "Largest allowed time step as a fraction of the stable estimate "
+      "2 / omega_max, omega_max bounded cell by cell from the bonds' current "
+      "stiffness (dimensionless, 0 to 1).");
+    prm.declare_entry(
+      "Stability check interval",
+      "20",
+      Integer(1),
+      "Time steps between checks of the stable time step against the current "
+      "state (bonds stiffen steeply in compression). When the time step "
+      "exceeds the current bound the run stops with the step, time and cell, "
+      "before any NaN reaches a force or an output.");
+    prm.declare_entry(
+      "Allow unstable time step",
+      "false",
+      Bool(),
+      "Run with a 'Time step' above the stable estimate (the checks then only "
+      "report); for experiments.");
+    prm.declare_entry(
+      "Max energy growth",
+      "0.05",
+      Double(0.),
+      "Stop when the energy balance residual K + U - K0 - U0 - W_ext exceeds "
+      "this fraction of max(W_ext, K0 + U0) and is positive (energy created "
+      "by an instability; dimensionless, 0 disables).");
+    prm.leave_subsection();
+  }
+
+  void
+  TimeParameters::parse_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Time");
+    end_time          = prm.get_double("End time");
+    time_step         = prm.get_double("Time step");
+    safety_factor     = prm.get_double("Safety factor");
+    check_interval    = prm.get_integer("Stability check interval");
+    allow_unstable    = prm.get_bool("Allow unstable time step");
+    max_energy_growth = prm.get_double("Max energy growth");
+    if (!(end_time > 0.) || !std::isfinite(end_time))
+      io::reject("Time/End time",
+                 prm.get("End time"),
+                 "must be a finite time > 0 (s): the run starts at t = 0");
+    if (!(time_step >= 0.) || !std::isfinite(time_step))
+      io::reject("Time/Time step",
+                 prm.get("Time step"),
+                 "must be > 0 (s), or 0 for the stable estimate");
+    if (time_step > end_time)
+      io::reject("Time/Time step",
+                 prm.get("Time step"),
+                 "is longer than 'Time/End time' = " + prm.get("End time"));
+    if (!(safety_factor > 0.))
+      io::reject("Time/Safety factor", prm.get("Safety factor"), "must be > 0");
+    prm.leave_subsection();
+  }
+} // namespace clbc::solvers

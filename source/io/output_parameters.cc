@@ -1,6 +1,8 @@
 #include <clbc/io/output_parameters.h>
 #include <clbc/io/parameter_parsing.h>
 
+#include <deal.II/base/utilities.h>
+
 #include <cmath>
 
 namespace clbc::io
@@ -50,6 +52,13 @@ namespace clbc::io
       "Wall-clock seconds between progress lines of long runs (0: every "
       "series row).");
     prm.declare_entry(
+      "Probe points",
+      "",
+      Anything(),
+      "Dynamic problems: points 'x, y, z; x, y, z; ...' (m) whose nearest mesh "
+      "vertex has its displacement written to probes.csv at every series row "
+      "(columns time, p0_ux, p0_uy, p0_uz, p1_ux, ...). Empty: no probes.");
+    prm.declare_entry(
       "Regression file",
       "",
       Anything(),
@@ -78,6 +87,11 @@ namespace clbc::io
     output_time_interval = prm.get_double("Output time interval");
     series_interval      = prm.get_integer("Series interval");
     progress_interval    = prm.get_double("Progress interval");
+    probe_points.clear();
+    for (const auto &p :
+         dealii::Utilities::split_string_list(prm.get("Probe points"), ';'))
+      if (!p.empty())
+        probe_points.push_back(parse_point(p, "Output/Probe points"));
     regression_file      = prm.get("Regression file");
     verbosity            = prm.get_integer("Verbosity");
     prm.leave_subsection();

@@ -1,6 +1,7 @@
 #include <clbc/loads/load_parameters.h>
 
 #include <deal.II/base/function_parser.h>
+#include <deal.II/lac/vector.h>
 #include <deal.II/base/utilities.h>
 
 #include <cctype>

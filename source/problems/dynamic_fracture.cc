@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <iomanip>
 #include <memory>
 #include <sstream>
@@ -126,6 +127,47 @@ namespace clbc::problems
                              "tip_y",
                              "tip_z"});
 
+    // probes: the owner of the nearest vertex records it
+    const auto            &probe_points = prm.output.probe_points;
+    std::vector<int>       probe_local(3 * probe_points.size(), -1);
+    std::vector<std::string> probe_columns{"time"};
+    {
+      const auto        &layout  = *sim.layout;
+      const auto        &X       = layout.reference_positions();
+      const unsigned int n_owned = layout.partitioner()->locally_owned_size();
+      for (unsigned int k = 0; k < probe_points.size(); ++k)
+        {
+          double best = std::numeric_limits<double>::max();
+          int    node = -1;
+          for (unsigned int i = 0; i < layout.n_nodes(); ++i)
+            if (layout.node_local_index()[3 * i] < n_owned)
+              {
+                const double d = probe_points[k].distance(
+                  Point<3>(X[3 * i], X[3 * i + 1], X[3 * i + 2]));
+                if (d < best)
+                  best = d, node = i;
+              }
+          const auto mm = Utilities::MPI::min_max_avg(best, comm);
+          if (Utilities::MPI::this_mpi_process(comm) == mm.min_index && node >= 0)
+            for (unsigned int c = 0; c < 3; ++c)
+              probe_local[3 * k + c] = layout.node_local_index()[3 * node + c];
+          for (const char *c : {"_ux", "_uy", "_uz"})
+            probe_columns.push_back("p" + std::to_string(k) + c);
+        }
+    }
+    io::CsvSeries probe_csv(prm.output.directory + "/probes.csv", probe_columns);
+    auto          probe_row = [&]() {
+      if (probe_points.empty())
+        return;
+      std::vector<double> row(probe_local.size(), 0.);
+      for (unsigned int k = 0; k < row.size(); ++k)
+        if (probe_local[k] >= 0)
+          row[k] = solver.displacement().local_element(probe_local[k]);
+      row = Utilities::MPI::sum(row, comm);
+      row.insert(row.begin(), solver.time());
+      probe_csv.add_row(row);
+    };
+
     double       output_time = 0.; // in output steps
     unsigned int n_outputs   = 0;
     auto         write_output = [&]() {
@@ -142,6 +184,8 @@ namespace clbc::problems
         }
       energy_csv.write(comm);
       crack_csv.write(comm);
+      if (!probe_points.empty())
+        probe_csv.write(comm);
       output_time += seconds_since(t0);
     };
 
@@ -171,6 +215,7 @@ namespace clbc::problems
     };
 
     tracker.observe(solver.positions(), 0., 0);
+    probe_row();
     energy_row();
     crack_row();
     write_output();
@@ -242,6 +287,7 @@ namespace clbc::problems
         if (is_series)
           {
             crack_row();
+            probe_row();
             const auto [residual, scale] = energy_row();
             if (tp.max_energy_growth > 0. && residual > tp.max_energy_growth * scale)
               {
@@ -293,6 +339,7 @@ namespace clbc::problems
           {
             tracker.observe(solver.positions(), solver.time(), solver.step_number());
             crack_row();
+            probe_row();
             energy_row();
           }
         write_output();

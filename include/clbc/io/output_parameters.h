@@ -3,8 +3,10 @@
 #define clbc_io_output_parameters_h
 
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
 
 #include <string>
+#include <vector>
 
 namespace clbc::io
 {
@@ -16,6 +18,7 @@ namespace clbc::io
     double       output_time_interval;  // s of simulated time, 0: off
     unsigned int series_interval;       // time steps between CSV rows
     double       progress_interval;     // s of wall time between progress lines
+    std::vector<dealii::Point<3>> probe_points; // m
     std::string  regression_file;
     unsigned int verbosity;
 

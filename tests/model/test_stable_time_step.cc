@@ -1,0 +1,654 @@
+// The cell stiffness bound against the spectral norm of the exact Hessian of
+// evaluate_cell (Jacobi eigenvalues), over cell shapes, states from rest to
+// 1 % compression and past the cut-off, Poisson ratios on both sides of 1/4,
+// both potentials; its growth in compression against P''; and the time step
+// it gives against central differences on one free cell.
+#include <clbc/model/cell_kernel.h>
+#include <clbc/model/stable_time_step.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace clbc::model;
+
+namespace
+{
+  // Largest |eigenvalue| of the symmetric n x n A (row-major), by cyclic
+  // Jacobi rotations.
+  double
+  spectral_norm(std::vector<double> A, const int n)
+  {
+    auto at = [&](int r, int c) -> double & { return A[n * r + c]; };
+    for (int sweep = 0; sweep < 100; ++sweep)
+      {
+        double off = 0., diag = 0.;
+        for (int r = 0; r < n; ++r)
+          {
+            diag += at(r, r) * at(r, r);
+            for (int c = r + 1; c < n; ++c)
+              off += at(r, c) * at(r, c);
+          }
+        if (off <= 1e-34 * diag || off == 0.)
+          break;
+        for (int p = 0; p < n; ++p)
+          for (int q = p + 1; q < n; ++q)
+            {
+              if (at(p, q) == 0.)
+                continue;
+              const double theta = (at(q, q) - at(p, p)) / (2. * at(p, q));
+              const double t =
+                (theta >= 0. ? 1. : -1.) /
+                (std::abs(theta) + std::sqrt(theta * theta + 1.));
+              const double c = 1. / std::sqrt(t * t + 1.), s = t * c;
+              for (int k = 0; k < n; ++k)
+                {
+                  const double akp = at(k, p), akq = at(k, q);
+                  at(k, p) = c * akp - s * akq;
+                  at(k, q) = s * akp + c * akq;
+                }
+              for (int k = 0; k < n; ++k)
+                {
+                  const double apk = at(p, k), aqk = at(q, k);
+                  at(p, k) = c * apk - s * aqk;
+                  at(q, k) = s * apk + c * aqk;
+                }
+            }
+      }
+    double m = 0.;
+    for (int r = 0; r < n; ++r)
+      m = std::max(m, std::abs(at(r, r)));
+    return m;
+  }
+
+  struct Cell
+  {
+    std::string name;
+    double      X[12], inv_l0[6], c0[12], a, b, volume;
+  };
+
+  template <class Pot>
+  Cell
+  make_cell(const Pot &pot, const std::string &name, const double *X, double nu)
+  {
+    Cell c;
+    c.name = name;
+    std::copy(X, X + 12, c.X);
+    compute_reference_geometry(CellTopology::tetrahedron(), X, c.inv_l0, c.c0);
+    c.volume = std::abs(tetrahedron_volume(X));
+    // E = 50 GPa, the paper's fracture material: absolute magnitudes as in a
+    // run (the ratios do not depend on E)
+    pot.calibrate(50e9, nu, c.volume, 4, c.a, c.b);
+    return c;
+  }
+
+  std::vector<std::pair<std::string, std::vector<double>>>
+  reference_shapes()
+  {
+    std::vector<std::pair<std::string, std::vector<double>>> shapes;
+    // millimetre cells, as in the paper's beams
+    const double s      = 1e-3;
+    auto         scaled = [&](std::vector<double> v) {
+      for (double &x : v)
+        x *= s;
+      return v;
+    };
+    shapes.push_back({"irregular",
+                      scaled({0.05,
+                              -0.02,
+                              0.01,
+                              1.02,
+                              0.03,
+                              -0.04,
+                              0.1,
+                              0.97,
+                              0.02,
+                              -0.03,
+                              0.05,
+                              1.04})});
+    const double r = 1. / (2. * std::sqrt(2.));
+    shapes.push_back(
+      {"regular", scaled({r, r, r, r, -r, -r, -r, r, -r, -r, -r, r})});
+    shapes.push_back({"corner", scaled({0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1})});
+    // flat: height 0.25 over a unit-ish base, angles near 0 and pi
+    shapes.push_back(
+      {"flat", scaled({0, 0, 0, 1, 0, 0, 0.4, 0.9, 0, 0.45, 0.3, 0.25})});
+    std::mt19937                           rng(17);
+    std::uniform_real_distribution<double> u(-0.25, 0.25);
+    const double base[12] = {0, 0, 0, 1, 0, 0, 0.5, 0.87, 0, 0.5, 0.29, 0.82};
+    for (int k = 0; k < 4; ++k)
+      {
+        std::vector<double> X(12);
+        for (int m = 0; m < 12; ++m)
+          X[m] = base[m] + u(rng);
+        if (tetrahedron_volume(X.data()) < 0.03)
+          {
+            --k;
+            continue;
+          }
+        shapes.push_back({"random" + std::to_string(k), scaled(X)});
+      }
+    return shapes;
+  }
+
+  // x = (I + H) X + noise * l (l = 1 mm, the cells' size)
+  void
+  deform(const double  *X,
+         const double   H[9],
+         const double   noise,
+         const unsigned seed,
+         double        *x)
+  {
+    std::mt19937                           rng(seed);
+    std::uniform_real_distribution<double> u(-noise * 1e-3, noise * 1e-3);
+    for (int p = 0; p < 4; ++p)
+      for (int r = 0; r < 3; ++r)
+        {
+          x[3 * p + r] = X[3 * p + r] + u(rng);
+          for (int c = 0; c < 3; ++c)
+            x[3 * p + r] += H[3 * r + c] * X[3 * p + c];
+        }
+  }
+
+  struct State
+  {
+    std::string name;
+    double      H[9];
+    double      noise;
+    unsigned    seed;
+  };
+
+  // States scaled by delta = r0 - 1 (the strain at which bonds break) where
+  // that is the natural scale; compressions in absolute strain.
+  std::vector<State>
+  states(const double delta)
+  {
+    std::vector<State> s;
+    s.push_back({"rest", {}, 0., 0});
+    for (double eps : {1e-4, 1e-3, 1e-2})
+      s.push_back({"compression " + std::to_string(eps),
+                   {0, 0, 0, 0, 0, 0, 0, 0, -eps},
+                   0.,
+                   0});
+    s.push_back(
+      {"hydrostatic 1e-3", {-1e-3, 0, 0, 0, -1e-3, 0, 0, 0, -1e-3}, 0., 0});
+    for (double f : {0.5, 0.9, 0.99, 1.3})
+      s.push_back({"tension " + std::to_string(f) + " delta",
+                   {0, 0, 0, 0, 0, 0, 0, 0, f * delta},
+                   0.,
+                   0});
+    s.push_back(
+      {"shear", {0, 0.3 * delta, 0.5 * delta, 0, 0, 0, 0, 0, 0}, 0., 0});
+    std::mt19937                           rng(29);
+    std::uniform_real_distribution<double> u(-0.4 * delta, 0.4 * delta);
+    for (unsigned k = 0; k < 8; ++k)
+      {
+        State r{"random " + std::to_string(k), {}, 0.3 * delta, 100 + k};
+        for (double &h : r.H)
+          h = u(rng);
+        s.push_back(r);
+      }
+    return s;
+  }
+
+  template <class Pot>
+  double
+  exact_norm(const Pot &pot, const Cell &c, const double *x)
+  {
+    std::vector<double> H(144);
+    evaluate_cell(pot,
+                  CellTopology::tetrahedron(),
+                  x,
+                  c.inv_l0,
+                  c.c0,
+                  c.a,
+                  c.b,
+                  nullptr,
+                  H.data());
+    return spectral_norm(H, 12);
+  }
+
+  template <class Pot>
+  double
+  bound(const Pot &pot, const Cell &c, const double *x)
+  {
+    return cell_stiffness_bound(pot, x, c.inv_l0, c.c0, c.a, c.b);
+  }
+
+  // Ratio bound / exact per state, over all cells and Poisson ratios.
+  struct Stats
+  {
+    double min = 1e300, max = 0.;
+    void
+    add(double r)
+    {
+      min = std::min(min, r);
+      max = std::max(max, r);
+    }
+  };
+
+  template <class Pot>
+  void
+  check_all(const Pot         &pot,
+            const std::string &label,
+            const double       delta,
+            Stats             &rest,
+            Stats             &all)
+  {
+    const auto shapes = reference_shapes();
+    const auto st     = states(delta);
+    for (const auto &s : st)
+      {
+        Stats ratio;
+        for (double nu : {0.05, 0.2, 0.3})
+          for (const auto &shape : shapes)
+            {
+              const Cell c =
+                make_cell(pot, shape.first, shape.second.data(), nu);
+              double x[12];
+              deform(c.X, s.H, s.noise, s.seed, x);
+              const double exact = exact_norm(pot, c, x);
+              const double b     = bound(pot, c, x);
+              ASSERT_TRUE(std::isfinite(b));
+              EXPECT_GE(b, exact * (1. - 1e-12))
+                << label << ", " << s.name << ", " << c.name << ", nu = " << nu;
+              if (exact > 0.)
+                {
+                  ratio.add(b / exact);
+                  all.add(b / exact);
+                }
+              if (s.name == "rest")
+                rest.add(b / exact);
+            }
+        std::printf("  %-22s %-26s bound/exact %.3f .. %.3f\n",
+                    label.c_str(),
+                    s.name.c_str(),
+                    ratio.min,
+                    ratio.max);
+      }
+  }
+} // namespace
+
+TEST(StableTimeStep, JacobiSpectralNorm)
+{
+  // diag(3, -5, 1) rotated: norm 5
+  const double        c = std::cos(0.3), s = std::sin(0.3);
+  std::vector<double> A = {3 * c * c + -5 * s * s,
+                           (3 + 5) * c * s,
+                           0,
+                           (3 + 5) * c * s,
+                           3 * s * s - 5 * c * c,
+                           0,
+                           0,
+                           0,
+                           1};
+  EXPECT_NEAR(spectral_norm(A, 3), 5., 1e-14);
+}
+
+// The bound holds in every state (the purpose), and is not far above the
+// exact norm: at rest, where the explicit runs spend most of their time, at
+// most 4 (measured 3.2: the regular tet at nu = 0.05, where the angle terms'
+// block norms add up), and in all the states here at most 6 (measured 4.7).
+TEST(StableTimeStep, BoundAboveExactNormNonlinear)
+{
+  Stats rest, all;
+  for (double r0 : {1.0114, 1.05})
+    {
+      const NonlinearSW pot({12., 6., r0, 0.8});
+      check_all(pot, "nonlinear r0=" + std::to_string(r0), r0 - 1., rest, all);
+    }
+  std::printf("  nonlinear: bound/exact at rest %.3f .. %.3f, in all states "
+              "%.3f .. %.3f\n",
+              rest.min,
+              rest.max,
+              all.min,
+              all.max);
+  EXPECT_LE(rest.max, 4.);
+  EXPECT_LE(all.max, 6.);
+}
+
+TEST(StableTimeStep, BoundAboveExactNormLinear)
+{
+  Stats          rest, all;
+  const LinearSW pot;
+  check_all(pot, "linear", 0.0114, rest, all);
+  check_all(pot, "linear, large", 0.1, rest, all);
+  std::printf("  linear: bound/exact at rest %.3f .. %.3f, in all states "
+              "%.3f .. %.3f\n",
+              rest.min,
+              rest.max,
+              all.min,
+              all.max);
+  EXPECT_LE(rest.max, 4.);
+  EXPECT_LE(all.max, 6.);
+}
+
+TEST(StableTimeStep, TetTablesMatchTopology)
+{
+  const CellTopology &topo = CellTopology::tetrahedron();
+  for (int e = 0; e < 6; ++e)
+    {
+      EXPECT_EQ(internal::tet_edge_vertices[e][0], topo.edges()[e].first);
+      EXPECT_EQ(internal::tet_edge_vertices[e][1], topo.edges()[e].second);
+    }
+  ASSERT_EQ(topo.angles().size(), 12u);
+  for (int t = 0; t < 12; ++t)
+    {
+      const auto &A = topo.angles()[t];
+      EXPECT_EQ(internal::tet_angle_vertices[t][0], A.vertex);
+      EXPECT_EQ(internal::tet_angle_vertices[t][1], A.other[0]);
+      EXPECT_EQ(internal::tet_angle_vertices[t][2], A.other[1]);
+      EXPECT_EQ(internal::tet_angle_edges[t][0], A.edge[0]);
+      EXPECT_EQ(internal::tet_angle_edges[t][1], A.edge[1]);
+      const double s = (topo.edges()[A.edge[0]].first == A.vertex ? 1. : -1.) *
+                       (topo.edges()[A.edge[1]].first == A.vertex ? 1. : -1.);
+      EXPECT_EQ(internal::tet_angle_sign[t], s);
+    }
+}
+
+TEST(StableTimeStep, FastBondCurvatureMatchesPotential)
+{
+  // integer exponents (powers by squaring) and non-integer ones (std::pow);
+  // P' and P'' cancel near rt = 1 (P'(1) = 0), so they must agree to rounding
+  // of the terms they sum, not of their value
+  for (const NonlinearShape s : {NonlinearShape{12., 6., 1.0114, 0.8},
+                                 NonlinearShape{12., 6., 1.05, 0.8},
+                                 NonlinearShape{11.5, 5.5, 1.03, 1.1}})
+    {
+      const NonlinearSW                                   pot(s);
+      const internal::BondCurvatureEvaluator<NonlinearSW> fast(pot);
+      for (double rt : {0.5,
+                        0.9,
+                        0.99,
+                        0.999,
+                        1.,
+                        1.0001,
+                        1.01,
+                        1.02,
+                        s.r0 - 1e-4,
+                        s.r0,
+                        1.2})
+        {
+          const auto    bc = fast(rt);
+          const Derivs2 P = pot.pair(rt), R = pot.radial(rt);
+          double        scale1 = 0., scale2 = 0.;
+          if (rt < s.r0)
+            {
+              const double ih = 1. / (rt - s.r0), ih2 = ih * ih;
+              const double e  = std::exp(ih - 1. / (1. - s.r0));
+              const double rp = pot.B() * std::pow(rt, -s.p),
+                           rq = std::pow(rt, -s.q);
+              const double f  = rp + rq, // before B rp - rq cancels
+                f1            = (s.p * rp + s.q * rq) / rt,
+                           f2 =
+                             (s.p * (s.p + 1.) * rp + s.q * (s.q + 1.) * rq) /
+                             (rt * rt);
+              scale1 = e * (f1 + f * ih2);
+              scale2 =
+                e * (f2 + 2. * f1 * ih2 + f * ih2 * std::abs(ih2 + 2. * ih));
+            }
+          auto near = [](double x, double y, double scale) {
+            return std::abs(x - y) <= 1e-14 * scale;
+          };
+          EXPECT_TRUE(near(bc.dP, P.d1, scale1)) << rt;
+          EXPECT_TRUE(near(bc.d2P, P.d2, scale2)) << rt;
+          EXPECT_TRUE(near(bc.G, R.v, std::abs(R.v))) << rt;
+          EXPECT_TRUE(near(bc.dG, R.d1, std::abs(R.d1))) << rt;
+          EXPECT_TRUE(near(bc.d2G, R.d2, std::abs(R.d2))) << rt;
+          if (rt >= s.r0)
+            {
+              EXPECT_TRUE(bc.dP == 0. && bc.d2P == 0. && bc.G == 0. &&
+                          bc.dG == 0. && bc.d2G == 0.);
+            }
+        }
+    }
+}
+
+TEST(StableTimeStep, GrowthInCompressionFollowsPairCurvature)
+{
+  // Independent of the potential's code: P and G of paper Eq. 3 written out,
+  // P'' by central differences.
+  const double r0 = 1.0114, p = 12., q = 6., g = 0.8, h0 = 1. - r0;
+  const double B = (1. / (h0 * h0) + q) / (1. / (h0 * h0) + p);
+  auto         P = [&](double r) {
+    return (B * std::pow(r, -p) - std::pow(r, -q)) *
+           std::exp(1. / (r - r0) - 1. / h0);
+  };
+  auto d2P = [&](double r) {
+    const double h = 1e-6;
+    return (P(r + h) - 2. * P(r) + P(r - h)) / (h * h);
+  };
+  auto         G = [&](double r) { return std::exp(g / (r - r0) - g / h0); };
+  const double pair_ratio  = d2P(0.999) / d2P(1.);
+  const double angle_ratio = G(0.999) * G(0.999);
+  std::printf("  0.1 %% compression, r0 = 1.0114: P'' x %.5g, G^2 x %.5g\n",
+              pair_ratio,
+              angle_ratio);
+  EXPECT_GT(pair_ratio, 5e3); // the spec's "7e3x at 0.1 %"
+  EXPECT_LT(pair_ratio, 1e4);
+
+  const NonlinearSW pot({p, q, r0, g});
+  for (const auto &shape : reference_shapes())
+    for (double nu : {0.05, 0.2, 0.25})
+      {
+        const Cell c = make_cell(pot, shape.first, shape.second.data(), nu);
+        double     x[12];
+        for (int k = 0; k < 12; ++k)
+          x[k] = 0.999 * c.X[k]; // hydrostatic: every rt = 0.999
+        const double bound_ratio = bound(pot, c, x) / bound(pot, c, c.X);
+        const double exact_ratio =
+          exact_norm(pot, c, x) / exact_norm(pot, c, c.X);
+        if (nu == 0.25)
+          {
+            // a pure pair lattice (b = 0): every block scales with P''
+            // (|P'|/rt is 1e-4 of P'' here), so the bound and the exact norm
+            // grow exactly by P''(0.999)/P''(1)
+            EXPECT_NEAR(bound_ratio, pair_ratio, 1e-5 * pair_ratio)
+              << shape.first;
+            EXPECT_NEAR(exact_ratio, pair_ratio, 1e-3 * pair_ratio)
+              << shape.first;
+          }
+        else
+          {
+            // b > 0: K = x P'' K_pair + x G^2 K_angle, both positive
+            // semidefinite (the angles are unchanged: F = F' = 0), so the
+            // norm grows by a factor between the two (the angle gradients
+            // also scale by 1/0.999^2)
+            for (double r : {bound_ratio, exact_ratio})
+              {
+                EXPECT_GT(r, pair_ratio * (1. - 1e-3)) << shape.first;
+                EXPECT_LT(r, angle_ratio * 1.003) << shape.first;
+              }
+          }
+        if (shape.first == "irregular")
+          std::printf("  hydrostatic 0.1 %%, nu = %.2f: bound x %.4g, exact x "
+                      "%.4g\n",
+                      nu,
+                      bound_ratio,
+                      exact_ratio);
+      }
+  // uniaxial 0.1 %: bonds across the load are compressed less; the pure
+  // pair lattice grows by P'' of its most compressed bond, within the
+  // bound's looseness
+  for (const auto &shape : reference_shapes())
+    {
+      const Cell   c = make_cell(pot, shape.first, shape.second.data(), 0.25);
+      const double H[9] = {0, 0, 0, 0, 0, 0, 0, 0, -1e-3};
+      double       x[12];
+      deform(c.X, H, 0., 0, x);
+      double rt_min = 1.;
+      for (int e = 0; e < 6; ++e)
+        {
+          const int i = internal::tet_edge_vertices[e][0],
+                    j = internal::tet_edge_vertices[e][1];
+          double L2   = 0.;
+          for (int k = 0; k < 3; ++k)
+            L2 += (x[3 * j + k] - x[3 * i + k]) * (x[3 * j + k] - x[3 * i + k]);
+          rt_min = std::min(rt_min, std::sqrt(L2) * c.inv_l0[e]);
+        }
+      const double expected = d2P(rt_min) / d2P(1.);
+      const double ratio    = bound(pot, c, x) / bound(pot, c, c.X);
+      std::printf("  uniaxial 0.1 %%, %-9s rt_min %.6f: P'' x %.4g, bound x "
+                  "%.4g, exact x %.4g\n",
+                  shape.first.c_str(),
+                  rt_min,
+                  expected,
+                  ratio,
+                  exact_norm(pot, c, x) / exact_norm(pot, c, c.X));
+      EXPECT_GT(ratio, expected / 4.) << shape.first;
+      EXPECT_LT(ratio, 4. * expected) << shape.first;
+    }
+}
+
+TEST(StableTimeStep, DegenerateAndBrokenCells)
+{
+  constexpr double  inf = std::numeric_limits<double>::infinity();
+  const NonlinearSW pot({12., 6., 1.0114, 0.8});
+  const auto        shapes = reference_shapes();
+  const Cell c = make_cell(pot, "irregular", shapes[0].second.data(), 0.2);
+  double     x[12];
+  // coincident particles, nearly coincident (rt^-12 overflows: inf, never
+  // NaN), a NaN position
+  std::copy(c.X, c.X + 12, x);
+  std::copy(x, x + 3, x + 3);
+  EXPECT_EQ(bound(pot, c, x), inf);
+  x[3] += 1e-300;
+  EXPECT_EQ(bound(pot, c, x), inf);
+  std::copy(c.X, c.X + 12, x);
+  x[5] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(bound(pot, c, x), inf);
+  const LinearSW lin;
+  const Cell     cl = make_cell(lin, "irregular", shapes[0].second.data(), 0.2);
+  std::copy(cl.X, cl.X + 12, x);
+  std::copy(x, x + 3, x + 3);
+  EXPECT_EQ(bound(lin, cl, x), inf);
+
+  // every bond past the cut-off: no stiffness, no step limit
+  for (int k = 0; k < 12; ++k)
+    x[k] = 1.1 * c.X[k];
+  EXPECT_EQ(bound(pot, c, x), 0.);
+  EXPECT_EQ(critical_time_step(bound(pot, c, x), 1.), inf);
+
+  // particle 3 torn off: its 3 bonds broken, the face 012 intact
+  for (double nu : {0.05, 0.3})
+    {
+      const Cell cn = make_cell(pot, "irregular", shapes[0].second.data(), nu);
+      const double H[9] = {2e-3, 0, 0, 0, -1e-3, 0, 0, 0, 1e-3};
+      deform(cn.X, H, 0.5e-3, 3, x);
+      x[11] += 0.1e-3;
+      const double exact = exact_norm(pot, cn, x);
+      EXPECT_GT(exact, 0.);
+      EXPECT_GE(bound(pot, cn, x), exact * (1. - 1e-12));
+      EXPECT_LT(bound(pot, cn, x), 4. * exact);
+    }
+}
+
+TEST(StableTimeStep, PerronRootBoundsAboveSpectralRadius)
+{
+  std::mt19937                           rng(11);
+  std::uniform_real_distribution<double> u(0., 1.);
+  for (int trial = 0; trial < 500; ++trial)
+    {
+      double P[4][4], Q[4][4];
+      for (int r = 0; r < 4; ++r)
+        for (int c = r; c < 4; ++c)
+          {
+            P[r][c] = P[c][r] = std::pow(u(rng), 4.);
+            Q[r][c] = Q[c][r] = u(rng) < 0.3 ? 0. : 1e20 * u(rng);
+          }
+      if (trial % 3 == 0) // a zero row: an isolated particle
+        for (int k = 0; k < 4; ++k)
+          P[1][k] = P[k][1] = 0.;
+      std::vector<double> p(16), q(16);
+      for (int k = 0; k < 16; ++k)
+        {
+          p[k] = P[k / 4][k % 4];
+          q[k] = Q[k / 4][k % 4];
+        }
+      double rho_P, rho_Q;
+      perron_root_bounds(P, Q, rho_P, rho_Q);
+      EXPECT_GE(rho_P, spectral_norm(p, 4) * (1. - 1e-14));
+      EXPECT_GE(rho_Q, spectral_norm(q, 4) * (1. - 1e-14));
+    }
+  double P[4][4] = {}, Q[4][4] = {};
+  double rho_P, rho_Q;
+  perron_root_bounds(P, Q, rho_P, rho_Q);
+  EXPECT_EQ(rho_P, 0.);
+  P[2][3] = P[3][2] = std::numeric_limits<double>::quiet_NaN();
+  Q[0][0]           = std::numeric_limits<double>::infinity();
+  perron_root_bounds(P, Q, rho_P, rho_Q);
+  EXPECT_EQ(rho_P, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(rho_Q, std::numeric_limits<double>::infinity());
+}
+
+TEST(StableTimeStep, CriticalTimeStep)
+{
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  EXPECT_DOUBLE_EQ(critical_time_step(4e6, 1e-6), 2. / std::sqrt(4e12));
+  EXPECT_EQ(critical_time_step(0., 1.), inf);
+  EXPECT_EQ(critical_time_step(-1., 1.), inf);
+  EXPECT_EQ(critical_time_step(inf, 1.), 0.);
+  EXPECT_EQ(critical_time_step(std::numeric_limits<double>::quiet_NaN(), 1.),
+            0.);
+}
+
+TEST(StableTimeStep, CentralDifferencesOnOneFreeCell)
+{
+  // One free tet with its lumped mass m = rho V / 4 per particle: omega_max^2
+  // = lambda_max(K) / m exactly, so central differences are stable just below
+  // 2 / omega_max and blow up just above; the bound's step is below it.
+  const NonlinearSW pot({12., 6., 1.0114, 0.8});
+  const auto        shapes = reference_shapes();
+  for (double nu : {0.05, 0.3})
+    {
+      const Cell   c = make_cell(pot, "irregular", shapes[0].second.data(), nu);
+      const double m = 2400. * c.volume / 4.;
+      const double dt_exact = 2. / std::sqrt(exact_norm(pot, c, c.X) / m);
+      const double dt_bound = critical_time_step(bound(pot, c, c.X), m);
+      std::printf(
+        "  nu = %.2f: dt_exact %.4g s, dt from the bound %.4g s (%.3f)\n",
+        nu,
+        dt_exact,
+        dt_bound,
+        dt_bound / dt_exact);
+      EXPECT_LE(dt_bound, dt_exact);
+      EXPECT_GE(dt_bound, dt_exact / std::sqrt(4.));
+
+      // largest displacement over n steps, from X + 1e-9 l noise at rest
+      auto run = [&](double dt, int n) {
+        std::mt19937                           rng(2);
+        std::uniform_real_distribution<double> u(-1e-12, 1e-12);
+        double x[12], x_old[12], g[12], u_max = 0.;
+        for (int k = 0; k < 12; ++k)
+          x[k] = x_old[k] = c.X[k] + u(rng);
+        for (int step = 0; step < n; ++step)
+          {
+            evaluate_cell(pot,
+                          CellTopology::tetrahedron(),
+                          x,
+                          c.inv_l0,
+                          c.c0,
+                          c.a,
+                          c.b,
+                          g,
+                          nullptr);
+            for (int k = 0; k < 12; ++k)
+              {
+                const double x_new = 2. * x[k] - x_old[k] - dt * dt * g[k] / m;
+                x_old[k]           = x[k];
+                x[k]               = x_new;
+                u_max              = std::max(u_max, std::abs(x[k] - c.X[k]));
+              }
+          }
+        return u_max;
+      };
+      EXPECT_LT(run(0.98 * dt_exact, 2000), 1e-10);
+      EXPECT_LT(run(dt_bound, 2000), 1e-10);
+      EXPECT_GT(run(1.02 * dt_exact, 500), 1e-9);
+    }
+}

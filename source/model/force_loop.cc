@@ -3,19 +3,49 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 #include <unordered_map>
 
 namespace clbc::model
 {
+  namespace
+  {
+    // An edge record's key: its nodes (first < second) and its cell's group.
+    struct EdgeKey
+    {
+      std::uint64_t nodes;
+      unsigned int  group;
+      bool
+      operator==(const EdgeKey &o) const
+      {
+        return nodes == o.nodes && group == o.group;
+      }
+    };
+    struct EdgeKeyHash
+    {
+      std::size_t
+      operator()(const EdgeKey &k) const
+      {
+        // group < 2^16: mixed into the top bits (an equal hash only costs a
+        // comparison)
+        return std::hash<std::uint64_t>()(k.nodes ^
+                                          (std::uint64_t(k.group) << 48));
+      }
+    };
+  } // namespace
+
   TetLattice
   TetLattice::build(const unsigned int         n_nodes,
                     const std::vector<double> &X,
                     const std::vector<int>    &cell_nodes,
                     const std::vector<double> &a,
-                    const std::vector<double> &b)
+                    const std::vector<double> &b,
+                    const std::vector<int>    &cell_group)
   {
     const unsigned int n_cells = cell_nodes.size() / 4;
-    if (X.size() != 3 * n_nodes || a.size() != n_cells || b.size() != n_cells)
+    if (X.size() != 3 * n_nodes || cell_nodes.size() != 4 * n_cells ||
+        a.size() != n_cells || b.size() != n_cells ||
+        !(cell_group.empty() || cell_group.size() == n_cells))
       throw std::invalid_argument(
         "TetLattice::build: inconsistent array sizes");
     TetLattice L;
@@ -24,16 +54,37 @@ namespace clbc::model
     L.cell_nodes = cell_nodes;
     L.cell_a     = a;
     L.cell_b     = b;
+    L.cell_group =
+      cell_group.empty() ? std::vector<int>(n_cells, 0) : cell_group;
     L.cell_edges.resize(6 * n_cells);
     L.cell_flip.assign(n_cells, 0);
     L.cell_c0.resize(12 * n_cells);
 
-    const CellTopology                    &tet = CellTopology::tetrahedron();
-    std::unordered_map<std::uint64_t, int> edge_id;
+    int max_group = 0;
+    for (const int g : L.cell_group)
+      {
+        if (g < 0 || g >= static_cast<int>(max_groups))
+          throw std::invalid_argument("TetLattice::build: material group " +
+                                      std::to_string(g) + " outside [0, " +
+                                      std::to_string(max_groups) + ")");
+        max_group = std::max(max_group, g);
+      }
+    const unsigned int n_groups = max_group + 1;
+
+    // First the edge records in the order the cells first reach them, each
+    // with its group and its index within the group; then group-major.
+    std::vector<int>          tmp_nodes;
+    std::vector<double>       tmp_inv_l0, tmp_a;
+    std::vector<unsigned int> tmp_group, tmp_rank;
+    std::vector<unsigned int> group_count(n_groups, 0);
+
+    const CellTopology &tet = CellTopology::tetrahedron();
+    std::unordered_map<EdgeKey, unsigned int, EdgeKeyHash> edge_id;
     edge_id.reserve(2 * n_cells);
     for (unsigned int c = 0; c < n_cells; ++c)
       {
-        double Xc[12], inv_l0[6];
+        const unsigned int g = L.cell_group[c];
+        double             Xc[12], inv_l0[6];
         for (int v = 0; v < 4; ++v)
           for (int k = 0; k < 3; ++k)
             Xc[3 * v + k] = X[3 * cell_nodes[4 * c + v] + k];
@@ -47,20 +98,42 @@ namespace clbc::model
                 std::swap(n0, n1);
                 L.cell_flip[c] |= 1u << e;
               }
-            const std::uint64_t key =
-              (std::uint64_t(n0) << 32) | std::uint32_t(n1);
-            auto [it, inserted] = edge_id.emplace(key, L.edge_inv_l0.size());
+            const EdgeKey key{(std::uint64_t(n0) << 32) | std::uint32_t(n1), g};
+            auto [it, inserted] = edge_id.emplace(key, tmp_inv_l0.size());
             if (inserted)
               {
-                L.edge_nodes.push_back(n0);
-                L.edge_nodes.push_back(n1);
-                L.edge_inv_l0.push_back(inv_l0[e]);
-                L.edge_a.push_back(0.);
+                tmp_nodes.push_back(n0);
+                tmp_nodes.push_back(n1);
+                tmp_inv_l0.push_back(inv_l0[e]);
+                tmp_a.push_back(0.);
+                tmp_group.push_back(g);
+                tmp_rank.push_back(group_count[g]++);
               }
-            L.edge_a[it->second] += a[c];
+            tmp_a[it->second] += a[c];
             L.cell_edges[6 * c + e] = it->second;
           }
       }
+
+    L.group_edge_begin.assign(n_groups + 1, 0);
+    for (unsigned int g = 0; g < n_groups; ++g)
+      L.group_edge_begin[g + 1] = L.group_edge_begin[g] + group_count[g];
+    const unsigned int        n_edges = tmp_inv_l0.size();
+    std::vector<unsigned int> position(n_edges);
+    for (unsigned int e = 0; e < n_edges; ++e)
+      position[e] = L.group_edge_begin[tmp_group[e]] + tmp_rank[e];
+    L.edge_nodes.resize(2 * n_edges);
+    L.edge_inv_l0.resize(n_edges);
+    L.edge_a.resize(n_edges);
+    for (unsigned int e = 0; e < n_edges; ++e)
+      {
+        const unsigned int p    = position[e];
+        L.edge_nodes[2 * p]     = tmp_nodes[2 * e];
+        L.edge_nodes[2 * p + 1] = tmp_nodes[2 * e + 1];
+        L.edge_inv_l0[p]        = tmp_inv_l0[e];
+        L.edge_a[p]             = tmp_a[e];
+      }
+    for (int &e : L.cell_edges)
+      e = position[e];
     return L;
   }
 } // namespace clbc::model

@@ -1,101 +1,430 @@
-// The edge-based hot path against the generic cell kernel summed over cells.
+// The edge-based hot path against the generic cell kernel summed over cells,
+// each cell with its own material group's potential; its energy against
+// central differences of itself; broken bonds; the per-group edge records.
 #include <clbc/model/cell_kernel.h>
 #include <clbc/model/force_loop.h>
 #include <clbc/model/structured_lattice.h>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
 #include <random>
+#include <set>
+#include <tuple>
 
 using namespace clbc::model;
 
 namespace
 {
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+
+  // A lattice with its inputs, kept to build the reference independently of
+  // TetLattice::build.
+  struct Case
+  {
+    std::vector<double> X;
+    std::vector<int>    cells;
+    std::vector<double> a, b;
+    std::vector<int>    group; // empty: one group
+    TetLattice          lat;
+
+    unsigned
+    n_cells() const
+    {
+      return cells.size() / 4;
+    }
+    int
+    group_of(unsigned c) const
+    {
+      return group.empty() ? 0 : group[c];
+    }
+  };
+
+  // Structured mesh, cells with centroid x < x_split in group 0 and the rest
+  // in group 1 (x_split = infinity: one group, built without groups);
+  // material of group g: E[g], nu[g], potential pots[g].
   template <class Pot>
-  void
-  compare(const Pot &pot, double nu, double strain, double noise)
+  Case
+  make_case(const std::vector<Pot>    &pots,
+            const std::vector<double> &E,
+            const std::vector<double> &nu,
+            double                     x_split)
   {
     const StructuredTetMesh mesh(3, 0.12, 3);
-    const auto             &X       = mesh.X;
-    const auto             &cells   = mesh.cells;
-    const unsigned          n_nodes = X.size() / 3, n_cells = cells.size() / 4;
-    std::vector<double>     a(n_cells), b(n_cells);
-    for (unsigned c = 0; c < n_cells; ++c)
+    Case                    s;
+    s.X              = mesh.X;
+    s.cells          = mesh.cells;
+    const unsigned n = s.n_cells();
+    s.a.resize(n);
+    s.b.resize(n);
+    if (std::isfinite(x_split))
+      s.group.resize(n);
+    for (unsigned c = 0; c < n; ++c)
       {
-        double Xc[12];
+        double Xc[12], cx = 0.;
         for (int v = 0; v < 4; ++v)
           for (int k = 0; k < 3; ++k)
-            Xc[3 * v + k] = X[3 * cells[4 * c + v] + k];
-        ASSERT_GT(tetrahedron_volume(Xc), 0.);
-        pot.calibrate(1., nu, tetrahedron_volume(Xc), 4, a[c], b[c]);
+            Xc[3 * v + k] = s.X[3 * s.cells[4 * c + v] + k];
+        for (int v = 0; v < 4; ++v)
+          cx += 0.25 * Xc[3 * v];
+        const int g = cx < x_split ? 0 : 1;
+        if (!s.group.empty())
+          s.group[c] = g;
+        EXPECT_GT(tetrahedron_volume(Xc), 0.);
+        pots[g].calibrate(
+          E[g], nu[g], tetrahedron_volume(Xc), 4, s.a[c], s.b[c]);
       }
-    const TetLattice lat = TetLattice::build(n_nodes, X, cells, a, b);
-    EXPECT_LT(lat.n_edges(), 6 * n_cells);
+    s.lat = TetLattice::build(s.X.size() / 3, s.X, s.cells, s.a, s.b, s.group);
+    return s;
+  }
 
+  std::vector<double>
+  deformed(const std::vector<double> &X,
+           double                     strain_z,
+           double                     strain_lateral,
+           double                     noise)
+  {
     std::mt19937                           rng(5);
     std::uniform_real_distribution<double> u(-noise, noise);
     std::vector<double>                    x(X.size());
     for (unsigned i = 0; i < X.size(); ++i)
-      x[i] = X[i] * (1. + (i % 3 == 2 ? strain : -0.3 * strain)) + u(rng);
+      x[i] = X[i] * (1. + (i % 3 == 2 ? strain_z : strain_lateral)) + u(rng);
+    return x;
+  }
 
-    std::vector<double> f(X.size(), 0.), f_ref(X.size(), 0.);
+  // What check() saw, for the callers' own assertions.
+  struct Seen
+  {
+    std::vector<unsigned> broken;    // per group: edge records with rt >= r0
+    std::vector<double>   rt, dP, G; // per edge record, from the force loop
+  };
+
+  // The force loop against the generic kernel (forces, strain energy), its
+  // forces against a central difference of its own energy on a few DoFs, and
+  // the broken bonds: counted, carrying nothing, and counted alike by the
+  // kernel.
+  template <class Pot>
+  Seen
+  check(const std::vector<Pot>    &pots,
+        const Case                &s,
+        const std::vector<double> &x)
+  {
+    const TetLattice &lat = s.lat;
+    const unsigned    nd  = x.size();
+    EXPECT_EQ(lat.n_groups(), pots.size());
+
+    std::vector<double> f(nd, 0.);
     EdgeScratch         scratch;
-    const double        W =
-      add_internal_forces<Pot, true>(pot, lat, x.data(), f.data(), scratch);
+    const double        W = add_internal_forces<Pot, true>(
+      pots.data(), lat, x.data(), f.data(), scratch);
+    Seen seen;
+    seen.rt = scratch.rt;
+    seen.dP = scratch.dP;
+    seen.G  = scratch.G;
 
-    const CellTopology &tet   = CellTopology::tetrahedron();
-    double              W_ref = 0.;
-    for (unsigned c = 0; c < n_cells; ++c)
+    // reference: the generic kernel per cell, geometry from X (not from lat)
+    const CellTopology &tet = CellTopology::tetrahedron();
+    std::vector<double> f_ref(nd, 0.), scale(nd, 0.);
+    double              W_ref = 0., W_rest = 0., W_abs = 0.;
+    int                 kernel_broken = 0;
+    for (unsigned c = 0; c < s.n_cells(); ++c)
       {
-        double xc[12], Xc[12], g[12], il[6], c0[12];
+        const Pot &pot = pots[s.group_of(c)];
+        double     xc[12], Xc[12], g[12], il[6], c0[12];
         for (int v = 0; v < 4; ++v)
           for (int k = 0; k < 3; ++k)
             {
-              xc[3 * v + k] = x[3 * cells[4 * c + v] + k];
-              Xc[3 * v + k] = X[3 * cells[4 * c + v] + k];
+              xc[3 * v + k] = x[3 * s.cells[4 * c + v] + k];
+              Xc[3 * v + k] = s.X[3 * s.cells[4 * c + v] + k];
             }
         compute_reference_geometry(tet, Xc, il, c0);
-        W_ref +=
-          evaluate_cell(pot, tet, xc, il, c0, a[c], b[c], g, nullptr).energy;
+        const CellDiagnostics d =
+          evaluate_cell(pot, tet, xc, il, c0, s.a[c], s.b[c], g, nullptr);
+        W_ref += d.energy;
+        W_abs += std::abs(d.energy);
+        W_rest += 6. * s.a[c] * pot.pair(1.).v;
+        kernel_broken += d.n_broken;
         for (int v = 0; v < 4; ++v)
           for (int k = 0; k < 3; ++k)
-            f_ref[3 * cells[4 * c + v] + k] -= g[3 * v + k];
+            {
+              f_ref[3 * s.cells[4 * c + v] + k] -= g[3 * v + k];
+              scale[3 * s.cells[4 * c + v] + k] += std::abs(g[3 * v + k]);
+            }
       }
-    double f_max = 0., err = 0.;
-    for (unsigned i = 0; i < f.size(); ++i)
-      {
-        f_max = std::max(f_max, std::abs(f_ref[i]));
-        err   = std::max(err, std::abs(f[i] - f_ref[i]));
-      }
-    EXPECT_GT(f_max, 0.);
-    EXPECT_LT(err, 1e-11 * f_max);
-    // the loop returns the strain energy: W minus the bonds' energy at rest
-    double W_rest = 0.;
-    for (unsigned c = 0; c < n_cells; ++c)
-      W_rest += 6. * a[c] * pot.pair(1.).v;
-    EXPECT_NEAR(W,
-                W_ref - W_rest,
-                1e-9 * std::abs(W_ref - W_rest) + 1e-13 * std::abs(W_rest));
-    EXPECT_GT(W, 0.);
+    W_abs += std::abs(W_rest);
 
-    // force-only evaluation agrees with the energy-and-force evaluation
-    std::vector<double> f2(X.size(), 0.);
-    EXPECT_EQ(add_internal_forces(pot, lat, x.data(), f2.data(), scratch), 0.);
-    for (unsigned i = 0; i < f.size(); ++i)
-      EXPECT_EQ(f[i], f2[i]);
+    // forces: to 1e-12 of the largest force, and at every DoF to 1e-10 of
+    // the sum of its cells' contributions' magnitudes (so that the soft parts
+    // of the lattice are checked too, where the largest force, of a
+    // compressed bond, would hide any error). Not tighter: near rt = 1 both
+    // implementations form B rt^-p - rt^-q ~ B - 1 (-7.8e-4 for r0 = 1.0114)
+    // and multiply it by 1/h0^2 (7,700), an absolute round-off of about
+    // 1e-15 a per bond that dominates where a DoF's forces nearly vanish.
+    double worst = 0., err_max = 0., f_max = 0.;
+    for (unsigned i = 0; i < nd; ++i)
+      {
+        EXPECT_GT(scale[i], 0.) << i;
+        worst   = std::max(worst, std::abs(f[i] - f_ref[i]) / scale[i]);
+        err_max = std::max(err_max, std::abs(f[i] - f_ref[i]));
+        f_max   = std::max(f_max, std::abs(f_ref[i]));
+      }
+    EXPECT_LT(err_max, 1e-12 * f_max);
+    EXPECT_LT(worst, 1e-10);
+
+    // the loop returns the strain energy: W minus the bonds' energy at rest
+    EXPECT_NEAR(W, W_ref - W_rest, 1e-12 * W_abs);
+    EXPECT_GT(W, 0.);
+    EXPECT_GT(W, 1e-3 * W_abs); // the comparison above is not all round-off
+
+    // the force-only evaluation, and the one-potential overload when there is
+    // one group, give the same forces bit for bit (and no energy)
+    std::vector<double> f2(nd, 0.), f3(nd, 0.), dummy(nd);
+    add_internal_forces(pots.data(), lat, x.data(), f2.data(), scratch);
+    EXPECT_EQ(f, f2);
+    if (pots.size() == 1)
+      {
+        add_internal_forces(pots[0], lat, x.data(), f3.data(), scratch);
+        EXPECT_EQ(f, f3);
+      }
+    else
+      EXPECT_THROW(
+        add_internal_forces(pots[0], lat, x.data(), f3.data(), scratch),
+        std::invalid_argument);
+
+    // f = -dW/dx by central differences (fourth order) of the returned
+    // energy. Tolerance: 1e-6 of the DoF's force scale (truncation) plus the
+    // round-off of W, 100 eps W_abs per evaluation, over the step. W is a sum
+    // over the whole lattice, so DoFs with a force scale below 1e3 times that
+    // round-off cannot be resolved: the check takes 6 DoFs spread over those
+    // that can (at least a quarter of all) and the one of the largest force.
+    const double          h        = 1e-7;
+    const double          roundoff = 100. * eps * W_abs / h;
+    std::vector<unsigned> resolvable;
+    for (unsigned i = 0; i < nd; ++i)
+      if (roundoff < 1e-3 * scale[i])
+        resolvable.push_back(i);
+    EXPECT_GE(4 * resolvable.size(), nd);
+    std::vector<unsigned> dofs;
+    for (unsigned k = 0; k < 6 && !resolvable.empty(); ++k)
+      dofs.push_back(resolvable[(k * (resolvable.size() - 1)) / 5]);
+    dofs.push_back(std::max_element(f.begin(),
+                                    f.end(),
+                                    [](double p, double q) {
+                                      return std::abs(p) < std::abs(q);
+                                    }) -
+                   f.begin());
+    for (const unsigned i : dofs)
+      {
+        auto energy = [&](double shift) {
+          std::vector<double> xs = x;
+          xs[i] += shift;
+          return add_internal_forces<Pot, true>(
+            pots.data(), lat, xs.data(), dummy.data(), scratch);
+        };
+        const double fd = -(-energy(2. * h) + 8. * energy(h) - 8. * energy(-h) +
+                            energy(-2. * h)) /
+                          (12. * h);
+        EXPECT_NEAR(f[i], fd, 1e-6 * scale[i] + roundoff) << "DoF " << i;
+      }
+
+    // broken bonds: rt >= the group's cut-off, no force, no angle term
+    seen.broken.assign(lat.n_groups(), 0);
+    int lattice_broken = 0; // over cell-edges, as the kernel counts
+    for (unsigned g = 0; g < lat.n_groups(); ++g)
+      for (unsigned e = lat.group_edge_begin[g];
+           e < lat.group_edge_begin[g + 1];
+           ++e)
+        if (seen.rt[e] >= pots[g].cutoff())
+          {
+            ++seen.broken[g];
+            EXPECT_EQ(scratch.dP[e], 0.) << e;
+            EXPECT_EQ(scratch.G[e], 0.) << e;
+            EXPECT_EQ(scratch.dG[e], 0.) << e;
+          }
+        else if constexpr (Pot::has_radial_factor)
+          {
+            // intact: force and radial factor nonzero unless they underflow
+            // (exp(x) < 1e-304 for x < -700: the last per mille before r0)
+            const auto  &sh = pots[g].shape();
+            const double x  = 1. / (seen.rt[e] - sh.r0) - 1. / (1. - sh.r0);
+            if (x > -700.)
+              EXPECT_NE(scratch.dP[e], 0.) << e;
+            if (sh.gamma * x > -700.)
+              EXPECT_GT(scratch.G[e], 0.) << e;
+          }
+    for (unsigned c = 0; c < s.n_cells(); ++c)
+      for (int k = 0; k < 6; ++k)
+        {
+          const unsigned e = lat.cell_edges[6 * c + k];
+          lattice_broken += seen.rt[e] >= pots[s.group_of(c)].cutoff();
+        }
+    EXPECT_EQ(lattice_broken, kernel_broken);
+    return seen;
+  }
+
+  template <class Pot>
+  unsigned
+  compare(const Pot &pot, double nu, double strain, double noise)
+  {
+    const std::vector<Pot> pots{pot};
+    const Case             s = make_case(pots, {1.}, {nu}, INFINITY);
+    EXPECT_LT(s.lat.n_edges(), 6 * s.n_cells());
+    EXPECT_EQ(s.lat.n_groups(), 1u);
+    const auto x = deformed(s.X, strain, -0.3 * strain, noise);
+    return check(pots, s, x).broken[0];
   }
 } // namespace
 
 TEST(ForceLoop, NonlinearMatchesCellKernel)
 {
   const NonlinearSW pot({12., 6., 1.05, 0.8});
-  compare(pot, 0.1, 0.01, 0.003);
-  compare(pot, 0.3, -0.01, 0.003);
-  // strained into the cut-off: some bonds broken
-  compare(pot, 0.2, 0.045, 0.01);
+  EXPECT_EQ(compare(pot, 0.1, 0.01, 0.003), 0u);
+  EXPECT_EQ(compare(pot, 0.3, -0.01, 0.003), 0u);
+  // strained into the cut-off: some bonds broken (and carry nothing), most not
+  const unsigned broken = compare(pot, 0.2, 0.045, 0.01);
+  EXPECT_GE(broken, 5u);
+  EXPECT_LT(broken, 100u);
 }
 
 TEST(ForceLoop, LinearMatchesCellKernel)
 {
   compare(LinearSW(), 0.2, 0.02, 0.005);
+}
+
+TEST(ForceLoop, TwoMaterialsMatchCellKernel)
+{
+  // split by x into two materials; the cut-offs of the fracture examples
+  const std::vector<NonlinearSW> pots{NonlinearSW({12., 6., 1.0114, 0.8}),
+                                      NonlinearSW({12., 6., 1.0144, 0.8})};
+  const Case s = make_case(pots, {1., 2.5}, {0.1, 0.3}, 1.5);
+  ASSERT_EQ(s.lat.n_groups(), 2u);
+  for (int g = 0; g < 2; ++g)
+    EXPECT_GT(std::count(s.group.begin(), s.group.end(), g), 50);
+
+  // near rest, and stretched along z so that bonds break in group 0 whose
+  // length group 1 still holds: r0(group 0) <= rt < r0(group 1), with a
+  // force that does not underflow (exp(1/h - 1/h0) > 1e-304: rt below
+  // about 1.0131)
+  auto held_by_group_1 = [&](double rt) {
+    return rt >= pots[0].cutoff() && rt < pots[1].cutoff() &&
+           1. / (rt - 1.0144) - 1. / (1. - 1.0144) > -700.;
+  };
+  check(pots, s, deformed(s.X, 0.001, -0.0002, 0.0003));
+  const auto  x    = deformed(s.X, 0.012, 0., 0.002);
+  const Seen  seen = check(pots, s, x);
+  const auto &gb   = s.lat.group_edge_begin;
+  EXPECT_GT(seen.broken[0], 5u);
+  unsigned held = 0;
+  for (unsigned e = gb[1]; e < gb[2]; ++e)
+    if (held_by_group_1(seen.rt[e]))
+      {
+        ++held;
+        EXPECT_NE(seen.dP[e], 0.);
+        EXPECT_GT(seen.G[e], 0.);
+      }
+  EXPECT_GT(held, 5u);
+
+  // interface edges: one record per group; the same bond broken in group 0
+  // and not in group 1
+  std::map<std::pair<int, int>, std::vector<unsigned>> records;
+  for (unsigned e = 0; e < s.lat.n_edges(); ++e)
+    records[{s.lat.edge_nodes[2 * e], s.lat.edge_nodes[2 * e + 1]}].push_back(
+      e);
+  unsigned interface = 0, split = 0;
+  for (const auto &[nodes, r] : records)
+    {
+      ASSERT_LE(r.size(), 2u);
+      if (r.size() < 2)
+        continue;
+      ++interface;
+      ASSERT_TRUE(r[0] < gb[1] && r[1] >= gb[1]); // one in each group
+      EXPECT_EQ(s.lat.edge_inv_l0[r[0]], s.lat.edge_inv_l0[r[1]]);
+      EXPECT_EQ(seen.rt[r[0]], seen.rt[r[1]]);
+      if (held_by_group_1(seen.rt[r[0]]))
+        {
+          ++split;
+          EXPECT_EQ(seen.dP[r[0]], 0.);
+          EXPECT_NE(seen.dP[r[1]], 0.);
+        }
+    }
+  EXPECT_GT(interface, 10u);
+  EXPECT_GT(split, 0u);
+}
+
+TEST(ForceLoop, EdgeRecordsPerGroup)
+{
+  const std::vector<NonlinearSW> pots{NonlinearSW({12., 6., 1.0114, 0.8}),
+                                      NonlinearSW({12., 6., 1.0144, 0.8})};
+  const Case        s   = make_case(pots, {1., 2.5}, {0.1, 0.3}, 1.5);
+  const TetLattice &lat = s.lat;
+  const auto       &gb  = lat.group_edge_begin;
+  ASSERT_EQ(gb.size(), 3u);
+  EXPECT_EQ(gb[0], 0u);
+  EXPECT_EQ(gb[2], lat.n_edges());
+  EXPECT_EQ(lat.cell_group, s.group);
+
+  // one record per distinct (n0, n1, group), a the sum over that group's
+  // cells holding the edge, records of a group in first-appearance order
+  const auto &edges = CellTopology::tetrahedron().edges();
+  std::map<std::tuple<int, int, int>, double> a_sum;
+  std::vector<unsigned>                       first_cell(lat.n_edges(), ~0u);
+  for (unsigned c = 0; c < s.n_cells(); ++c)
+    for (int k = 0; k < 6; ++k)
+      {
+        int n0 = s.cells[4 * c + edges[k].first],
+            n1 = s.cells[4 * c + edges[k].second];
+        if (n0 > n1)
+          std::swap(n0, n1);
+        a_sum[{n0, n1, s.group[c]}] += s.a[c];
+        const unsigned e = lat.cell_edges[6 * c + k];
+        ASSERT_GE(e, gb[s.group[c]]);
+        ASSERT_LT(e, gb[s.group[c] + 1]);
+        EXPECT_EQ(lat.edge_nodes[2 * e], n0);
+        EXPECT_EQ(lat.edge_nodes[2 * e + 1], n1);
+        first_cell[e] = std::min(first_cell[e], c);
+      }
+  EXPECT_EQ(a_sum.size(), lat.n_edges());
+  for (unsigned g = 0; g < 2; ++g)
+    for (unsigned e = gb[g]; e < gb[g + 1]; ++e)
+      {
+        const std::tuple<int, int, int> key{lat.edge_nodes[2 * e],
+                                            lat.edge_nodes[2 * e + 1],
+                                            g};
+        ASSERT_EQ(a_sum.count(key), 1u);
+        EXPECT_NEAR(lat.edge_a[e], a_sum[key], 1e-14 * a_sum[key]);
+        if (e > gb[g])
+          EXPECT_LE(first_cell[e - 1], first_cell[e]);
+      }
+
+  // without groups, and with all cells in group 0: the same one-group layout
+  const TetLattice one =
+    TetLattice::build(s.X.size() / 3, s.X, s.cells, s.a, s.b);
+  const TetLattice zero = TetLattice::build(
+    s.X.size() / 3, s.X, s.cells, s.a, s.b, std::vector<int>(s.n_cells(), 0));
+  EXPECT_EQ(one.n_groups(), 1u);
+  EXPECT_EQ(one.group_edge_begin, (std::vector<unsigned>{0, one.n_edges()}));
+  EXPECT_EQ(one.edge_nodes, zero.edge_nodes);
+  EXPECT_EQ(one.cell_edges, zero.cell_edges);
+  EXPECT_EQ(one.cell_group, zero.cell_group);
+  EXPECT_EQ(std::set<int>(one.cell_group.begin(), one.cell_group.end()),
+            std::set<int>{0});
+  EXPECT_LT(one.n_edges(), lat.n_edges());
+
+  // an empty group in the middle is allowed; bad groups are not
+  std::vector<int> g02 = s.group;
+  for (int &g : g02)
+    g *= 2;
+  const TetLattice gap =
+    TetLattice::build(s.X.size() / 3, s.X, s.cells, s.a, s.b, g02);
+  EXPECT_EQ(gap.n_groups(), 3u);
+  EXPECT_EQ(gap.group_edge_begin[1], gap.group_edge_begin[2]);
+  EXPECT_EQ(gap.n_edges(), lat.n_edges());
+  std::vector<int> bad = s.group;
+  bad[7]               = -1;
+  EXPECT_THROW(TetLattice::build(s.X.size() / 3, s.X, s.cells, s.a, s.b, bad),
+               std::invalid_argument);
+  bad.pop_back();
+  EXPECT_THROW(TetLattice::build(s.X.size() / 3, s.X, s.cells, s.a, s.b, bad),
+               std::invalid_argument);
 }

@@ -6,9 +6,14 @@
 // and the radial factors G, G' are computed once per unique edge (a tet mesh
 // has about 1.2 edges per cell against 6 cell-edges), with the edge's two-body
 // coefficient the sum of its cells' a. Only the 12 angle terms are per cell;
-// they read the edge results. This requires one cut-off r0 for all cells
-// sharing an edge (TetLattice::build checks nothing about r0: it has a single
-// potential).
+// they read the edge results.
+//
+// Several materials: each cell has a material group g (0..n_groups-1) with its
+// own potential (same type, its own cut-off and shape) and its own a, b. The
+// edge terms depend on the cut-off, so an edge is one record per (n0, n1, g):
+// an edge on the interface between two groups has two records, each with the
+// sum of a over its own group's cells. Edges are stored group-major, so the
+// vectorised potential pass runs once per group over a contiguous range.
 //
 // Nothing here allocates per step or knows about deal.II: callers pass raw
 // arrays of current positions and receive raw arrays of forces.
@@ -21,6 +26,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 namespace clbc::model
@@ -32,17 +40,22 @@ namespace clbc::model
     unsigned int        n_nodes = 0;
     std::vector<double> X; ///< reference positions, 3 per node
 
-    std::vector<int>    edge_nodes;  ///< 2 per edge, first < second
-    std::vector<double> edge_inv_l0; ///< 1 / reference length
-    std::vector<double> edge_a;      ///< sum of the holding cells' a
+    /// Edge records, group-major: those of group g are
+    /// [group_edge_begin[g], group_edge_begin[g + 1]), within a group in the
+    /// order the cells first reach them.
+    std::vector<int>          edge_nodes;  ///< 2 per edge, first < second
+    std::vector<double>       edge_inv_l0; ///< 1 / reference length
+    std::vector<double>       edge_a; ///< sum of its group's holding cells' a
+    std::vector<unsigned int> group_edge_begin; ///< n_groups() + 1 offsets
 
     std::vector<int> cell_nodes; ///< 4 per cell
     std::vector<int>
       cell_edges; ///< 6 per cell, local edges (0,1)(0,2)(0,3)(1,2)(1,3)(2,3)
     std::vector<std::uint8_t>
       cell_flip; ///< bit e: edge e is stored from its higher local vertex
-    std::vector<double> cell_a; ///< two-body constant (J)
-    std::vector<double> cell_b; ///< three-body constant (J)
+    std::vector<int>    cell_group; ///< material group, 0..n_groups()-1
+    std::vector<double> cell_a;     ///< two-body constant (J)
+    std::vector<double> cell_b;     ///< three-body constant (J)
     std::vector<double>
       cell_c0; ///< 12 per cell: reference cosines, CellTopology order
 
@@ -56,6 +69,16 @@ namespace clbc::model
     {
       return edge_inv_l0.size();
     }
+    /// Number of material groups: one more than the largest cell group (a
+    /// group may hold no cell, e.g. on one MPI rank); 0 before build().
+    unsigned int
+    n_groups() const
+    {
+      return group_edge_begin.empty() ? 0 : group_edge_begin.size() - 1;
+    }
+
+    /// Upper bound on n_groups() accepted by build().
+    static constexpr unsigned int max_groups = 1u << 16;
 
     /// Cell c's current positions xc[12] (from x, 3 per node) and its bonds'
     /// inverse reference lengths il[6], as the generic cell kernel wants them.
@@ -73,13 +96,17 @@ namespace clbc::model
     }
 
     /// Builds the arrays from reference positions and cell connectivity
-    /// (4 local node indices per cell) and per-cell constants a, b.
+    /// (4 local node indices per cell), per-cell constants a, b and the
+    /// cells' material groups (empty: all cells in group 0). Throws
+    /// std::invalid_argument for inconsistent sizes or a group outside
+    /// [0, max_groups).
     static TetLattice
     build(unsigned int               n_nodes,
           const std::vector<double> &X,
           const std::vector<int>    &cell_nodes,
           const std::vector<double> &a,
-          const std::vector<double> &b);
+          const std::vector<double> &b,
+          const std::vector<int>    &cell_group = {});
   };
 
   /// Per-edge scratch of one force evaluation: sized once, reused every step.
@@ -116,6 +143,8 @@ namespace clbc::model
 
   /// The generic cell kernel (energy, and gradient / exact Hessian when the
   /// pointers are given) for cell c of the lattice at positions x (3 per node).
+  /// With several material groups pass the cell's own group's potential,
+  /// potentials[lat.cell_group[c]].
   template <class Potential>
   CellDiagnostics
   evaluate_tet(const Potential   &potential,
@@ -139,25 +168,27 @@ namespace clbc::model
   }
 
   /// Adds the internal forces f = -dW/dx of all cells to `force` (3 per node)
-  /// for current positions x (3 per node). Returns the strain energy
+  /// for current positions x (3 per node), with potentials[g] the potential
+  /// of material group g (lat.n_groups() of them). Returns the strain energy
   /// W - W(rest) when compute_energy, else 0.
   template <class Potential, bool compute_energy = false>
   double
-  add_internal_forces(const Potential  &potential,
+  add_internal_forces(const Potential  *potentials,
                       const TetLattice &lat,
                       const double     *x,
                       double           *force,
                       EdgeScratch      &scratch)
   {
+    // The angle pass below serves the cells of all groups with one angular():
+    // it must not depend on the potential's constants.
+    static_assert(std::is_same_v<decltype(&Potential::angular),
+                                 Derivs2 (*)(double, double)>,
+                  "Potential::angular must be a static function");
     using namespace internal;
     double energy = 0.;
     scratch.edges.resize(lat.n_edges());
     EdgeScratch::Edge *const es = scratch.edges.data();
     const int *const         en = lat.edge_nodes.data();
-
-    // the energy is the strain energy, W - W(rest): each bond's term taken
-    // relative to its (cohesive, negative) value at rest, where it is small
-    const double P_rest = compute_energy ? potential.pair(1.).v : 0.;
 
     // Edge pass 1: geometry.
     const unsigned int n_edges = lat.n_edges();
@@ -180,26 +211,38 @@ namespace clbc::model
         E.inv_L               = iL;
         scratch.rt[e]         = L * lat.edge_inv_l0[e];
       }
-    // Edge pass 2: the potential's exponentials, vectorised.
-    potential.edge_terms_batch(scratch.rt.data(),
-                               n_edges,
-                               scratch.dP.data(),
-                               scratch.G.data(),
-                               scratch.dG.data());
-    // Edge pass 3: two-body forces.
-    for (unsigned int e = 0; e < n_edges; ++e)
+    // Edge passes 2 and 3, per group over its contiguous edge range.
+    const unsigned int *const gb = lat.group_edge_begin.data();
+    for (unsigned int g = 0; g < lat.n_groups(); ++g)
       {
-        const int          n0 = en[2 * e], n1 = en[2 * e + 1];
-        EdgeScratch::Edge &E = es[e];
-        E.G                  = scratch.G[e];
-        E.dG                 = scratch.dG[e] * lat.edge_inv_l0[e];
-        if constexpr (compute_energy)
-          energy += lat.edge_a[e] * (potential.pair(scratch.rt[e]).v - P_rest);
-        const double f = lat.edge_a[e] * scratch.dP[e] * lat.edge_inv_l0[e];
-        for (int k = 0; k < 3; ++k)
+        const Potential   &potential = potentials[g];
+        const unsigned int e_begin = gb[g], e_end = gb[g + 1];
+        // Pass 2: the potential's exponentials, vectorised.
+        potential.edge_terms_batch(scratch.rt.data() + e_begin,
+                                   e_end - e_begin,
+                                   scratch.dP.data() + e_begin,
+                                   scratch.G.data() + e_begin,
+                                   scratch.dG.data() + e_begin);
+        // the energy is the strain energy, W - W(rest): each bond's term
+        // taken relative to its (cohesive, negative) value at rest, where it
+        // is small
+        const double P_rest = compute_energy ? potential.pair(1.).v : 0.;
+        // Pass 3: two-body forces.
+        for (unsigned int e = e_begin; e < e_end; ++e)
           {
-            force[3 * n0 + k] += f * E.u[k];
-            force[3 * n1 + k] -= f * E.u[k];
+            const int          n0 = en[2 * e], n1 = en[2 * e + 1];
+            EdgeScratch::Edge &E = es[e];
+            E.G                  = scratch.G[e];
+            E.dG                 = scratch.dG[e] * lat.edge_inv_l0[e];
+            if constexpr (compute_energy)
+              energy +=
+                lat.edge_a[e] * (potential.pair(scratch.rt[e]).v - P_rest);
+            const double f = lat.edge_a[e] * scratch.dP[e] * lat.edge_inv_l0[e];
+            for (int k = 0; k < 3; ++k)
+              {
+                force[3 * n0 + k] += f * E.u[k];
+                force[3 * n1 + k] -= f * E.u[k];
+              }
           }
       }
 
@@ -265,7 +308,7 @@ namespace clbc::model
                     const double Gpq = G[ep][l] * G[eq][l];
                     // a broken bond has G = dG = 0: the term vanishes, no
                     // branch
-                    const Derivs2 F = potential.angular(cs, c0[3 * i + t][l]);
+                    const Derivs2 F = Potential::angular(cs, c0[3 * i + t][l]);
                     if constexpr (compute_energy)
                       en[l] += b[l] * F.v * Gpq;
                     const double Wc = b[l] * F.d1 * Gpq;
@@ -299,6 +342,27 @@ namespace clbc::model
           }
       }
     return energy;
+  }
+
+  /// The same for a lattice of one material group (all cells in group 0).
+  /// (Not for pointers: a non-const Potential* must reach the overload above.)
+  template <class Potential,
+            bool compute_energy                                  = false,
+            std::enable_if_t<!std::is_pointer_v<Potential>, int> = 0>
+  double
+  add_internal_forces(const Potential  &potential,
+                      const TetLattice &lat,
+                      const double     *x,
+                      double           *force,
+                      EdgeScratch      &scratch)
+  {
+    if (lat.n_groups() > 1)
+      throw std::invalid_argument(
+        "add_internal_forces: the lattice has " +
+        std::to_string(lat.n_groups()) +
+        " material groups: pass one potential per group");
+    return add_internal_forces<Potential, compute_energy>(
+      &potential, lat, x, force, scratch);
   }
 } // namespace clbc::model
 

@@ -30,8 +30,9 @@
 // range) after the caller's settings: a caller that sets them AFTER opening
 // the file (Min = Max = h) would get a uniform mesh instead.
 //
-// Gmsh 4.8.4, 1 thread, coarse_factor 4 (doc/cookbooks/beam.md has the table):
-//   characteristic_length 2.5e-3:  5,217 nodes,  23,356 tets,  1 s  (notch_width 1e-3)
+// Gmsh 4.8.4, 1 thread, coarse_factor 4, notch_width 1e-3 (the .prm files'
+// choice; doc/cookbooks/beam.md has the table):
+//   characteristic_length 2.5e-3:  5,217 nodes,  23,356 tets,  1 s
 //   characteristic_length 1.15e-3: 39,494 nodes, 207,682 tets, 10 s  (paper: 37,462 / 210,653)
 // The notch tip cells are about notch_width in size whatever h is, and they
 // bound the explicit stable time step (doc/cookbooks/beam.md).
@@ -152,8 +153,8 @@ notch_tip() = Surface In BoundingBox{
 
 If (#left_support() != 1 || #right_support() != 1 || #load_patch() != 1 || #notch() != 3 ||
     #notch_tip() != 1)
-  Error("beam.geo: strips or notch not found (%g %g %g %g surfaces)",
-        #left_support(), #right_support(), #load_patch(), #notch());
+  Error("beam.geo: strips or notch not found (%g %g %g %g %g surfaces)",
+        #left_support(), #right_support(), #load_patch(), #notch(), #notch_tip());
 EndIf
 
 Physical Volume("concrete", 1) = {concrete()};

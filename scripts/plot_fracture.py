@@ -25,7 +25,11 @@ import os
 import sys
 import tempfile
 
-import matplotlib
+try:
+    import matplotlib
+except ImportError:
+    sys.exit("plot_fracture.py: error: needs matplotlib (Debian: apt-get install "
+             "python3-matplotlib, then run it with /usr/bin/python3)")
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402

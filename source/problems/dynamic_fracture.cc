@@ -94,10 +94,12 @@ namespace clbc::problems
                                       "runs it anyway)");
         log << "  warning: " << m.str() << std::endl;
       }
+    // equal steps that end exactly at the end time
+    const unsigned int n_steps_total =
+      static_cast<unsigned int>(std::ceil(tp.end_time / dt * (1. - 1e-12)));
+    dt = tp.end_time / n_steps_total;
     solver.set_time_step(dt);
     solver.initialize();
-    const unsigned int n_steps_total =
-      static_cast<unsigned int>(std::ceil(tp.end_time / dt - 1e-9));
     const double n_cells = sim.mesh_info.n_cells;
     log << "  time step " << dt << " s (stable estimate " << initial.dt
         << " s), " << n_steps_total << " steps to " << tp.end_time << " s"
@@ -163,7 +165,7 @@ namespace clbc::problems
       for (unsigned int k = 0; k < row.size(); ++k)
         if (probe_local[k] >= 0)
           row[k] = solver.displacement().local_element(probe_local[k]);
-      row = Utilities::MPI::sum(row, comm);
+      MPI_Allreduce(MPI_IN_PLACE, row.data(), row.size(), MPI_DOUBLE, MPI_SUM, comm);
       row.insert(row.begin(), solver.time());
       probe_csv.add_row(row);
     };
@@ -226,8 +228,10 @@ namespace clbc::problems
       prm.output.output_time_interval > 0. ? 0 : prm.output.vtu_interval;
     double             next_output_time = prm.output.output_time_interval;
     std::string        stop_reason;
+    unsigned int       last_series_step = 0;
     bool               warned_dt  = false;
     double             fracture_s = 0.;
+    output_time                   = 0.; // of the loop only
     const auto         loop_start = Clock::now();
     auto               last_progress = loop_start;
     unsigned int       last_progress_step = 0;
@@ -286,6 +290,7 @@ namespace clbc::problems
           }
         if (is_series)
           {
+            last_series_step = step;
             crack_row();
             probe_row();
             const auto [residual, scale] = energy_row();
@@ -322,20 +327,23 @@ namespace clbc::problems
                 << "   " << std::setw(14) << std::setprecision(4)
                 << tracker.area() << "   " << std::setprecision(3) << eta
                 << " s" << std::endl;
-            last_progress      = Clock::now();
-            last_progress_step = step;
+            const auto t0 = Clock::now();
             energy_csv.write(comm);
             crack_csv.write(comm);
+            output_time += seconds_since(t0);
+            last_progress      = Clock::now();
+            last_progress_step = step;
           }
       }
-    const double loop_s = seconds_since(loop_start);
-    const bool   completed = stop_reason.empty();
+    const double loop_s     = seconds_since(loop_start);
+    const double stepping_s = loop_s - output_time - fracture_s;
+    const bool   completed  = stop_reason.empty();
     if (!completed)
       log << "  stopped: " << stop_reason << std::endl;
     // the last state, unless it is not finite
     if (solver.state_is_finite())
       {
-        if (solver.step_number() % series != 0)
+        if (solver.step_number() != last_series_step)
           {
             tracker.observe(solver.positions(), solver.time(), solver.step_number());
             crack_row();
@@ -354,7 +362,6 @@ namespace clbc::problems
     const unsigned int steps   = solver.step_number();
     const double       n_ranks = Utilities::MPI::n_mpi_processes(comm);
     const auto        &tm      = solver.timings();
-    const double       stepping_s = loop_s - output_time - fracture_s;
     results["time_step"]                 = dt;
     results["stable_time_step_initial"]  = initial.dt;
     results["n_time_steps"]              = steps;

@@ -166,24 +166,27 @@ namespace clbc::model
         f = CrackFacet();
         return false;
       }
-    int    best = -1, best_cut = 0, best_uncut = 0;
-    double best_sum = 0.;
+    int    best = -1, best_cut = 0, best_intact = 0;
+    double best_mean = 0.;
     for (int s = 0; s < 7; ++s)
       {
-        const int cut   = popcount6(split_cut[s] & over);
-        const int uncut = n_over - cut;
-        double    sum   = 0.;
+        const int n_cut  = popcount6(split_cut[s]);
+        const int cut    = popcount6(split_cut[s] & over);
+        const int intact = n_cut - cut;
+        double    sum    = 0.;
         for (int e = 0; e < 6; ++e)
           if ((split_cut[s] >> e) & 1)
             sum += rt[e];
+        const double mean = sum / n_cut;
         if (best < 0 || cut > best_cut ||
             (cut == best_cut &&
-             (uncut < best_uncut || (uncut == best_uncut && sum > best_sum))))
+             (intact < best_intact ||
+              (intact == best_intact && mean > best_mean))))
           {
-            best       = s;
-            best_cut   = cut;
-            best_uncut = uncut;
-            best_sum   = sum;
+            best        = s;
+            best_cut    = cut;
+            best_intact = intact;
+            best_mean   = mean;
           }
       }
     crack_facet_of_split(xc, split_group[best], f);

@@ -315,29 +315,23 @@ TEST(CrackFacet, FewerThanThreeOverStretchedBondsGiveNone)
 TEST(CrackFacet, ThreeBondsOfOneFace)
 {
   // Face (0,1,2): bonds 01, 02, 12 (edges 0, 1, 3). Any cut set meets a
-  // triangle in 0 or 2 edges, so six splits tie at 2 cut (1 uncut) and the rt
-  // sum over the cut set decides. With rt = 1 on the other bonds the quads
-  // (4 bonds) beat the triangles (3): {0,1}|{2,3} cuts 02 03 12 13 (5.1),
-  // {0,2}|{1,3} 01 03 12 23 (5.0), {0,3}|{1,2} 01 02 13 23 (4.9), against at
-  // most 4.1 for a triangle.
+  // triangle in 0 or 2 edges, so six splits tie at 2 over-stretched bonds
+  // cut. The triangles {0}, {1}, {2} cut one intact bond, the quads two: a
+  // triangle wins, the one with the largest mean rt over its 3 bonds:
+  // {0} (1.4 + 1.5 + 1) / 3 = 1.30, {1} (1.4 + 1.6 + 1) / 3 = 1.33,
+  // {2} (1.5 + 1.6 + 1) / 3 = 1.37.
   double     rt[6] = {1.4, 1.5, 1., 1.6, 1., 1.};
   CrackFacet f;
   ASSERT_TRUE(crack_facet(corner, rt, 1.2, f));
-  EXPECT_EQ(f.vertices, 0x3);
-  // bonds below the threshold move the choice: 03 shortened, 13 and 23
-  // lengthened give 5.15, 5.05 and 5.2
-  rt[2] = 0.9;
-  rt[4] = 1.15;
-  rt[5] = 1.15;
-  ASSERT_TRUE(crack_facet(corner, rt, 1.2, f));
-  EXPECT_EQ(f.vertices, 0x9);
-  check_invariants(corner, f, "face, quad");
-  // a triangle wins only if its 3 bonds outweigh every quad's 4: {2} cuts
-  // 02 12 23 (6.15) against 6.0, 5.36, 5.36
-  const double rt2[6] = {1.21, 2.5, 0.5, 2.5, 0.5, 1.15};
-  ASSERT_TRUE(crack_facet(corner, rt2, 1.2, f));
   EXPECT_EQ(f.vertices, 0x4);
-  check_invariants(corner, f, "face, triangle");
+  EXPECT_EQ(f.n_points, 3);
+  check_invariants(corner, f, "face, triangle {2}");
+  // swapping the stretches of 01 and 12 makes {1} the largest: (1.6 + 1.5 +
+  // 1) / 3 = 1.37 against 1.33 and 1.30
+  const double rt2[6] = {1.6, 1.4, 1., 1.5, 1., 1.};
+  ASSERT_TRUE(crack_facet(corner, rt2, 1.2, f));
+  EXPECT_EQ(f.vertices, 0x2);
+  check_invariants(corner, f, "face, triangle {1}");
 }
 
 TEST(CrackFacet, FiveAndSixBonds)
@@ -368,13 +362,14 @@ TEST(CrackFacet, FiveAndSixBonds)
 
 TEST(CrackFacet, FourBondsThreeAtAVertex)
 {
-  // 01, 02, 03, 12: the triangle {0} cuts 3 (all of its bonds), so do
-  // {0,1}|{2,3} (02 03 12) and {0,2}|{1,3} (01 03 12); the quads' 4th bond
-  // decides against the triangle's 3 (see the header's note).
+  // 01, 02, 03, 12: the triangle {0} cuts 3 over-stretched bonds and no
+  // intact one; {0,1}|{2,3} (02 03 12) and {0,2}|{1,3} (01 03 12) also cut 3
+  // but one intact bond each: the triangle wins.
   double     rt[6] = {1.5, 1.5, 1.5, 1.5, 1.01, 1.};
   CrackFacet f;
   ASSERT_TRUE(crack_facet(corner, rt, 1.2, f));
-  EXPECT_EQ(f.vertices, 0x3); // 1.5 * 3 + 1.01 (13) beats 1.5 * 3 + 1 (23)
+  EXPECT_EQ(f.vertices, 0x1);
+  EXPECT_EQ(f.cut_edges, 0x07);
 }
 
 TEST(CrackFacet, RandomCellsAllSplits)

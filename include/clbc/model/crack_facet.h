@@ -13,15 +13,13 @@
 // cut sets (4 of type 1|3, 3 of type 2|2). Among the 7 partitions, the one
 // whose cut set C maximises, in this order:
 //   1. |C n O|, the over-stretched bonds it cuts;
-//   2. -|O \ C|, the over-stretched bonds it leaves uncut. Since
-//      |O \ C| = |O| - |C n O| this never separates what 1. left tied; it is
-//      kept so that the rule reads as specified;
-//   3. sum of rt over C (all of C's bonds, over-stretched or not);
+//   2. -|C \ O|, the intact bonds it would cut (a crack runs through
+//      over-stretched bonds: where a triangle and a quad tie on 1., e.g. 4
+//      bonds of which 3 meet at a vertex, the triangle wins);
+//   3. the mean rt over C (all of C's bonds; a mean, so triangles and quads
+//      compare fairly);
 //   4. the first in the order {0}, {1}, {2}, {3}, {0,1}, {0,2}, {0,3} (exact
 //      ties, e.g. symmetric test cells).
-// Note that 3. sums 4 values for a quad against 3 for a triangle, so where a
-// triangle and a quad tie on 1. (3 bonds of one face; 4 bonds of which 3 meet
-// at a vertex) the quad practically always wins.
 #ifndef clbc_model_crack_facet_h
 #define clbc_model_crack_facet_h
 

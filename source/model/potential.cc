@@ -87,8 +87,13 @@ namespace clbc::model
                   vih0 = _mm256_set1_pd(ih0);
     const __m256d g = _mm256_set1_pd(s.gamma), B = _mm256_set1_pd(B_),
                   p = _mm256_set1_pd(s.p), q = _mm256_set1_pd(s.q),
-                  minus_one = _mm256_set1_pd(-1.);
-    auto ipow               = [](__m256d x, int k) {
+                  minus_one = _mm256_set1_pd(-1.), zero = _mm256_setzero_pd(),
+                  sign = _mm256_set1_pd(-0.),
+                  nan =
+                    _mm256_set1_pd(std::numeric_limits<double>::quiet_NaN());
+    const int  pq_int      = p_int - q_int;
+    const bool same_powers = pq_int == q_int;
+    auto       ipow        = [](__m256d x, int k) {
       __m256d r = _mm256_set1_pd(1.);
       for (; k > 0; k >>= 1, x = _mm256_mul_pd(x, x))
         if (k & 1)
@@ -98,29 +103,43 @@ namespace clbc::model
     if (p_int > 0)
       for (; e + 4 <= n; e += 4)
         {
-          const __m256d r      = _mm256_loadu_pd(rt + e);
-          const __m256d inside = _mm256_cmp_pd(r, r0, _CMP_LT_OQ);
-          // beyond the cut-off: any finite h, the results are masked to 0
+          const __m256d rt_in = _mm256_loadu_pd(rt + e);
+          // the cases of edge_terms(): broken (rt >= r0, +inf) gives 0; not a
+          // length (rt < 0, NaN) gives NaN; -0 is +0
+          const __m256d broken  = _mm256_cmp_pd(rt_in, r0, _CMP_GE_OQ);
+          const __m256d invalid = _mm256_cmp_pd(rt_in, zero, _CMP_NGE_UQ);
+          const __m256d r       = _mm256_andnot_pd(sign, rt_in);
+          // broken: any finite h, the results are masked to 0
           const __m256d h =
-            _mm256_blendv_pd(minus_one, _mm256_sub_pd(r, r0), inside);
-          const __m256d ih  = _mm256_div_pd(one, h);
-          const __m256d x   = _mm256_sub_pd(ih, vih0);
-          const __m256d ex  = _ZGVdN4v_exp(x);
-          const __m256d Gv  = _ZGVdN4v_exp(_mm256_mul_pd(g, x));
-          const __m256d irt = _mm256_div_pd(one, r);
-          const __m256d rq  = ipow(irt, q_int);
-          const __m256d rp  = ipow(irt, p_int);
-          const __m256d Brp = _mm256_mul_pd(B, rp);
-          const __m256d f   = _mm256_sub_pd(Brp, rq);
-          const __m256d f1 =
-            _mm256_mul_pd(_mm256_fmsub_pd(q, rq, _mm256_mul_pd(p, Brp)), irt);
-          const __m256d ih2 = _mm256_mul_pd(ih, ih);
-          const __m256d dPv = _mm256_mul_pd(ex, _mm256_fnmadd_pd(f, ih2, f1));
+            _mm256_blendv_pd(_mm256_sub_pd(r, r0), minus_one, broken);
+          const __m256d ih   = _mm256_div_pd(one, h);
+          const __m256d x    = _mm256_sub_pd(ih, vih0);
+          const __m256d ex   = _ZGVdN4v_exp(x);
+          const __m256d Gv   = _ZGVdN4v_exp(_mm256_mul_pd(g, x));
+          const __m256d irt  = _mm256_div_pd(one, r);
+          const __m256d rq   = ipow(irt, q_int);
+          const __m256d rpq  = same_powers ? rq : ipow(irt, pq_int);
+          const __m256d Brpq = _mm256_mul_pd(B, rpq);
+          const __m256d ih2  = _mm256_mul_pd(ih, ih);
+          // (q - p B rpq) / rt - (B rpq - 1) / h^2, as in edge_terms()
+          const __m256d t1 = _mm256_mul_pd(_mm256_fnmadd_pd(p, Brpq, q), irt);
+          const __m256d br =
+            _mm256_fnmadd_pd(_mm256_sub_pd(Brpq, one), ih2, t1);
+          const __m256d dPv = _mm256_mul_pd(_mm256_mul_pd(ex, rq), br);
           const __m256d dGv = _mm256_mul_pd(
             _mm256_mul_pd(_mm256_sub_pd(_mm256_setzero_pd(), g), ih2), Gv);
-          _mm256_storeu_pd(dP + e, _mm256_and_pd(dPv, inside));
-          _mm256_storeu_pd(G + e, _mm256_and_pd(Gv, inside));
-          _mm256_storeu_pd(dG + e, _mm256_and_pd(dGv, inside));
+          _mm256_storeu_pd(dP + e,
+                           _mm256_blendv_pd(_mm256_andnot_pd(broken, dPv),
+                                            nan,
+                                            invalid));
+          _mm256_storeu_pd(G + e,
+                           _mm256_blendv_pd(_mm256_andnot_pd(broken, Gv),
+                                            nan,
+                                            invalid));
+          _mm256_storeu_pd(dG + e,
+                           _mm256_blendv_pd(_mm256_andnot_pd(broken, dGv),
+                                            nan,
+                                            invalid));
         }
 #endif
     for (; e < n; ++e)

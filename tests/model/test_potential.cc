@@ -4,6 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
 using namespace clbc::model;
 
 namespace
@@ -150,16 +156,18 @@ TEST(Validation, MessagesNameTheConstant)
 
 TEST(NonlinearSW, BatchedEdgeTermsMatchScalar)
 {
-  // the vectorised pass (4 lanes + a scalar tail) against the scalar one,
-  // across compression, tension, the cut-off and beyond
+  // the vectorised pass (4 lanes + a scalar tail: 25 bonds) against the
+  // scalar one, from compression (rt = 0.9) through tension, the cut-off and
+  // beyond
   for (double r0 : {1.05, 1.0114})
     {
       NonlinearSW         pot({12., 6., r0, 0.8});
       std::vector<double> rt;
-      for (int i = 0; i < 23; ++i)
-        rt.push_back(0.95 + i * (r0 + 0.01 - 0.95) / 22.);
+      for (int i = 0; i < 24; ++i)
+        rt.push_back(0.9 + i * (r0 + 0.01 - 0.9) / 23.);
       rt.push_back(r0);
-      const unsigned int  n = rt.size();
+      const unsigned int n = rt.size();
+      ASSERT_NE(n % 4, 0u);
       std::vector<double> dP(n), G(n), dG(n);
       pot.edge_terms_batch(rt.data(), n, dP.data(), G.data(), dG.data());
       for (unsigned int e = 0; e < n; ++e)
@@ -172,5 +180,106 @@ TEST(NonlinearSW, BatchedEdgeTermsMatchScalar)
           if (rt[e] >= r0)
             EXPECT_TRUE(dP[e] == 0. && G[e] == 0. && dG[e] == 0.);
         }
+    }
+}
+
+namespace
+{
+  // Same result of the scalar and the vectorised edge terms: both NaN, or
+  // equal (infinities, zeros), or finite and equal to round-off: 1e-14
+  // relative, or `floor` where the value is a cancellation residue (dP at
+  // rt = 1).
+  ::testing::AssertionResult
+  same(double v, double s, double floor = 0.)
+  {
+    if ((std::isnan(v) && std::isnan(s)) || v == s ||
+        (std::isfinite(v) && std::isfinite(s) &&
+         std::abs(v - s) <= 1e-14 * std::abs(s) + floor))
+      return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << "vector " << v << ", scalar " << s;
+  }
+} // namespace
+
+TEST(NonlinearSW, CollapsedBrokenAndInvalidEdges)
+{
+  // A collapsed bond (rt = 0, or rt^-q overflowing) is infinitely compressed:
+  // dP = -inf, never 0 (a broken bond) or NaN, with G and dG finite. At and
+  // beyond the cut-off (also rt = inf): all 0. rt < 0 and NaN are not lengths:
+  // NaN. The vectorised pass gives the same, in its 4 lanes and in its scalar
+  // tail: each value is evaluated alone in a batch of 5, and all in one batch
+  // of 17 that mixes the cases within a vector.
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const NonlinearShape &shape : {NonlinearShape{12., 6., 1.05, 0.8},
+                                      NonlinearShape{12., 6., 1.0114, 0.8},
+                                      NonlinearShape{12.5, 6.5, 1.0144, 0.8},
+                                      NonlinearShape{13., 6., 1.0114, 0.8}})
+    {
+      const NonlinearSW         pot(shape);
+      const double              r0 = shape.r0;
+      const std::vector<double> collapsed{
+        0., -0., std::numeric_limits<double>::denorm_min(), 1e-300, 1e-60};
+      const std::vector<double> broken{r0, std::nextafter(r0, inf), 2., inf};
+      const std::vector<double> invalid{-1e-300, -0.5, -inf, nan};
+      const std::vector<double> inside{
+        1e-3, 0.5, 0.9, 1., std::nextafter(r0, 0.)};
+      std::vector<double> all;
+      for (const auto *set : {&collapsed, &broken, &invalid, &inside})
+        all.insert(all.end(), set->begin(), set->end());
+      ASSERT_NE(all.size() % 4, 0u);
+
+      auto expect_class = [&](double rt, double dP, double G, double dG) {
+        const std::string at = "r0 = " + std::to_string(r0) +
+                               ", p = " + std::to_string(shape.p) +
+                               ", rt = " + std::to_string(rt);
+        if (std::find(collapsed.begin(), collapsed.end(), rt) !=
+            collapsed.end())
+          {
+            EXPECT_EQ(dP, -inf) << at;
+            EXPECT_TRUE(std::isfinite(G) && G > 0.) << at;
+            EXPECT_TRUE(std::isfinite(dG) && dG < 0.) << at;
+          }
+        else if (rt >= r0)
+          EXPECT_TRUE(dP == 0. && G == 0. && dG == 0.) << at;
+        else if (!(rt >= 0.))
+          EXPECT_TRUE(std::isnan(dP) && std::isnan(G) && std::isnan(dG)) << at;
+        else
+          {
+            // finite: repulsive in compression, zero force at rest
+            EXPECT_TRUE(std::isfinite(dP) && std::isfinite(G) &&
+                        std::isfinite(dG))
+              << at;
+            if (rt < 1.)
+              EXPECT_LT(dP, 0.) << at;
+            EXPECT_GE(G, 0.) << at;
+          }
+      };
+
+      auto run = [&](const std::vector<double> &rt) {
+        const unsigned      n = rt.size();
+        std::vector<double> dP(n), G(n), dG(n);
+        pot.edge_terms_batch(rt.data(), n, dP.data(), G.data(), dG.data());
+        for (unsigned e = 0; e < n; ++e)
+          {
+            double dPs, Gs, dGs;
+            pot.edge_terms(rt[e], dPs, Gs, dGs);
+            // dP = 0 at rest is a residue of terms of size c1: allow the
+            // change of dP over one ulp of rt there
+            const double floor =
+              rt[e] == 1. ? pot.c1() * std::numeric_limits<double>::epsilon() :
+                            0.;
+            EXPECT_TRUE(same(dP[e], dPs, floor))
+              << "dP, rt = " << rt[e] << ", lane " << e;
+            EXPECT_TRUE(same(G[e], Gs))
+              << "G, rt = " << rt[e] << ", lane " << e;
+            EXPECT_TRUE(same(dG[e], dGs))
+              << "dG, rt = " << rt[e] << ", lane " << e;
+            expect_class(rt[e], dPs, Gs, dGs);
+            expect_class(rt[e], dP[e], G[e], dG[e]);
+          }
+      };
+      for (double rt : all)
+        run(std::vector<double>(5, rt));
+      run(all);
     }
 }

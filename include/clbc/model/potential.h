@@ -130,6 +130,14 @@ namespace clbc::model
     /// The force loop's per-edge terms: dP/drt, G and dG/drt in one pass, with
     /// one exponential for both factors' shared 1/h and integer powers when p
     /// and q are integers (the paper's 12 and 6).
+    ///
+    /// Out of the range of pair(): at and beyond the cut-off (rt >= r0, also
+    /// rt = +inf) all three are 0, a broken bond. A collapsed bond (rt = 0 or
+    /// so small that rt^-q overflows) is infinitely compressed: dP = -inf
+    /// (never 0 or NaN: P is factored as rt^-q (B rt^-(p-q) - 1), so no
+    /// inf - inf), G and dG finite. rt < 0 and NaN are not lengths: all three
+    /// are NaN, for the caller's finite-value checks. edge_terms_batch()
+    /// returns the same in every case.
     void
     edge_terms(const double rt, double &dP, double &G, double &dG) const
     {
@@ -138,31 +146,40 @@ namespace clbc::model
           dP = G = dG = 0.;
           return;
         }
-      const double ih  = 1. / (rt - s.r0);
+      if (!(rt >= 0.))
+        {
+          dP = G = dG = std::numeric_limits<double>::quiet_NaN();
+          return;
+        }
+      const double r   = std::fabs(rt); // -0 -> +0: 1/r = +inf
+      const double ih  = 1. / (r - s.r0);
       const double x   = ih - ih0;
       const double e   = std::exp(x);
       G                = std::exp(s.gamma * x);
-      const double irt = 1. / rt;
-      double       rp, rq;
+      const double irt = 1. / r;
+      double       rq, rpq; // rt^-q, rt^-(p-q)
       if (p_int > 0)
         {
-          rq = int_pow(irt, q_int);
-          rp = int_pow(irt, p_int);
+          rq  = int_pow(irt, q_int);
+          rpq = int_pow(irt, p_int - q_int);
         }
       else
         {
-          rp = std::pow(rt, -s.p);
-          rq = std::pow(rt, -s.q);
+          rq  = std::pow(r, -s.q);
+          rpq = std::pow(r, s.q - s.p);
         }
-      const double f   = B_ * rp - rq;
-      const double f1  = (-s.p * B_ * rp + s.q * rq) * irt;
-      const double ih2 = ih * ih;
-      dP               = e * (f1 - f * ih2);
-      dG               = -s.gamma * ih2 * G;
+      // P = rq (B rpq - 1) e, dP = rq e [(q - p B rpq) / rt - (B rpq - 1) /
+      // h^2]
+      const double Brpq = B_ * rpq;
+      const double ih2  = ih * ih;
+      dP = e * rq * ((s.q - s.p * Brpq) * irt - (Brpq - 1.) * ih2);
+      dG = -s.gamma * ih2 * G;
     }
 
     /// edge_terms() for n bonds at once (the force loop's edge pass); uses
-    /// glibc's vector exp (libmvec) four lanes at a time where AVX2 is there.
+    /// glibc's vector exp (libmvec) four lanes at a time where AVX2 is there,
+    /// the scalar edge_terms() for the rest. Both give the same special values
+    /// (see edge_terms()) and agree to round-off elsewhere.
     void
     edge_terms_batch(const double *rt,
                      unsigned int  n,

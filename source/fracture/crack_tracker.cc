@@ -82,23 +82,36 @@ namespace clbc::fracture
         local_facets.push_back(f);
       }
 
-    const MPI_Comm comm = lat.layout().communicator();
-    area_  = Utilities::MPI::sum(local_area, comm);
-    n_over = Utilities::MPI::sum(static_cast<unsigned int>(local_facets.size()), comm);
-    const auto reach = Utilities::MPI::min_max_avg(best_reach, comm);
-    if (n_over > 0)
+    // one collective: area, count, the farthest facet and the weighted
+    // centroid of every rank
+    const MPI_Comm      comm = lat.layout().communicator();
+    std::vector<double> mine{local_area,
+                             double(local_facets.size()),
+                             best_reach,
+                             best_tip[0],
+                             best_tip[1],
+                             best_tip[2],
+                             weighted_centroid[0],
+                             weighted_centroid[1],
+                             weighted_centroid[2]};
+    const auto all = Utilities::MPI::all_gather(comm, mine);
+    area_          = 0.;
+    n_over         = 0;
+    double   reach = -std::numeric_limits<double>::infinity();
+    Point<3> centroid_sum;
+    for (const auto &r : all)
       {
-        std::vector<double> p{best_tip[0], best_tip[1], best_tip[2]};
-        p    = Utilities::MPI::broadcast(comm, p, reach.max_index);
-        tip_ = Point<3>(p[0], p[1], p[2]);
+        area_ += r[0];
+        n_over += static_cast<unsigned int>(r[1]);
+        if (r[1] > 0 && r[2] > reach)
+          reach = r[2], tip_ = Point<3>(r[3], r[4], r[5]);
+        centroid_sum += Point<3>(r[6], r[7], r[8]);
       }
     if (n_over > 0 && !initiated_)
       {
-        initiated_       = true;
-        initiation_time_ = t;
-        for (unsigned int k = 0; k < 3; ++k)
-          initiation_position_[k] =
-            Utilities::MPI::sum(weighted_centroid[k], comm) / area_;
+        initiated_           = true;
+        initiation_time_     = t;
+        initiation_position_ = centroid_sum / area_;
       }
 
     // speed over 15 steps: the observation 15 steps back

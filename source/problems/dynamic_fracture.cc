@@ -76,8 +76,15 @@ namespace clbc::problems
     solver.initialize();
     const auto initial = solver.stable_time_step();
     double     dt      = tp.time_step;
-    if (dt == 0.)
-      dt = tp.safety_factor * initial.dt;
+    if (dt == 0. || (tp.limit_to_stable && dt > tp.safety_factor * initial.dt))
+      {
+        if (dt > 0.)
+          log << "  'Time/Time step' " << dt << " s reduced to "
+              << tp.safety_factor << " x the stable estimate "
+              << initial.dt << " s ('Time/Limit to stable estimate')"
+              << std::endl;
+        dt = tp.safety_factor * initial.dt;
+      }
     else if (dt > tp.safety_factor * initial.dt)
       {
         std::ostringstream m;
@@ -261,7 +268,8 @@ namespace clbc::problems
         if (step % tp.check_interval == 0)
           {
             const auto s = solver.stable_time_step();
-            if (dt > s.dt || (dt > tp.safety_factor * s.dt && !warned_dt))
+            // warn once when the margin is nearly used up, stop past the bound
+            if (dt > s.dt || (dt > 0.97 * s.dt && !warned_dt))
               {
                 std::ostringstream m;
                 m << "at step " << step << ", t = " << t

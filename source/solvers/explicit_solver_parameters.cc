@@ -39,6 +39,13 @@ namespace clbc::solvers
       "exceeds the current bound the run stops with the step, time and cell, "
       "before any NaN reaches a force or an output.");
     prm.declare_entry(
+      "Limit to stable estimate",
+      "false",
+      Bool(),
+      "Instead of refusing a 'Time step' above 'Safety factor' times the "
+      "stable estimate of the initial state, use that smaller step (e.g. the "
+      "paper's 0.05 us, or less where the mesh needs it).");
+    prm.declare_entry(
       "Allow unstable time step",
       "false",
       Bool(),
@@ -63,6 +70,7 @@ namespace clbc::solvers
     safety_factor     = prm.get_double("Safety factor");
     check_interval    = prm.get_integer("Stability check interval");
     allow_unstable    = prm.get_bool("Allow unstable time step");
+    limit_to_stable   = prm.get_bool("Limit to stable estimate");
     max_energy_growth = prm.get_double("Max energy growth");
     if (!(end_time > 0.) || !std::isfinite(end_time))
       io::reject("Time/End time",

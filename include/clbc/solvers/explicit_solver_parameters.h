@@ -13,6 +13,7 @@ namespace clbc::solvers
     double       safety_factor;     // dt <= factor x the stable estimate
     unsigned int check_interval;    // steps between stable-step checks
     bool         allow_unstable;    // run a user dt above the estimate
+    bool         limit_to_stable;   // reduce a user dt above the estimate
     double       max_energy_growth; // stop when K + U - W_ext exceeds this x max(W_ext, K0 + U0)
 
     static void

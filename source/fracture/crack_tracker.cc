@@ -10,11 +10,9 @@ namespace clbc::fracture
   using namespace dealii;
 
   CrackTracker::CrackTracker(const lattice::Lattice   &lattice,
-                             const FractureParameters &prm,
-                             const double              dt)
+                             const FractureParameters &prm)
     : lat(lattice)
     , prm(prm)
-    , dt(dt)
   {
     for (const auto &m : lat.materials())
       {
@@ -114,13 +112,15 @@ namespace clbc::fracture
         initiation_position_ = centroid_sum / area_;
       }
 
-    // speed over 15 steps: the observation 15 steps back
-    history.emplace_back(step, area_);
-    while (history.size() > 1 && history.front().first + 15 < step)
+    // speed over the last 15 steps (their actual duration: the time step
+    // may have been reduced)
+    history.push_back({step, t, area_});
+    while (history.size() > 1 && history.front().step + 15 < step)
       history.pop_front();
     speed_ = 0.;
-    if (history.front().first + 15 == step)
-      speed_ = (area_ - history.front().second) / (15. * dt) / prm.thickness;
+    if (history.front().step + 15 == step && t > history.front().time)
+      speed_ = (area_ - history.front().area) / (t - history.front().time) /
+               prm.thickness;
     max_speed_ = std::max(max_speed_, speed_);
   }
 } // namespace clbc::fracture

@@ -110,6 +110,7 @@ namespace clbc::problems
     const double n_cells = sim.mesh_info.n_cells;
     log << "  time step " << dt << " s (stable estimate " << initial.dt
         << " s), " << n_steps_total << " steps to " << tp.end_time << " s"
+        << (tp.adapt ? " (more if the stable step falls)" : "")
         << std::endl;
 
     const auto &material = sim.lattice->materials();
@@ -117,7 +118,7 @@ namespace clbc::problems
     for (const auto &m : material)
       c_R = std::min(c_R, m.rayleigh_wave_speed());
 
-    fracture::CrackTracker tracker(*sim.lattice, prm.fracture, dt);
+    fracture::CrackTracker tracker(*sim.lattice, prm.fracture);
     std::unique_ptr<io::VtuOutput>          vtu;
     std::unique_ptr<io::CrackSurfaceOutput> crack_vtu;
     if (prm.output.write_vtu)
@@ -233,26 +234,36 @@ namespace clbc::problems
     const unsigned int check  = prm.fracture.check_interval;
     const unsigned int vtu_steps =
       prm.output.output_time_interval > 0. ? 0 : prm.output.vtu_interval;
+    const double       dt_nominal       = dt;
+    double             min_dt           = dt;
+    unsigned int       n_reductions     = 0;
     double             next_output_time = prm.output.output_time_interval;
     std::string        stop_reason;
     unsigned int       last_series_step = 0;
-    bool               warned_dt  = false;
-    double             fracture_s = 0.;
-    output_time                   = 0.; // of the loop only
-    const auto         loop_start = Clock::now();
-    auto               last_progress = loop_start;
+    bool               warned_dt        = false;
+    double             fracture_s       = 0.;
+    output_time                         = 0.; // of the loop only
+    const auto         loop_start       = Clock::now();
+    auto               last_progress    = loop_start;
+    double             last_progress_t  = 0.;
     unsigned int       last_progress_step = 0;
+    const double       t_end            = tp.end_time;
 
     log << "  step        time (s)    steps/s   cell-steps/s   crack area (m^2)   ETA" << std::endl;
-    while (solver.step_number() < n_steps_total)
+    while (solver.time() < t_end * (1. - 1e-12))
       {
+        // the last step ends exactly at the end time
+        const double remaining = t_end - solver.time();
+        const bool   last      = remaining <= dt * (1. + 1e-9);
+        solver.set_time_step(last ? remaining : dt);
         const unsigned int next = solver.step_number() + 1;
-        const bool is_series = next % series == 0 || next == n_steps_total;
+        const bool is_series = next % series == 0 || last;
         const bool is_output =
-          vtu_steps > 0 ?
-            next % vtu_steps == 0 :
-            solver.time() + dt >= next_output_time * (1. - 1e-12);
-        solver.step(is_series || is_output || next == n_steps_total);
+          last || (vtu_steps > 0 ?
+                     next % vtu_steps == 0 :
+                     solver.time() + solver.time_step() >=
+                       next_output_time * (1. - 1e-12));
+        solver.step(is_series || is_output);
         const unsigned int step = solver.step_number();
         const double       t    = solver.time();
 
@@ -268,23 +279,43 @@ namespace clbc::problems
         if (step % tp.check_interval == 0)
           {
             const auto s = solver.stable_time_step();
-            // warn once when the margin is nearly used up, stop past the bound
-            if (dt > s.dt || (dt > 0.97 * s.dt && !warned_dt))
+            std::ostringstream where;
+            where << "set by the cell at " << describe_point(s.worst_cell)
+                  << ", material id " << s.worst_material;
+            if (dt > s.dt && !tp.allow_unstable)
               {
-                std::ostringstream m;
-                m << "at step " << step << ", t = " << t
-                  << " s, the stable time step fell to " << s.dt
-                  << " s (time step " << dt << " s), set by the cell at "
-                  << describe_point(s.worst_cell) << ", material id "
-                  << s.worst_material << " (bonds stiffen steeply in compression)";
-                if (dt > s.dt && !tp.allow_unstable)
+                if (!tp.adapt || !(s.dt > 1e-6 * dt_nominal))
                   {
-                    stop_reason = m.str() + "; stopped before the state can "
-                                            "blow up; reduce 'Time/Time step'";
+                    stop_reason =
+                      "at step " + std::to_string(step) + ", t = " +
+                      fixed_format("%.6e", t) + " s, the stable time step fell to " +
+                      fixed_format("%.4e", s.dt) + " s (time step " +
+                      fixed_format("%.4e", dt) + " s), " + where.str() +
+                      " (bonds stiffen steeply in compression); stopped before "
+                      "the state can blow up" +
+                      (tp.adapt ? std::string(": the step would have to shrink "
+                                              "a millionfold") :
+                                  std::string("; reduce 'Time/Time step' or "
+                                              "set 'Time/Adapt time step'"));
                     break;
                   }
-                if (!warned_dt)
-                  log << "  warning: " << m.str() << std::endl;
+                const double reduced = tp.safety_factor * s.dt;
+                log << "  step " << step << ", t = " << t
+                    << " s: the stable time step fell to " << s.dt << " s, "
+                    << where.str() << "; time step " << dt << " -> " << reduced
+                    << " s" << std::endl;
+                dt = reduced;
+                ++n_reductions;
+                min_dt = std::min(min_dt, dt);
+              }
+            else if (dt < dt_nominal && tp.safety_factor * s.dt > 1.25 * dt)
+              dt = std::min(dt_nominal, tp.safety_factor * s.dt);
+            else if (dt > 0.97 * s.dt && !warned_dt)
+              {
+                log << "  warning: at step " << step << ", t = " << t
+                    << " s, the time step " << dt
+                    << " s is within 3 % of the stable estimate " << s.dt
+                    << " s, " << where.str() << std::endl;
                 warned_dt = true;
               }
           }
@@ -323,11 +354,11 @@ namespace clbc::problems
                 next_output_time += prm.output.output_time_interval;
           }
         const double since = seconds_since(last_progress);
-        if ((since >= prm.output.progress_interval && is_series) ||
-            step == n_steps_total)
+        if ((since >= prm.output.progress_interval && is_series) || last)
           {
             const double rate = (step - last_progress_step) / std::max(since, 1e-9);
-            const double eta  = (n_steps_total - step) / std::max(rate, 1e-9);
+            const double sim_rate = (t - last_progress_t) / std::max(since, 1e-9);
+            const double eta      = (t_end - t) / std::max(sim_rate, 1e-300);
             log << "  " << std::setw(7) << step << "  " << std::scientific
                 << std::setprecision(4) << t << std::defaultfloat << "  "
                 << std::setw(9) << std::setprecision(4) << rate << "  "
@@ -341,6 +372,7 @@ namespace clbc::problems
             output_time += seconds_since(t0);
             last_progress      = Clock::now();
             last_progress_step = step;
+            last_progress_t    = t;
           }
       }
     const double loop_s     = seconds_since(loop_start);
@@ -370,7 +402,9 @@ namespace clbc::problems
     const unsigned int steps   = solver.step_number();
     const double       n_ranks = Utilities::MPI::n_mpi_processes(comm);
     const auto        &tm      = solver.timings();
-    results["time_step"]                 = dt;
+    results["time_step"]                 = dt_nominal;
+    results["min_time_step"]             = min_dt;
+    results["n_time_step_reductions"]    = n_reductions;
     results["stable_time_step_initial"]  = initial.dt;
     results["n_time_steps"]              = steps;
     results["end_time"]                  = tp.end_time;

@@ -46,6 +46,17 @@ namespace clbc::solvers
       "stable estimate of the initial state, use that smaller step (e.g. the "
       "paper's 0.05 us, or less where the mesh needs it).");
     prm.declare_entry(
+      "Adapt time step",
+      "true",
+      Bool(),
+      "When a stability check finds the stable estimate fallen below the "
+      "time step (bonds stiffen in compression, e.g. at a closing crack or "
+      "colliding fragments), reduce the step to 'Safety factor' times the "
+      "estimate and go on, letting it grow back toward 'Time step' when the "
+      "estimate recovers; false: report and stop there. Either way the run "
+      "stops, naming step, time and cell, before a NaN reaches a force or an "
+      "output.");
+    prm.declare_entry(
       "Allow unstable time step",
       "false",
       Bool(),
@@ -71,6 +82,7 @@ namespace clbc::solvers
     check_interval    = prm.get_integer("Stability check interval");
     allow_unstable    = prm.get_bool("Allow unstable time step");
     limit_to_stable   = prm.get_bool("Limit to stable estimate");
+    adapt             = prm.get_bool("Adapt time step");
     max_energy_growth = prm.get_double("Max energy growth");
     if (!(end_time > 0.) || !std::isfinite(end_time))
       io::reject("Time/End time",

@@ -33,8 +33,7 @@ namespace clbc::fracture
   {
   public:
     CrackTracker(const lattice::Lattice   &lattice,
-                 const FractureParameters &prm,
-                 double                    dt);
+                 const FractureParameters &prm);
 
     /// Checks every local cell at positions x (3 per particle) at time t
     /// after `step` steps; collective. Call every 'Check interval' steps.
@@ -52,8 +51,8 @@ namespace clbc::fracture
     {
       return n_over;
     }
-    /// (A(t) - A(t - 15 dt)) / (15 dt) / thickness (m/s); 0 until 15 steps
-    /// have been observed.
+    /// (A(t) - A(t')) / (t - t') / thickness (m/s), t' the time 15 steps
+    /// back; 0 until 15 steps have been observed.
     double
     speed() const
     {
@@ -97,11 +96,15 @@ namespace clbc::fracture
   private:
     const lattice::Lattice        &lat;
     const FractureParameters      &prm;
-    const double                   dt;
     std::vector<double>            threshold, cutoff; // per material group
     std::vector<double>            first_time;        // per cell, NaN: never
     std::vector<Facet>             local_facets;
-    std::deque<std::pair<unsigned int, double>> history; // (step, area)
+    struct Observation
+    {
+      unsigned int step;
+      double       time, area;
+    };
+    std::deque<Observation>        history;
     double                         area_ = 0., speed_ = 0., max_speed_ = 0.;
     unsigned int                   n_over = 0;
     dealii::Point<3>               tip_;

@@ -14,6 +14,7 @@ namespace clbc::solvers
     unsigned int check_interval;    // steps between stable-step checks
     bool         allow_unstable;    // run a user dt above the estimate
     bool         limit_to_stable;   // reduce a user dt above the estimate
+    bool         adapt;             // reduce dt during the run instead of stopping
     double       max_energy_growth; // stop when K + U - W_ext exceeds this x max(W_ext, K0 + U0)
 
     static void

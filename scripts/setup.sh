@@ -43,9 +43,17 @@ case "$mode" in
     echo "== running the test suite"
     cd "$build" && ctest -j "$(nproc)" --output-on-failure --timeout 900 ;;
   run|--run)
-    echo "== running the main job: clbc with its built-in defaults"
+    # the main job: the paper's notched beam under impact (Case III) on the
+    # coarse default mesh, on 2 MPI ranks, then its plots
+    echo "== running the main job: the notched beam under impact, Case III (2 MPI ranks)"
     mkdir -p "$here/output" && cd "$here"
-    "$build/clbc" --set "Output/Directory=output/default" ;;
+    mpirun -np 2 --oversubscribe "$build/clbc" parameters/beam_case_III.prm \
+      --set "Output/Directory=output/default" || status=$?
+    /usr/bin/python3 scripts/plot_fracture.py output/default
+    echo "== results in $here/output/default: summary.json, crack.csv, energy.csv,"
+    echo "   crack_area.png, crack_speed.png, energy.png; open solution.pvd and"
+    echo "   crack_surface.pvd in ParaView"
+    exit "${status:-0}" ;;
   *)
     echo "usage: scripts/setup.sh [--test|--build]" >&2; exit 2 ;;
 esac

@@ -300,16 +300,20 @@ namespace clbc::problems
                     break;
                   }
                 const double reduced = tp.safety_factor * s.dt;
-                log << "  step " << step << ", t = " << t
+                if (n_reductions == 0 || prm.output.verbosity >= 2)
+                  log << "  step " << step << ", t = " << t
                     << " s: the stable time step fell to " << s.dt << " s, "
                     << where.str() << "; time step " << dt << " -> " << reduced
-                    << " s" << std::endl;
+                    << " s" << (n_reductions == 0 && prm.output.verbosity < 2 ?
+                                  " (further changes: Output/Verbosity = 2)" :
+                                  "")
+                    << std::endl;
                 dt = reduced;
                 ++n_reductions;
                 min_dt = std::min(min_dt, dt);
               }
-            else if (dt < dt_nominal && tp.safety_factor * s.dt > 1.25 * dt)
-              dt = std::min(dt_nominal, tp.safety_factor * s.dt);
+            else if (dt < dt_nominal && tp.safety_factor * s.dt > 1.5 * dt)
+              dt = std::min(dt_nominal, 0.8 * tp.safety_factor * s.dt);
             else if (dt > 0.97 * s.dt && !warned_dt)
               {
                 log << "  warning: at step " << step << ", t = " << t
@@ -365,7 +369,8 @@ namespace clbc::problems
                 << std::setw(12) << std::setprecision(4) << rate * n_cells
                 << "   " << std::setw(14) << std::setprecision(4)
                 << tracker.area() << "   " << std::setprecision(3) << eta
-                << " s" << std::endl;
+                << " s" << (dt < dt_nominal ? "  (dt " + fixed_format("%.3g", dt) + " s)" : std::string())
+                << std::endl;
             const auto t0 = Clock::now();
             energy_csv.write(comm);
             crack_csv.write(comm);

@@ -584,6 +584,24 @@ TEST(StableTimeStep, PerronRootBoundsAboveSpectralRadius)
   perron_root_bounds(P, Q, rho_P, rho_Q);
   EXPECT_EQ(rho_P, std::numeric_limits<double>::infinity());
   EXPECT_EQ(rho_Q, std::numeric_limits<double>::infinity());
+
+  // a particle held by nearly broken bonds: its row is ~1e-300 of the
+  // others, so the power iterate underflows to 0 there; the bound falls back
+  // to the max row sum (finite, and still above the spectral norm)
+  double R[4][4] = {}, Z[4][4] = {};
+  std::vector<double> r(16);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      R[i][j] = 1. + (i == j);
+  R[0][3] = R[3][0] = 1e-300;
+  R[3][3]           = 1e-300;
+  for (int k = 0; k < 16; ++k)
+    r[k] = R[k / 4][k % 4];
+  perron_root_bounds(R, Z, rho_P, rho_Q);
+  EXPECT_TRUE(std::isfinite(rho_P));
+  EXPECT_GE(rho_P, spectral_norm(r, 4) * (1. - 1e-14));
+  EXPECT_LE(rho_P, 4. + 1e-12); // the max row sum
+  EXPECT_EQ(rho_Q, 0.);
 }
 
 TEST(StableTimeStep, CriticalTimeStep)

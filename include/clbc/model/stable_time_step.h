@@ -72,14 +72,24 @@ namespace clbc::model
   {
     constexpr double inf   = std::numeric_limits<double>::infinity();
     double           max_P = 0., max_Q = 0., sum_P = 0., sum_Q = 0.;
+    // the largest row sums: rho <= max row sum (Collatz-Wielandt at z = 1),
+    // the fallback where a power iterate underflows
+    double row_P = 0., row_Q = 0.;
     for (int r = 0; r < 4; ++r)
-      for (int c = 0; c < 4; ++c)
-        {
-          max_P = std::max(max_P, P[r][c]);
-          max_Q = std::max(max_Q, Q[r][c]);
-          sum_P += P[r][c];
-          sum_Q += Q[r][c];
-        }
+      {
+        double rp = 0., rq = 0.;
+        for (int c = 0; c < 4; ++c)
+          {
+            max_P = std::max(max_P, P[r][c]);
+            max_Q = std::max(max_Q, Q[r][c]);
+            sum_P += P[r][c];
+            sum_Q += Q[r][c];
+            rp += P[r][c];
+            rq += Q[r][c];
+          }
+        row_P = std::max(row_P, rp);
+        row_Q = std::max(row_Q, rq);
+      }
     // std::max drops NaN; a sum keeps it (and inf: no entry is negative)
     if (!(sum_P < inf))
       max_P = inf;
@@ -107,9 +117,13 @@ namespace clbc::model
           }
       }
     // z_r = 0 only for a zero row (a particle all of whose bonds are
-    // broken): a zero eigenvalue, skipped; y_r > 0 there (an underflow) makes
-    // the bound useless (+inf), not wrong
-    auto cw = [](const double *y, const double *z, const double max_entry) {
+    // broken): a zero eigenvalue, skipped; y_r > 0 there is an underflow of
+    // the iterate (a particle held by nearly broken bonds, entries ~1e-300 of
+    // the others): then the max row sum, a looser but valid bound
+    auto cw = [](const double *y,
+                 const double *z,
+                 const double  max_entry,
+                 const double  max_row) {
       if (!(max_entry < inf))
         return inf;
       double ratio = 0.;
@@ -117,11 +131,11 @@ namespace clbc::model
         if (z[r] > 0.)
           ratio = std::max(ratio, y[r] / z[r]);
         else if (y[r] > 0.)
-          return inf;
-      return ratio;
+          return max_row;
+      return std::min(ratio, max_row);
     };
-    rho_P = cw(yp, zp, max_P);
-    rho_Q = cw(yq, zq, max_Q);
+    rho_P = cw(yp, zp, max_P, row_P);
+    rho_Q = cw(yq, zq, max_Q, row_Q);
   }
 
   namespace internal

@@ -53,3 +53,4 @@ endforeach()
 add_test(NAME doc.parameter_reference_is_current
   COMMAND ${CLBC_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/make_parameter_reference.py
           --clbc $<TARGET_FILE:clbc> --check)
+clbc_add_python_test(bad_input.corrupt_msh_corpus bad_input/check_corrupt_msh.py)

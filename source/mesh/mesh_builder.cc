@@ -1,4 +1,5 @@
 #include <clbc/mesh/mesh_builder.h>
+#include <clbc/mesh/msh_check.h>
 #include <clbc/model/cell_kernel.h>
 
 #include <deal.II/base/mpi.h>
@@ -59,10 +60,20 @@ namespace clbc::mesh
     void
     read_msh_file(const std::string &file, Triangulation<3> &tria)
     {
-      std::ifstream in(file);
-      if (!in)
-        throw std::runtime_error("cannot open mesh file '" + file + "'");
-      GridIn<3> grid_in;
+      // deal.II's reader asserts, crashes, hangs or allocates without bound
+      // on some damaged files: it gets a file only after check_msh, and reads
+      // from memory exactly the text that was checked.
+      const std::string text = read_checked_msh(file);
+      struct Buffer : std::streambuf
+      {
+        explicit Buffer(const std::string &s)
+        {
+          char *p = const_cast<char *>(s.data()); // read only
+          setg(p, p, p + s.size());
+        }
+      } buffer(text);
+      std::istream in(&buffer);
+      GridIn<3>    grid_in;
       grid_in.attach_triangulation(tria);
       try
         {

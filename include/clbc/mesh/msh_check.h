@@ -1,0 +1,60 @@
+// A validating pre-parser for Gmsh .msh files: deal.II's GridIn::read_msh
+// asserts, crashes, hangs or allocates without bound on some damaged files, so
+// a file reaches it only after this check. Free of deal.II.
+#ifndef clbc_mesh_msh_check_h
+#define clbc_mesh_msh_check_h
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+namespace clbc::mesh
+{
+  /// What a checked msh file holds.
+  struct MshContents
+  {
+    std::string version; // as in the file: "2.2", "4.1", ...
+    std::size_t n_nodes      = 0;
+    std::size_t n_tetrahedra = 0;
+    std::size_t n_triangles  = 0;
+    std::size_t n_other      = 0; // lines and points
+  };
+
+  /// Checks the text of an ASCII Gmsh file, format 2 (2.0, 2.1, 2.2) or 4
+  /// (4.0, 4.1), as deal.II's GridIn::read_msh reads it, and throws
+  /// std::runtime_error naming `name` and the line (where there is one) at the
+  /// first problem:
+  /// - the sections $MeshFormat, [$PhysicalNames], [$Entities (4.1)], $Nodes,
+  ///   $Elements in this order, each closed by its $End marker ($Comments and
+  ///   the like before $Nodes are refused: deal.II cannot skip them); after
+  ///   $EndElements only complete sections ($Name ... $EndName);
+  /// - every count (of entities, node and element blocks, nodes, elements)
+  ///   plausible against the size of the file before anything is read, and
+  ///   equal to the entries actually present;
+  /// - every number parses entirely ("12a" is an error); coordinates finite;
+  /// - format 4 entity blocks: dimension 0 to 3, a declared entity, parametric
+  ///   flag 0 (parametric coordinates are refused: deal.II misreads them),
+  ///   tags within the header's bounds (4.1); partitioned meshes refused;
+  /// - element types that deal.II reads and clbc uses: points, lines,
+  ///   triangles, tetrahedra (other volume cells, quadrangles and higher-order
+  ///   elements are refused by name), each with its number of nodes, in an
+  ///   entity block of its dimension;
+  /// - node tags unique; elements refer to existing, distinct nodes;
+  /// - at most one physical tag per entity (format 4), none negative;
+  /// - topology deal.II cannot represent: two tetrahedra with the same nodes,
+  ///   a face shared by more than two tetrahedra, a triangle that is not a
+  ///   boundary face of the tetrahedra (deal.II reads triangles as boundary
+  ///   faces), the same triangle with two physical tags;
+  /// - at least one tetrahedron.
+  /// Binary files are refused by name. Memory is proportional to the entries
+  /// present, never to a count read from the file.
+  MshContents
+  check_msh(std::string_view text, const std::string &name);
+
+  /// Reads the whole of `file`, checks it with check_msh and returns its text
+  /// (for the reader, so that it reads exactly what was checked).
+  std::string
+  read_checked_msh(const std::string &file);
+} // namespace clbc::mesh
+
+#endif

@@ -10,6 +10,7 @@
 
 #include <gmsh.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -174,8 +175,12 @@ namespace clbc::mesh
     info.source     = source;
     info.n_cells    = tria.n_active_cells();
     info.n_vertices = tria.n_used_vertices();
-    std::vector<double> volume;
+    // signed volume and shape quality q = 6 sqrt(2) |V| / l_rms^3 (1 for the
+    // regular tetrahedron, towards 0 for slivers, needles and flat cells;
+    // independent of the cell's size, so a graded mesh passes)
+    std::vector<double> volume, quality;
     volume.reserve(info.n_cells);
+    quality.reserve(info.n_cells);
     for (const auto &cell : tria.active_cell_iterators())
       {
         if (cell->reference_cell() != ReferenceCells::Tetrahedron)
@@ -190,23 +195,38 @@ namespace clbc::mesh
         for (unsigned int v = 0; v < 4; ++v)
           for (unsigned int d = 0; d < 3; ++d)
             X[3 * v + d] = cell->vertex(v)[d];
-        volume.push_back(model::tetrahedron_volume(X));
+        double l2 = 0.; // sum of the squared edge lengths
+        for (unsigned int a = 0; a < 4; ++a)
+          for (unsigned int b = a + 1; b < 4; ++b)
+            for (unsigned int d = 0; d < 3; ++d)
+              l2 +=
+                (X[3 * a + d] - X[3 * b + d]) * (X[3 * a + d] - X[3 * b + d]);
+        const double V     = model::tetrahedron_volume(X);
+        const double l_rms = std::sqrt(l2 / 6.);
+        const double q =
+          6. * std::sqrt(2.) * std::abs(V) / (l_rms * l_rms * l_rms);
+        volume.push_back(V);
+        // a cell with coordinates too large for its volume (inf, nan) counts
+        // as degenerate
+        quality.push_back(std::isfinite(V) && std::isfinite(q) ? q : 0.);
         info.material_ids.push_back(cell->material_id());
       }
     std::sort(info.material_ids.begin(), info.material_ids.end());
     info.material_ids.erase(std::unique(info.material_ids.begin(),
                                         info.material_ids.end()),
                             info.material_ids.end());
+    if (volume.empty())
+      throw std::runtime_error(source + ": the mesh holds no cells");
     double sum_abs = 0., sum = 0.;
-    for (double v : volume)
-      sum_abs += std::abs(v), sum += v;
-    const double mean  = sum_abs / volume.size();
+    for (unsigned int c = 0; c < volume.size(); ++c)
+      if (std::isfinite(volume[c]))
+        sum_abs += std::abs(volume[c]), sum += volume[c];
     const double sign  = sum >= 0. ? 1. : -1.;
     unsigned int n_bad = 0, first_bad = 0, n_inverted = 0;
     for (unsigned int c = 0; c < volume.size(); ++c)
       {
-        const bool inverted   = sign * volume[c] < 0.;
-        const bool degenerate = std::abs(volume[c]) < tolerance * mean;
+        const bool degenerate = quality[c] < tolerance || quality[c] == 0.;
+        const bool inverted   = !degenerate && sign * volume[c] < 0.;
         if (inverted || degenerate)
           {
             if (n_bad == 0)
@@ -215,6 +235,7 @@ namespace clbc::mesh
             n_inverted += inverted;
           }
       }
+    const double worst = *std::min_element(quality.begin(), quality.end());
     if (n_bad > 0)
       {
         auto cell = tria.begin_active();
@@ -222,15 +243,19 @@ namespace clbc::mesh
         std::ostringstream m;
         m << source << ": " << n_bad << " of " << volume.size()
           << " cells are degenerate or inverted (" << n_inverted
-          << " inverted; degenerate means |volume| < " << tolerance
-          << " x mean volume " << mean
-          << " m^3, see Mesh/Degenerate cell tolerance); the first is cell "
-          << first_bad << " with volume " << volume[first_bad] << " m^3 at "
-          << cell->center();
+          << " inverted; degenerate means a shape quality q = 6 sqrt(2) |V| / "
+             "l_rms^3 (l_rms the root mean square edge length) below "
+          << tolerance
+          << ", see Mesh/Degenerate cell tolerance: q is 1 for the regular "
+             "tetrahedron, 0 for a flat one; the worst is "
+          << worst << "); the first is cell " << first_bad << " with volume "
+          << volume[first_bad] << " m^3 and q = " << quality[first_bad]
+          << " at " << cell->center();
         throw std::runtime_error(m.str());
       }
-    info.total_volume = sum_abs;
-    info.min_volume   = std::abs(
+    info.total_volume      = sum_abs;
+    info.min_shape_quality = worst;
+    info.min_volume        = std::abs(
       *std::min_element(volume.begin(), volume.end(), [](double a, double b) {
         return std::abs(a) < std::abs(b);
       }));

@@ -1,6 +1,7 @@
 """One case per rejected input: clbc must exit non-zero with a message that
 names the file, line or entry and what would be valid, and leave no
 half-written output (no temporary files; summary.json, if any, says failed).
+A few cases (ACCEPTED) are inputs close to a rejected one that must run.
 
   check_bad_input.py --list          the case names (one ctest test each)
   check_bad_input.py --case NAME ... run one case
@@ -35,6 +36,53 @@ def msh(nodes, elements):
 
 TET_NODES = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), (0.5, 0.5, 0.0)]
 DEGENERATE = msh(TET_NODES, [(4, (1, 2, 3, 4)), (4, (1, 2, 3, 5))])
+# A sliver (four nearly coplanar vertices: shape quality q = 2.6e-4) beside a
+# small well-shaped tetrahedron (q = 0.77) 800 times smaller: the sliver's
+# volume is twice the mean, so a check by volume would pass it.
+EPS = 1e-4
+SLIVER = msh([(1, 0, EPS), (-1, 0, EPS), (0, 1, -EPS), (0, -1, -EPS),
+              (5, 5, 5), (5.01, 5, 5), (5, 5.01, 5), (5, 5, 5.01)],
+             [(4, (1, 2, 3, 4)), (4, (5, 6, 7, 8))])
+
+
+class Source(str):
+    """A file copied from the source tree instead of text."""
+
+
+def msh41_volumes(path):
+    """The volumes of the tetrahedra of an ASCII msh 4.1 file."""
+    with open(path) as f:
+        lines = f.read().split("\n")
+    i = lines.index("$Nodes")
+    n_blocks = int(lines[i + 1].split()[0])
+    x, j = {}, i + 2
+    for _ in range(n_blocks):
+        n = int(lines[j].split()[3])
+        for k in range(n):
+            x[int(lines[j + 1 + k])] = [float(c) for c in lines[j + 1 + n + k].split()]
+        j += 1 + 2 * n
+    i = lines.index("$Elements")
+    n_blocks = int(lines[i + 1].split()[0])
+    volumes, j = [], i + 2
+    for _ in range(n_blocks):
+        _, _, kind, n = map(int, lines[j].split())
+        for k in range(n if kind == 4 else 0):
+            p = [x[int(t)] for t in lines[j + 1 + k].split()[1:]]
+            a, b, c = ([p[m][d] - p[0][d] for d in range(3)] for m in (1, 2, 3))
+            volumes.append(abs(a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
+                               + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6)
+        j += 1 + n
+    return volumes
+
+
+def check_graded(work):
+    """The graded mesh must be one that a check by volume refuses."""
+    v = msh41_volumes(os.path.join(work, "graded_10_to_1.msh"))
+    ratio = min(v) / (sum(v) / len(v))
+    print(f"graded mesh: {len(v)} tetrahedra, smallest volume {ratio:.2g} x mean")
+    return ratio < 1e-3
+
+
 HEX = msh([(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)],
           [(5, (1, 2, 3, 4, 5, 6, 7, 8))])
 
@@ -59,6 +107,14 @@ CASES = {
     "degenerate_cell": ({"flat.msh": DEGENERATE},
                         GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = flat.msh"), [],
                         ["flat.msh", "1 of 2 cells", "degenerate", "Degenerate cell tolerance"]),
+    "sliver_cell": ({"sliver.msh": SLIVER},
+                    GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = sliver.msh"), [],
+                    ["sliver.msh", "1 of 2 cells", "degenerate", "shape quality", "Degenerate cell tolerance"]),
+    "graded_mesh_accepted": ({"graded_10_to_1.msh": Source("tests/bad_input/meshes/graded_10_to_1.msh")},
+                             GOOD.replace("Box subdivisions = 2, 2, 2",
+                                          "Input file = graded_10_to_1.msh\n  set Boundary ids = bounding box")
+                             + "subsection Boundary conditions\n  set Pinned points = 0, 0, 0: xy; 2, 0, 0: y\nend\n",
+                             [], ["423 tetrahedra"]),
     "unsupported_cell_type": ({"hex.msh": HEX},
                               GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = hex.msh"), [],
                               ["hex.msh", "Hex", "only tetrahedral"]),
@@ -96,6 +152,10 @@ CASES = {
                                        ["Output/Directory", "blocker/out"]),
 }
 
+# Inputs that must run (exit 0; the fragments are looked for on stdout), each
+# with a check of its own that the case means what it says.
+ACCEPTED = {"graded_mesh_accepted": check_graded}
+
 # The same inputs on 2 MPI ranks: rank 0 alone reads the mesh and writes the
 # output, and its errors must end every rank (no hang in a collective call).
 MPI_CASES = ["degenerate_cell", "broken_geo_file", "pinned_point_off_mesh", "output_directory_not_creatable",
@@ -121,6 +181,9 @@ def main():
         shutil.rmtree(a.work)
     os.makedirs(a.work)
     for name, text in files.items():
+        if isinstance(text, Source):
+            shutil.copy(os.path.join(a.source, text), os.path.join(a.work, name))
+            continue
         with open(os.path.join(a.work, name), "w") as f:
             f.write(text)
     cmd = [a.clbc]
@@ -135,12 +198,21 @@ def main():
     print("exit code:", r.returncode)
     print("stderr:", r.stderr)
     ok = True
-    if r.returncode == 0 or r.returncode < 0:
+    accepted = a.case in ACCEPTED
+    if accepted:
+        print("stdout:", r.stdout)
+        if r.returncode != 0:
+            print(f"FAIL expected this input to run, got exit code {r.returncode}")
+            ok = False
+        if not ACCEPTED[a.case](a.work):
+            print("FAIL the input does not mean what the case says")
+            ok = False
+    elif r.returncode == 0 or r.returncode < 0:
         print(f"FAIL expected a clean non-zero exit, got {r.returncode}")
         ok = False
     for frag in expected:
-        if frag not in r.stderr:
-            print(f"FAIL the message does not contain '{frag}'")
+        if frag not in (r.stdout if accepted else r.stderr):
+            print(f"FAIL the {'output' if accepted else 'message'} does not contain '{frag}'")
             ok = False
     if "Stacktrace" in r.stderr or "An error occurred in line" in r.stderr:
         print("FAIL the message carries a deal.II stack banner instead of a plain message")
@@ -150,11 +222,15 @@ def main():
         print("FAIL half-written files left:", left)
         ok = False
     summary = os.path.join(a.work, "out", "summary.json")
+    if accepted and not os.path.exists(summary):
+        print("FAIL no summary.json")
+        ok = False
     if os.path.exists(summary):
         with open(summary) as f:
-            if json.load(f).get("status") != "failed":
-                print("FAIL summary.json exists and does not say failed")
-                ok = False
+            status = json.load(f).get("status")
+        if status != ("completed" if accepted else "failed"):
+            print(f"FAIL summary.json says '{status}'")
+            ok = False
     print("PASS" if ok else "FAILED")
     sys.exit(0 if ok else 1)
 

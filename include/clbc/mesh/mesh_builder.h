@@ -19,12 +19,13 @@ namespace clbc::mesh
   /// Statistics of a checked mesh.
   struct MeshInfo
   {
-    unsigned int              n_cells      = 0;
-    unsigned int              n_vertices   = 0;
-    double                    total_volume = 0.;
-    double                    min_volume   = 0.;
-    double                    max_volume   = 0.;
-    dealii::Point<3>          lower, upper; // bounding box
+    unsigned int              n_cells           = 0;
+    unsigned int              n_vertices        = 0;
+    double                    total_volume      = 0.;
+    double                    min_volume        = 0.;
+    double                    max_volume        = 0.;
+    double                    min_shape_quality = 0.; // see check_cells
+    dealii::Point<3>          lower, upper;           // bounding box
     std::string               source;       // file name or "built-in box"
     std::vector<unsigned int> material_ids; // distinct, sorted
 
@@ -32,8 +33,8 @@ namespace clbc::mesh
     void
     serialize(Archive &ar, const unsigned int)
     {
-      ar &n_cells &n_vertices &total_volume &min_volume &max_volume &lower
-        &upper &source &material_ids;
+      ar &n_cells &n_vertices &total_volume &min_volume &max_volume
+        &min_shape_quality &lower &upper &source &material_ids;
     }
   };
 
@@ -51,8 +52,12 @@ namespace clbc::mesh
   set_bounding_box_boundary_ids(Triangulation<3> &tria);
 
   /// Refuses cells that are not tetrahedra (by name), inverted cells (volume
-  /// of the other sign than the majority) and degenerate cells (|V| below
-  /// tolerance x mean), with their count and the location of the first.
+  /// of the other sign than the majority) and degenerate cells: shape quality
+  /// q = 6 sqrt(2) |V| / l_rms^3 below `tolerance` (l_rms the root mean square
+  /// of the six edge lengths; q = 1 for the regular tetrahedron, towards 0
+  /// for slivers, needles and flat cells, whatever the cell's size), or a
+  /// volume that is not finite; with their count, the worst q and the
+  /// location of the first.
   MeshInfo
   check_cells(const Triangulation<3> &tria,
               double                  tolerance,

@@ -433,6 +433,15 @@ namespace clbc::problems
     results["final_overstretched_cells"]   = tracker.n_overstretched();
     results["max_crack_speed"]             = tracker.max_speed();
     results["max_crack_speed_over_rayleigh"] = tracker.max_speed() / c_R;
+    // the 15-step speed is noisy (cells enter and leave the over-stretched
+    // set); the mean from initiation to the end is the steadier figure
+    const double mean_speed =
+      tracker.initiated() && solver.time() > tracker.initiation_time() ?
+        tracker.area() / (solver.time() - tracker.initiation_time()) /
+          prm.fracture.thickness :
+        0.;
+    results["mean_crack_speed"]              = mean_speed;
+    results["mean_crack_speed_over_rayleigh"] = mean_speed / c_R;
     results["final_kinetic_energy"]        = solver.kinetic_energy();
     results["final_strain_energy"]         = solver.strain_energy();
     results["final_external_work"]         = solver.external_work();

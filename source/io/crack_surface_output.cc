@@ -4,20 +4,14 @@
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/base/mpi.h>
 
-#include <cstdio>
 
 namespace clbc::io
 {
   using namespace dealii;
 
   CrackSurfaceOutput::CrackSurfaceOutput(const std::string &dir, MPI_Comm comm)
-    : directory(dir)
-    , comm(comm)
-  {
-    on_root(comm, [&]() {
-      ensure_directory(directory + "/vtu", "Output/Directory");
-    });
-  }
+    : series(dir, "crack_surface", comm)
+  {}
 
   void
   CrackSurfaceOutput::write(const std::vector<fracture::Facet> &facets,
@@ -60,13 +54,6 @@ namespace clbc::io
           }
         patches.push_back(std::move(p));
       }
-    const unsigned int rank    = Utilities::MPI::this_mpi_process(comm);
-    const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
-    char               base[64];
-    std::snprintf(base, sizeof(base), "crack_surface_%05u", step);
-    auto piece = [&](unsigned int r) {
-      return std::string(base) + "." + std::to_string(r) + ".vtu";
-    };
     DataOutBase::VtkFlags flags;
     flags.time = time;
     const std::vector<std::tuple<unsigned int,
@@ -74,39 +61,14 @@ namespace clbc::io
                                  std::string,
                                  DataComponentInterpretation::DataComponentInterpretation>>
       no_vectors;
-    // every rank's piece must exist before the record that names it
-    std::string error;
-    try
-      {
-        write_file_atomically(directory + "/vtu/" + piece(rank),
-                              [&](std::ostream &o) {
-                                DataOutBase::write_vtu(
-                                  patches, names, no_vectors, flags, o);
-                              });
-      }
-    catch (const std::exception &e)
-      {
-        error = e.what();
-      }
-    for (const auto &e : Utilities::MPI::gather(comm, error, 0))
-      if (!e.empty() && error.empty())
-        error = e;
-    on_root(comm, [&]() {
-      if (!error.empty())
-        throw std::runtime_error(error);
-      std::vector<std::string> pieces;
-      for (unsigned int r = 0; r < n_ranks; ++r)
-        pieces.push_back(piece(r));
-      write_file_atomically(directory + "/vtu/" + base + ".pvtu",
-                            [&](std::ostream &o) {
-                              DataOutBase::write_pvtu_record(
-                                o, pieces, names, no_vectors, flags);
-                            });
-      series.emplace_back(time, std::string("vtu/") + base + ".pvtu");
-      write_file_atomically(directory + "/crack_surface.pvd",
-                            [&](std::ostream &o) {
-                              DataOutBase::write_pvd_record(o, series);
-                            });
-    });
+    series.write(
+      step,
+      time,
+      [&](std::ostream &o) {
+        DataOutBase::write_vtu(patches, names, no_vectors, flags, o);
+      },
+      [&](std::ostream &o, const std::vector<std::string> &pieces) {
+        DataOutBase::write_pvtu_record(o, pieces, names, no_vectors, flags);
+      });
   }
 } // namespace clbc::io

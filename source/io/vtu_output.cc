@@ -7,20 +7,14 @@
 #include <deal.II/fe/mapping_fe.h>
 #include <deal.II/numerics/data_out.h>
 
-#include <cstdio>
 
 namespace clbc::io
 {
   using namespace dealii;
 
   VtuOutput::VtuOutput(const std::string &dir, MPI_Comm comm)
-    : directory(dir)
-    , comm(comm)
-  {
-    on_root(comm, [&]() {
-      ensure_directory(directory + "/vtu", "Output/Directory");
-    });
-  }
+    : series(dir, "solution", comm)
+  {}
 
   void
   VtuOutput::write(const lattice::Lattice &lat,
@@ -49,8 +43,6 @@ namespace clbc::io
                         const unsigned int      step,
                         const double            time)
   {
-    const unsigned int  rank    = Utilities::MPI::this_mpi_process(comm);
-    const unsigned int  n_ranks = Utilities::MPI::n_mpi_processes(comm);
     std::vector<double> x;
     lat.positions(u, x);
     const auto fields = lattice::cell_fields(lat, x);
@@ -94,39 +86,12 @@ namespace clbc::io
     const MappingFE<3> mapping(FE_SimplexP<3>(1));
     data_out.build_patches(mapping, 1);
 
-    char base[64];
-    std::snprintf(base, sizeof(base), "solution_%05u", step);
-    auto piece = [&](unsigned int r) {
-      return std::string(base) + "." + std::to_string(r) + ".vtu";
-    };
-    // every rank's piece must exist before the record that names it
-    std::string error;
-    try
-      {
-        write_file_atomically(directory + "/vtu/" + piece(rank),
-                              [&](std::ostream &o) { data_out.write_vtu(o); });
-      }
-    catch (const std::exception &e)
-      {
-        error = e.what();
-      }
-    for (const auto &e : Utilities::MPI::gather(comm, error, 0))
-      if (!e.empty() && error.empty())
-        error = e;
-    on_root(comm, [&]() {
-      if (!error.empty())
-        throw std::runtime_error(error);
-      std::vector<std::string> pieces;
-      for (unsigned int r = 0; r < n_ranks; ++r)
-        pieces.push_back(piece(r));
-      write_file_atomically(directory + "/vtu/" + base + ".pvtu",
-                            [&](std::ostream &o) {
-                              data_out.write_pvtu_record(o, pieces);
-                            });
-      series.emplace_back(time, std::string("vtu/") + base + ".pvtu");
-      write_file_atomically(directory + "/solution.pvd", [&](std::ostream &o) {
-        DataOutBase::write_pvd_record(o, series);
+    series.write(
+      step,
+      time,
+      [&](std::ostream &o) { data_out.write_vtu(o); },
+      [&](std::ostream &o, const std::vector<std::string> &pieces) {
+        data_out.write_pvtu_record(o, pieces);
       });
-    });
   }
 } // namespace clbc::io

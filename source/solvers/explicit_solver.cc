@@ -1,4 +1,5 @@
 #include <clbc/model/stable_time_step.h>
+#include <clbc/solvers/scoped_timer.h>
 #include <clbc/solvers/explicit_solver.h>
 
 #include <deal.II/base/mpi.h>
@@ -11,22 +12,6 @@ namespace clbc::solvers
 {
   using namespace dealii;
 
-  namespace
-  {
-    // Adds the wall time of its scope to `t`.
-    struct ScopedTimer
-    {
-      double                               &t;
-      std::chrono::steady_clock::time_point start =
-        std::chrono::steady_clock::now();
-      ~ScopedTimer()
-      {
-        t += std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                           start)
-               .count();
-      }
-    };
-  } // namespace
 
   ExplicitSolver::ExplicitSolver(lattice::Lattice          &lattice,
                                  const loads::DynamicLoads &loads,

@@ -1,3 +1,4 @@
+#include <clbc/solvers/scoped_timer.h>
 #include <clbc/solvers/static_solver.h>
 
 #include <deal.II/base/mpi.h>
@@ -41,22 +42,6 @@ namespace clbc::solvers
       rigid_modes = lattice::rigid_body_modes(lat.layout());
   }
 
-  namespace
-  {
-    // Adds the wall time of its scope to `t`.
-    struct ScopedTimer
-    {
-      double                               &t;
-      std::chrono::steady_clock::time_point start =
-        std::chrono::steady_clock::now();
-      ~ScopedTimer()
-      {
-        t += std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                           start)
-               .count();
-      }
-    };
-  } // namespace
 
   double
   StaticSolver::make_constraints(const double               load_value,

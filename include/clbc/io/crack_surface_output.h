@@ -6,6 +6,7 @@
 #define clbc_io_crack_surface_output_h
 
 #include <clbc/fracture/crack_tracker.h>
+#include <clbc/io/vtu_series.h>
 
 #include <mpi.h>
 
@@ -28,9 +29,7 @@ namespace clbc::io
           double                              time);
 
   private:
-    std::string                                 directory;
-    MPI_Comm                                    comm;
-    std::vector<std::pair<double, std::string>> series;
+    VtuSeries series;
   };
 } // namespace clbc::io
 

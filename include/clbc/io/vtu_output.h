@@ -3,6 +3,7 @@
 #ifndef clbc_io_vtu_output_h
 #define clbc_io_vtu_output_h
 
+#include <clbc/io/vtu_series.h>
 #include <clbc/lattice/lattice.h>
 
 #include <string>
@@ -40,9 +41,7 @@ namespace clbc::io
                unsigned int            step,
                double                  time);
 
-    std::string                                 directory;
-    MPI_Comm                                    comm;
-    std::vector<std::pair<double, std::string>> series;
+    VtuSeries series;
   };
 } // namespace clbc::io
 

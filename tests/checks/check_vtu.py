@@ -1,5 +1,14 @@
 """The VTU/PVTU/PVD output read back with VTK's own reader (python3-vtk9):
-array names, sizes and values of a 2-rank calibration check on the box."""
+array names, sizes and values of a 2-rank calibration check on the box.
+
+The energy check is exact up to storage: the cell field energy_density
+integrated over the mesh (sum of energy_density x cell volume, the volumes
+computed from the cells' points in the file) must give summary.json's
+strain_energy to the rounding of float32 storage (tolerance derived below),
+and strain_energy must equal the work of the load F delta / 2 (Clapeyron's
+theorem for a linear response) to 1e-3: the response at 1e-6 strain is
+linear to about 1e-4 (the stretch enters the potential's Taylor series with
+terms of relative size (p + q) eps ~ 1e-5 to 1e-4)."""
 import os
 import xml.etree.ElementTree as ET
 
@@ -8,6 +17,9 @@ import vtk
 from vtk.util.numpy_support import vtk_to_numpy
 
 from common import arguments, run, check, finish
+
+# float32 round-to-nearest: |fl(a) - a| <= U32 |a|
+U32 = 2.0 ** -24
 
 args = arguments()
 delta = 1e-6
@@ -27,33 +39,80 @@ check(all(grid.GetCellType(i) == vtk.VTK_TETRA for i in range(grid.GetNumberOfCe
 pd, cd = grid.GetPointData(), grid.GetCellData()
 disp = pd.GetArray("displacement")
 check(disp is not None and disp.GetNumberOfComponents() == 3, "displacement is one 3-component array")
-u = vtk_to_numpy(disp)
-x = vtk_to_numpy(grid.GetPoints().GetData())
+# deal.II writes Float32: compare in float64 to the float32 rounding of delta
+u = vtk_to_numpy(disp).astype(np.float64)
+x = vtk_to_numpy(grid.GetPoints().GetData()).astype(np.float64)
 top, bottom = np.isclose(x[:, 2], 1.0), np.isclose(x[:, 2], 0.0)
-check(np.allclose(u[top, 2], delta, rtol=1e-9, atol=0), "u_z = delta on the top face")
-check(np.allclose(u[bottom, 2], 0.0, atol=1e-20), "u_z = 0 on the bottom face")
+check(top.any() and np.all(np.abs(u[top, 2] - delta) <= U32 * delta), "u_z = delta on the top face (to float32)")
+check(bottom.any() and np.all(u[bottom, 2] == 0.0), "u_z = 0 on the bottom face")
 # lateral contraction: u_x grows from x = 0 to x = 1 negatively (nu > 0)
 check(u[np.isclose(x[:, 0], 1.0), 0].mean() < u[np.isclose(x[:, 0], 0.0), 0].mean(), "lateral contraction in x")
 
-# deal.II 9.4 writes cell data as values at each cell's own (duplicated)
-# points: constant over every cell, which is what ParaView shows.
+# deal.II 9.4 writes cell data as point data, values at each cell's own
+# (duplicated) points: one tuple per cell vertex, constant over every cell,
+# which is what ParaView shows.
 conn = vtk_to_numpy(grid.GetCells().GetConnectivityArray()).reshape(-1, 4)
+n_points = grid.GetNumberOfPoints()
+check(n_points == 4 * n_cells and sorted(conn.ravel()) == list(range(n_points)),
+      f"{n_points} points: each cell has its own 4 (the layout of cell data below)")
 cell_values = {}
-for name in ("energy_density", "max_bond_stretch", "broken_bonds", "material_id", "mpi_rank"):
+for name in ("energy_density", "max_bond_stretch", "broken_bonds", "overstretched_bonds", "damage",
+             "material_id", "mpi_rank"):
     a = pd.GetArray(name)
-    check(a is not None and a.GetNumberOfComponents() == 1, f"array {name}")
-    v = vtk_to_numpy(a)[conn]
+    ok = a is not None and a.GetNumberOfComponents() == 1 and a.GetNumberOfTuples() == n_points
+    check(ok, f"array {name}: 1 component, {n_points} tuples (4 per cell)")
+    if not ok:
+        continue
+    v = vtk_to_numpy(a).astype(np.float64)[conn]
     check(np.all(v == v[:, :1]), f"{name} is constant on each cell")
     cell_values[name] = v[:, 0]
-e = cell_values["energy_density"]
-E, strain = s["apparent_young_modulus"], delta
-# mean energy density = 1/2 sigma eps = 1/2 E* eps^2 for the whole specimen (volume 1)
-check(abs(e.mean() - 0.5 * E * strain ** 2) < 0.25 * 0.5 * E * strain ** 2 and (e >= -1e-12).all(),
-      f"energy density mean {e.mean():.4g} J/m^3 near E* eps^2/2 = {0.5 * E * strain ** 2:.4g}")
-st = cell_values["max_bond_stretch"]
-check(((st > 1.0) & (st < 1.0 + 5 * strain)).all(), "largest bond stretch between 1 and 1 + 5 eps")
-check((cell_values["broken_bonds"] == 0).all(), "no broken bonds at 1e-6 strain")
-ranks = set(cell_values["mpi_rank"].astype(int))
-check(ranks == {0, 1}, f"cells from ranks {sorted(ranks)}")
+
+# Energy: sum over cells of energy_density x volume against summary.json.
+# Tolerance: both factors are read from float32 storage.
+#  - energy_density: |e32 - e| <= U32 |e|, so the term errs by U32 |e| V;
+#  - the volume V = det(x1 - x0, x2 - x0, x3 - x0) / 6 from float32 points,
+#    each coordinate off by at most U32 |x_ak|: to first order V errs by at
+#    most sum_a,k |dV/dx_ak| U32 |x_ak|, dV/dx_a the face-area vectors / 3.
+# Summed over the cells: tol = U32 sum_i |e_i| (V_i + sum_a,k |dV_i/dx_ak| |x_ak|).
+# The double-precision values themselves (clbc's field is (W - W_rest) / V
+# per cell, its strain energy sums W - W_rest per bond: different orders of
+# cancelling a cohesive energy ~1e7 times larger at this strain, 1e-16 x 1e7
+# = 1e-9 relative per rounding) and numpy's float64 sum add ~1e-9: a margin
+# of 1e-8 x strain_energy covers them.
+p = x[conn]                                    # (cells, 4 vertices, 3)
+e1, e2, e3 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0], p[:, 3] - p[:, 0]
+det = np.einsum("ij,ij->i", e1, np.cross(e2, e3))
+V = np.abs(det) / 6.0
+grad = np.empty_like(p)                        # dV/dx_a (signed volume)
+grad[:, 1] = np.cross(e2, e3) / 6.0
+grad[:, 2] = np.cross(e3, e1) / 6.0
+grad[:, 3] = np.cross(e1, e2) / 6.0
+grad[:, 0] = -(grad[:, 1] + grad[:, 2] + grad[:, 3])
+check(np.isclose(V.sum(), s["mesh_volume"], rtol=1e-6, atol=0), f"cell volumes sum to {V.sum():.9g} m^3 (summary {s['mesh_volume']:.9g})")
+if "energy_density" in cell_values:
+    e = cell_values["energy_density"]
+    U_vtu = float(np.sum(e * V))
+    U = s["strain_energy"]
+    dV = np.sum(np.abs(grad) * np.abs(p), axis=(1, 2))
+    tol = U32 * float(np.sum(np.abs(e) * (V + dV))) + 1e-8 * abs(U)
+    check(abs(U_vtu - U) <= tol,
+          f"integrated energy density {U_vtu:.10g} J vs summary strain_energy {U:.10g} J: "
+          f"diff {abs(U_vtu - U):.2e} <= float32 tolerance {tol:.2e} ({tol / U:.1e} relative)")
+    # every bond term and every angle term is >= 0 about the rest state
+    check((e >= -U32 * np.abs(e).max()).all(), "energy density >= 0 in every cell")
+W = s["work_of_load"]
+rel = abs(s["strain_energy"] - W) / W
+check(rel <= 1e-3, f"Clapeyron: strain_energy {s['strain_energy']:.8g} J vs F delta / 2 = {W:.8g} J (rel {rel:.1e} <= 1e-3)")
+strain = delta
+if "max_bond_stretch" in cell_values:
+    st = cell_values["max_bond_stretch"]
+    check(((st > 1.0) & (st < 1.0 + 5 * strain)).all(), "largest bond stretch between 1 and 1 + 5 eps")
+for name in ("broken_bonds", "overstretched_bonds", "damage"):
+    if name in cell_values:
+        check((cell_values[name] == 0).all(), f"{name} = 0 in every cell at 1e-6 strain (elastic)")
+if "mpi_rank" in cell_values:
+    ranks = set(cell_values["mpi_rank"].astype(int))
+    check(ranks == {0, 1}, f"cells from ranks {sorted(ranks)}")
+check(cd.GetNumberOfArrays() == 0, "no VTK cell-data arrays (deal.II 9.4 writes cell data per point)")
 check(not [f for f in os.listdir(os.path.join(out, "vtu")) if ".tmp." in f], "no temporary files left")
 finish()

@@ -1,7 +1,8 @@
 # The test suite: ctest from the build directory (README).
 #   model.*       unit tests of the deal.II-free model (GoogleTest)
-#   app/*         application regression tests: tests/app/<name>.prm with the
-#                 expected tests/app/<name>[.mpirun=2].output (deal.II pickup)
+#   app/*         application change detectors: tests/app/<name>.prm with the
+#                 expected tests/app/<name>[.mpirun=2].output (deal.II pickup),
+#                 produced by clbc itself (not validation: see check.*)
 #   check.*       physics checks of whole runs against independent values
 #   bad_input.*   one test per rejected input: message and non-zero exit
 

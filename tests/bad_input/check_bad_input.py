@@ -1,6 +1,7 @@
 """One case per rejected input: clbc must exit non-zero with a message that
 names the file, line or entry and what would be valid, and leave no
-half-written output (no temporary files; summary.json, if any, says failed).
+half-written output (no temporary files; summary.json, if any, says failed),
+within the case's timeout (a hung rank is a failure, not a wait).
 
   check_bad_input.py --list          the case names (one ctest test each)
   check_bad_input.py --case NAME ... run one case
@@ -10,6 +11,7 @@ import glob
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
 
@@ -38,7 +40,13 @@ DEGENERATE = msh(TET_NODES, [(4, (1, 2, 3, 4)), (4, (1, 2, 3, 5))])
 HEX = msh([(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)],
           [(5, (1, 2, 3, 4, 5, 6, 7, 8))])
 
-# name: (files to write {name: text}, prm text or None, extra args, expected fragments of stderr)
+# Output files that cannot be written: rank 0 writes them, every rank must
+# end (the driver once left rank 0 alone in a collective from its catch
+# block when summary.json failed). A short timeout: a hang fails the case.
+TIMEOUTS = {"summary_not_writable": 60, "regression_file_not_writable": 60}
+
+# name: (files to write {name: text; a name ending in '/' is made a directory},
+#        prm text or None, extra args, expected fragments of stderr)
 CASES = {
     "unknown_entry": ({}, GOOD + "subsection Material\n  set Youngs modulus = 1e9\nend\n", [],
                       ["Youngs modulus", "Line <9>", "input.prm"]),
@@ -94,12 +102,17 @@ CASES = {
     "output_directory_not_creatable": ({"blocker": "a file, not a directory"},
                                        GOOD.replace("Directory = out", "Directory = blocker/out"), [],
                                        ["Output/Directory", "blocker/out"]),
+    # output files that cannot be written
+    "summary_not_writable": ({"out/summary.json/": None}, GOOD, [], ["out/summary.json", "cannot write"]),
+    "regression_file_not_writable": ({"regression.txt/": None},
+                                     GOOD + "subsection Output\n  set Regression file = regression.txt\nend\n", [],
+                                     ["regression.txt", "cannot write"]),
 }
 
 # The same inputs on 2 MPI ranks: rank 0 alone reads the mesh and writes the
 # output, and its errors must end every rank (no hang in a collective call).
 MPI_CASES = ["degenerate_cell", "broken_geo_file", "pinned_point_off_mesh", "output_directory_not_creatable",
-             "missing_boundary_id"]
+             "missing_boundary_id", "summary_not_writable", "regression_file_not_writable"]
 for name in MPI_CASES:
     CASES[name + "_2_ranks"] = CASES[name]
 
@@ -121,7 +134,12 @@ def main():
         shutil.rmtree(a.work)
     os.makedirs(a.work)
     for name, text in files.items():
-        with open(os.path.join(a.work, name), "w") as f:
+        path = os.path.join(a.work, name)
+        if name.endswith("/"):
+            os.makedirs(path)
+            continue
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        with open(path, "w") as f:
             f.write(text)
     cmd = [a.clbc]
     if a.case.endswith("_2_ranks"):
@@ -131,26 +149,40 @@ def main():
             f.write(prm)
         cmd.append("input.prm")
     cmd += extra
-    r = subprocess.run(cmd, capture_output=True, text=True, cwd=a.work, timeout=120)
-    print("exit code:", r.returncode)
-    print("stderr:", r.stderr)
+    timeout = TIMEOUTS.get(a.case.removesuffix("_2_ranks"), 120)
+    # its own process group: a hung run is killed whole (mpirun and its ranks)
+    r = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=a.work,
+                         start_new_session=True)
     ok = True
+    try:
+        stdout, stderr = r.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(r.pid, signal.SIGKILL)
+        stdout, stderr = r.communicate()
+        print(f"FAIL no exit within {timeout} s (a hang, e.g. a rank alone in a collective call); killed")
+        ok = False
+    print("exit code:", r.returncode)
+    print("stdout:", stdout)
+    print("stderr:", stderr)
     if r.returncode == 0 or r.returncode < 0:
         print(f"FAIL expected a clean non-zero exit, got {r.returncode}")
         ok = False
     for frag in expected:
-        if frag not in r.stderr:
+        if frag not in stderr:
             print(f"FAIL the message does not contain '{frag}'")
             ok = False
-    if "Stacktrace" in r.stderr or "An error occurred in line" in r.stderr:
+    if "Stacktrace" in stderr or "An error occurred in line" in stderr:
         print("FAIL the message carries a deal.II stack banner instead of a plain message")
+        ok = False
+    if "MPI_ABORT" in stderr:
+        print("FAIL a rank called MPI_Abort instead of ending cleanly")
         ok = False
     left = [f for f in glob.glob(os.path.join(a.work, "**", "*"), recursive=True) if ".tmp." in f or ".part." in f]
     if left:
         print("FAIL half-written files left:", left)
         ok = False
     summary = os.path.join(a.work, "out", "summary.json")
-    if os.path.exists(summary):
+    if os.path.isfile(summary):  # not a directory (summary_not_writable)
         with open(summary) as f:
             if json.load(f).get("status") != "failed":
                 print("FAIL summary.json exists and does not say failed")

@@ -157,8 +157,14 @@ def main():
     try:
         stdout, stderr = r.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
-        os.killpg(r.pid, signal.SIGKILL)
-        stdout, stderr = r.communicate()
+        # SIGTERM first: mpirun forwards it to the ranks (they run in process
+        # groups of their own, which a SIGKILL of mpirun's would leave behind)
+        os.killpg(r.pid, signal.SIGTERM)
+        try:
+            stdout, stderr = r.communicate(timeout=15)
+        except subprocess.TimeoutExpired:
+            os.killpg(r.pid, signal.SIGKILL)
+            stdout, stderr = r.communicate()
         print(f"FAIL no exit within {timeout} s (a hang, e.g. a rank alone in a collective call); killed")
         ok = False
     print("exit code:", r.returncode)

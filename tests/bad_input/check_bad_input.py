@@ -40,6 +40,60 @@ DEGENERATE = msh(TET_NODES, [(4, (1, 2, 3, 4)), (4, (1, 2, 3, 5))])
 HEX = msh([(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)],
           [(5, (1, 2, 3, 4, 5, 6, 7, 8))])
 
+
+def msh_tagged(nodes, elements):
+    """A Gmsh ASCII 2.2 mesh whose elements (type, physical tag, vertices)
+    carry their own physical tag (and the same elementary tag)."""
+    s = MSH_HEADER + f"$Nodes\n{len(nodes)}\n"
+    s += "".join(f"{i + 1} {x} {y} {z}\n" for i, (x, y, z) in enumerate(nodes))
+    s += f"$EndNodes\n$Elements\n{len(elements)}\n"
+    s += "".join(f"{i + 1} {t} 2 {tag} {tag} {' '.join(map(str, v))}\n" for i, (t, tag, v) in enumerate(elements))
+    return s + "$EndElements\n"
+
+
+# The dynamic fracture cases: a valid run on the built-in box (the bottom
+# plane held by a node set, boundary 5 (z = 1) pulled at 0.01 m/s; 5e-4 s in
+# 6 equal steps below 0.9 x the stable estimate, 1.1e-4 s) that each case
+# spoils once.
+DYNAMIC = """subsection Mesh
+  set Box subdivisions = 2, 2, 2
+  set Node sets = bottom: 0, 0, 0, 1, 1, 0
+end
+subsection Problem
+  set Type = dynamic fracture
+end
+subsection Loads
+  set Prescribed displacement = bottom: z: 0
+  set Prescribed velocity = 5: z: 0.01
+end
+subsection Time
+  set End time = 5e-4
+  set Time step = 0
+end
+subsection Output
+  set Directory = out
+  set Write VTU = false
+end
+"""
+
+
+def dynamic(section, **entries):
+    """DYNAMIC with entries of one subsection overridden (set again after it)."""
+    return DYNAMIC + f"subsection {section}\n" + "".join(
+        f"  set {k.replace('_', ' ')} = {v}\n" for k, v in entries.items()) + "end\n"
+
+
+# Two tetrahedra sharing the triangle 2-3-4: material ids 1 and 2 (physical
+# volumes), the bottom triangle 1-2-3 (z = 0) a physical surface 22.
+TWO_TETS = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 1)]
+TWO_MATERIALS = msh_tagged(TWO_TETS, [(2, 22, (1, 2, 3)), (4, 1, (1, 2, 3, 4)), (4, 2, (2, 3, 4, 5))])
+# ... and the interior triangle 2-3-4 tagged as a physical surface 21
+INTERIOR_SURFACE = msh_tagged(TWO_TETS, [(2, 22, (1, 2, 3)), (2, 21, (2, 3, 4)),
+                                         (4, 1, (1, 2, 3, 4)), (4, 2, (2, 3, 4, 5))])
+# the dynamic base on such a mesh: the bottom node set holds z, nothing pulls
+DYNAMIC_MSH = DYNAMIC.replace("Box subdivisions = 2, 2, 2", "Input file = {}").replace(
+    "Prescribed velocity = 5: z: 0.01", "Prescribed velocity =")
+
 # Output files that cannot be written: rank 0 writes them, every rank must
 # end (the driver once left rank 0 alone in a collective from its catch
 # block when summary.json failed). A short timeout: a hang fails the case.
@@ -107,12 +161,46 @@ CASES = {
     "regression_file_not_writable": ({"regression.txt/": None},
                                      GOOD + "subsection Output\n  set Regression file = regression.txt\nend\n", [],
                                      ["regression.txt", "cannot write"]),
+    # dynamic fracture
+    "dynamic_unstable_time_step": ({}, dynamic("Time", Time_step="4e-4"), [], ["Time/Time step", "stable"]),
+    "dynamic_node_set_selects_nothing": ({}, dynamic("Mesh", Node_sets="bottom: 0, 0, 0, 1, 1, 0; nowhere: 2, 2, 2, 3, 3, 3")
+                                         + "subsection Loads\n  set Prescribed velocity = nowhere: z: 0.01\nend\n", [],
+                                         ["Mesh/Node sets", "nowhere", "selects no mesh vertex"]),
+    "dynamic_load_on_missing_boundary_id": ({}, dynamic("Loads", Prescribed_velocity="9: z: 0.01"), [],
+                                            ["Loads/Prescribed velocity", "id 9"]),
+    "dynamic_load_on_unknown_node_set": ({}, dynamic("Loads", Prescribed_displacement="nothere: z: 0"), [],
+                                         ["Loads/Prescribed displacement", "nothere", "Mesh/Node sets"]),
+    "dynamic_material_id_without_constants": ({"two.msh": TWO_MATERIALS}, DYNAMIC_MSH.format("two.msh"), [],
+                                              ["Per material id", "1, 2"]),
+    "dynamic_per_material_id_not_in_mesh": ({}, dynamic("Material", Per_material_id="3: Young modulus = 20e9"), [],
+                                            ["Material/Per material id", "material id 3", "no cell"]),
+    # deal.II 9.4's reader refuses a boundary id on an interior face outright
+    # ("specified a boundary id for an internal face"), and clbc passes that
+    # on naming neither the id nor the entry: the message must say that the
+    # load's id 21 is on no boundary face (fails until the C++ does)
+    "dynamic_traction_on_interior_face": ({"interior.msh": INTERIOR_SURFACE},
+                                          DYNAMIC_MSH.format("interior.msh")
+                                          + "subsection Material\n  set Per material id = 2: Young modulus = 20e9\nend\n"
+                                          + "subsection Loads\n  set Traction = 21: z: 1e6\nend\n", [],
+                                          ["Loads/Traction", "id 21", "no boundary face"]),
+    "dynamic_end_time_not_positive": ({}, dynamic("Time", End_time="0"), [], ["Time/End time", "> 0"]),
+    "dynamic_time_step_longer_than_end_time": ({}, dynamic("Time", Time_step="1e-3"), [],
+                                               ["Time/Time step", "Time/End time"]),
+    "dynamic_dof_prescribed_twice": ({}, dynamic("Loads", Prescribed_displacement="bottom: z: 0; 4: z: 0"), [],
+                                     ["Loads/Prescribed displacement", "4: z: 0", "already prescribed", "bottom: z: 0"]),
+    "dynamic_malformed_expression": ({}, dynamic("Loads", Prescribed_velocity="5: z: 0.01 * (t +"), [],
+                                     ["Loads/Prescribed velocity", "muParser"]),
+    "dynamic_traction_on_node_set": ({}, dynamic("Loads", Traction="bottom: z: 1e6"), [],
+                                     ["Loads/Traction", "bottom", "boundary id"]),
+    "dynamic_zero_tip_direction": ({}, dynamic("Fracture", Tip_direction="0, 0, 0"), [],
+                                   ["Fracture/Tip direction", "nonzero"]),
 }
 
 # The same inputs on 2 MPI ranks: rank 0 alone reads the mesh and writes the
 # output, and its errors must end every rank (no hang in a collective call).
 MPI_CASES = ["degenerate_cell", "broken_geo_file", "pinned_point_off_mesh", "output_directory_not_creatable",
-             "missing_boundary_id", "summary_not_writable", "regression_file_not_writable"]
+             "missing_boundary_id", "summary_not_writable", "regression_file_not_writable",
+             "dynamic_dof_prescribed_twice", "dynamic_node_set_selects_nothing"]
 for name in MPI_CASES:
     CASES[name + "_2_ranks"] = CASES[name]
 

@@ -1032,10 +1032,13 @@ namespace clbc::mesh
                           "lines " +
                           str(r.first->line) + " and " +
                           str((r.first + 1)->line) +
-                          ": deal.II reads triangles as boundary faces only "
-                          "(define physical groups that leave the inner "
-                          "surface out; without any, Gmsh saves every "
-                          "triangle)");
+                          ": deal.II reads triangles as boundary faces only, "
+                          "so its physical tag " + str(t.physical) +
+                          " cannot be a boundary id: no load (e.g. "
+                          "Loads/Traction) or condition can act on an interior "
+                          "face, and it has no boundary face (define physical "
+                          "groups that leave the inner surface out; without "
+                          "any, Gmsh saves every triangle)");
           }
         std::sort(tris.begin(), tris.end(), [](const Tri &a, const Tri &b) {
           return a.n < b.n || (a.n == b.n && a.physical < b.physical);

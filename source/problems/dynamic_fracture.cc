@@ -200,6 +200,14 @@ namespace clbc::problems
     };
 
     const double K0 = solver.kinetic_energy(), U0 = solver.strain_energy();
+    // A floor for the balance's scale at the round-off level of the strain
+    // energy, a sum of small differences of bond energies of order a (J): a
+    // body at rest has K0 = U0 = W = 0 but for that noise.
+    double bond_energy_scale = 0.;
+    for (const double a : sim.lattice->arrays().edge_a)
+      bond_energy_scale += std::abs(a);
+    const double energy_floor =
+      1e-12 * Utilities::MPI::sum(bond_energy_scale, comm);
     double       max_relative_residual = 0., max_work = 0.;
     auto         energy_row = [&]() {
       const double K = solver.kinetic_energy(), U = solver.strain_energy(),
@@ -207,7 +215,7 @@ namespace clbc::problems
       const double residual = K + U - K0 - U0 - W;
       energy_csv.add_row({solver.time(), K, U, W, residual});
       max_work = std::max(max_work, std::abs(W));
-      const double scale = std::max({std::abs(W), K0 + U0, 1e-300});
+      const double scale = std::max({std::abs(W), K0 + U0, energy_floor});
       max_relative_residual = std::max(max_relative_residual, std::abs(residual) / scale);
       return std::make_pair(residual, scale);
     };

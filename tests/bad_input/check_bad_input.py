@@ -1,6 +1,7 @@
 """One case per rejected input: clbc must exit non-zero with a message that
 names the file, line or entry and what would be valid, and leave no
-half-written output (no temporary files; summary.json, if any, says failed).
+half-written output (no temporary files; summary.json, if any, says failed),
+within the case's timeout (a hung rank is a failure, not a wait).
 A few cases (ACCEPTED) are inputs close to a rejected one that must run.
 
   check_bad_input.py --list          the case names (one ctest test each)
@@ -11,6 +12,7 @@ import glob
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
 
@@ -86,7 +88,67 @@ def check_graded(work):
 HEX = msh([(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)],
           [(5, (1, 2, 3, 4, 5, 6, 7, 8))])
 
-# name: (files to write {name: text}, prm text or None, extra args, expected fragments of stderr)
+
+def msh_tagged(nodes, elements):
+    """A Gmsh ASCII 2.2 mesh whose elements (type, physical tag, vertices)
+    carry their own physical tag (and the same elementary tag)."""
+    s = MSH_HEADER + f"$Nodes\n{len(nodes)}\n"
+    s += "".join(f"{i + 1} {x} {y} {z}\n" for i, (x, y, z) in enumerate(nodes))
+    s += f"$EndNodes\n$Elements\n{len(elements)}\n"
+    s += "".join(f"{i + 1} {t} 2 {tag} {tag} {' '.join(map(str, v))}\n" for i, (t, tag, v) in enumerate(elements))
+    return s + "$EndElements\n"
+
+
+# The dynamic fracture cases: a valid run on the built-in box (the bottom
+# plane held by a node set, boundary 5 (z = 1) pulled at 0.01 m/s; 5e-4 s in
+# 6 equal steps below 0.9 x the stable estimate, 1.1e-4 s) that each case
+# spoils once.
+DYNAMIC = """subsection Mesh
+  set Box subdivisions = 2, 2, 2
+  set Node sets = bottom: 0, 0, 0, 1, 1, 0
+end
+subsection Problem
+  set Type = dynamic fracture
+end
+subsection Loads
+  set Prescribed displacement = bottom: z: 0
+  set Prescribed velocity = 5: z: 0.01
+end
+subsection Time
+  set End time = 5e-4
+  set Time step = 0
+end
+subsection Output
+  set Directory = out
+  set Write VTU = false
+end
+"""
+
+
+def dynamic(section, **entries):
+    """DYNAMIC with entries of one subsection overridden (set again after it)."""
+    return DYNAMIC + f"subsection {section}\n" + "".join(
+        f"  set {k.replace('_', ' ')} = {v}\n" for k, v in entries.items()) + "end\n"
+
+
+# Two tetrahedra sharing the triangle 2-3-4: material ids 1 and 2 (physical
+# volumes), the bottom triangle 1-2-3 (z = 0) a physical surface 22.
+TWO_TETS = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 1)]
+TWO_MATERIALS = msh_tagged(TWO_TETS, [(2, 22, (1, 2, 3)), (4, 1, (1, 2, 3, 4)), (4, 2, (2, 3, 4, 5))])
+# ... and the interior triangle 2-3-4 tagged as a physical surface 21
+INTERIOR_SURFACE = msh_tagged(TWO_TETS, [(2, 22, (1, 2, 3)), (2, 21, (2, 3, 4)),
+                                         (4, 1, (1, 2, 3, 4)), (4, 2, (2, 3, 4, 5))])
+# the dynamic base on such a mesh: the bottom node set holds z, nothing pulls
+DYNAMIC_MSH = DYNAMIC.replace("Box subdivisions = 2, 2, 2", "Input file = {}").replace(
+    "Prescribed velocity = 5: z: 0.01", "Prescribed velocity =")
+
+# Output files that cannot be written: rank 0 writes them, every rank must
+# end (the driver once left rank 0 alone in a collective from its catch
+# block when summary.json failed). A short timeout: a hang fails the case.
+TIMEOUTS = {"summary_not_writable": 60, "regression_file_not_writable": 60}
+
+# name: (files to write {name: text; a name ending in '/' is made a directory},
+#        prm text or None, extra args, expected fragments of stderr)
 CASES = {
     "unknown_entry": ({}, GOOD + "subsection Material\n  set Youngs modulus = 1e9\nend\n", [],
                       ["Youngs modulus", "Line <9>", "input.prm"]),
@@ -150,6 +212,45 @@ CASES = {
     "output_directory_not_creatable": ({"blocker": "a file, not a directory"},
                                        GOOD.replace("Directory = out", "Directory = blocker/out"), [],
                                        ["Output/Directory", "blocker/out"]),
+    # output files that cannot be written
+    "summary_not_writable": ({"out/summary.json/": None}, GOOD, [], ["out/summary.json", "cannot write"]),
+    "regression_file_not_writable": ({"regression.txt/": None},
+                                     GOOD + "subsection Output\n  set Regression file = regression.txt\nend\n", [],
+                                     ["regression.txt", "cannot write"]),
+    # dynamic fracture
+    "dynamic_unstable_time_step": ({}, dynamic("Time", Time_step="4e-4"), [], ["Time/Time step", "stable"]),
+    "dynamic_node_set_selects_nothing": ({}, dynamic("Mesh", Node_sets="bottom: 0, 0, 0, 1, 1, 0; nowhere: 2, 2, 2, 3, 3, 3")
+                                         + "subsection Loads\n  set Prescribed velocity = nowhere: z: 0.01\nend\n", [],
+                                         ["Mesh/Node sets", "nowhere", "selects no mesh vertex"]),
+    "dynamic_load_on_missing_boundary_id": ({}, dynamic("Loads", Prescribed_velocity="9: z: 0.01"), [],
+                                            ["Loads/Prescribed velocity", "id 9"]),
+    "dynamic_load_on_unknown_node_set": ({}, dynamic("Loads", Prescribed_displacement="nothere: z: 0"), [],
+                                         ["Loads/Prescribed displacement", "nothere", "Mesh/Node sets"]),
+    "dynamic_material_id_without_constants": ({"two.msh": TWO_MATERIALS}, DYNAMIC_MSH.format("two.msh"), [],
+                                              ["Per material id", "1, 2"]),
+    "dynamic_per_material_id_not_in_mesh": ({}, dynamic("Material", Per_material_id="3: Young modulus = 20e9"), [],
+                                            ["Material/Per material id", "material id 3", "no cell"]),
+    # deal.II 9.4's reader refuses a boundary id on an interior face outright
+    # ("specified a boundary id for an internal face"), and clbc passes that
+    # on naming neither the id nor the entry: the message must say that the
+    # load's id 21 is on no boundary face (fails until the C++ does)
+    "dynamic_traction_on_interior_face": ({"interior.msh": INTERIOR_SURFACE},
+                                          DYNAMIC_MSH.format("interior.msh")
+                                          + "subsection Material\n  set Per material id = 2: Young modulus = 20e9\nend\n"
+                                          + "subsection Loads\n  set Traction = 21: z: 1e6\nend\n", [],
+                                          ["interior.msh", "interior face", "physical tag 21",
+                                           "Loads/Traction", "no boundary face"]),
+    "dynamic_end_time_not_positive": ({}, dynamic("Time", End_time="0"), [], ["Time/End time", "> 0"]),
+    "dynamic_time_step_longer_than_end_time": ({}, dynamic("Time", Time_step="1e-3"), [],
+                                               ["Time/Time step", "Time/End time"]),
+    "dynamic_dof_prescribed_twice": ({}, dynamic("Loads", Prescribed_displacement="bottom: z: 0; 4: z: 0"), [],
+                                     ["Loads/Prescribed displacement", "4: z: 0", "already prescribed", "bottom: z: 0"]),
+    "dynamic_malformed_expression": ({}, dynamic("Loads", Prescribed_velocity="5: z: 0.01 * (t +"), [],
+                                     ["Loads/Prescribed velocity", "muParser"]),
+    "dynamic_traction_on_node_set": ({}, dynamic("Loads", Traction="bottom: z: 1e6"), [],
+                                     ["Loads/Traction", "bottom", "boundary id"]),
+    "dynamic_zero_tip_direction": ({}, dynamic("Fracture", Tip_direction="0, 0, 0"), [],
+                                   ["Fracture/Tip direction", "nonzero"]),
 }
 
 # Inputs that must run (exit 0; the fragments are looked for on stdout), each
@@ -159,7 +260,8 @@ ACCEPTED = {"graded_mesh_accepted": check_graded}
 # The same inputs on 2 MPI ranks: rank 0 alone reads the mesh and writes the
 # output, and its errors must end every rank (no hang in a collective call).
 MPI_CASES = ["degenerate_cell", "broken_geo_file", "pinned_point_off_mesh", "output_directory_not_creatable",
-             "missing_boundary_id"]
+             "missing_boundary_id", "summary_not_writable", "regression_file_not_writable",
+             "dynamic_dof_prescribed_twice", "dynamic_node_set_selects_nothing"]
 for name in MPI_CASES:
     CASES[name + "_2_ranks"] = CASES[name]
 
@@ -184,7 +286,12 @@ def main():
         if isinstance(text, Source):
             shutil.copy(os.path.join(a.source, text), os.path.join(a.work, name))
             continue
-        with open(os.path.join(a.work, name), "w") as f:
+        path = os.path.join(a.work, name)
+        if name.endswith("/"):
+            os.makedirs(path)
+            continue
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        with open(path, "w") as f:
             f.write(text)
     cmd = [a.clbc]
     if a.case.endswith("_2_ranks"):
@@ -194,13 +301,29 @@ def main():
             f.write(prm)
         cmd.append("input.prm")
     cmd += extra
-    r = subprocess.run(cmd, capture_output=True, text=True, cwd=a.work, timeout=120)
-    print("exit code:", r.returncode)
-    print("stderr:", r.stderr)
+    timeout = TIMEOUTS.get(a.case.removesuffix("_2_ranks"), 120)
+    # its own process group: a hung run is killed whole (mpirun and its ranks)
+    r = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=a.work,
+                         start_new_session=True)
     ok = True
     accepted = a.case in ACCEPTED
+    try:
+        stdout, stderr = r.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        # SIGTERM first: mpirun forwards it to the ranks (they run in process
+        # groups of their own, which a SIGKILL of mpirun's would leave behind)
+        os.killpg(r.pid, signal.SIGTERM)
+        try:
+            stdout, stderr = r.communicate(timeout=15)
+        except subprocess.TimeoutExpired:
+            os.killpg(r.pid, signal.SIGKILL)
+            stdout, stderr = r.communicate()
+        print(f"FAIL no exit within {timeout} s (a hang, e.g. a rank alone in a collective call); killed")
+        ok = False
+    print("exit code:", r.returncode)
+    print("stdout:", stdout)
+    print("stderr:", stderr)
     if accepted:
-        print("stdout:", r.stdout)
         if r.returncode != 0:
             print(f"FAIL expected this input to run, got exit code {r.returncode}")
             ok = False
@@ -211,21 +334,24 @@ def main():
         print(f"FAIL expected a clean non-zero exit, got {r.returncode}")
         ok = False
     for frag in expected:
-        if frag not in (r.stdout if accepted else r.stderr):
+        if frag not in (stdout if accepted else stderr):
             print(f"FAIL the {'output' if accepted else 'message'} does not contain '{frag}'")
             ok = False
-    if "Stacktrace" in r.stderr or "An error occurred in line" in r.stderr:
+    if "Stacktrace" in stderr or "An error occurred in line" in stderr:
         print("FAIL the message carries a deal.II stack banner instead of a plain message")
+        ok = False
+    if "MPI_ABORT" in stderr:
+        print("FAIL a rank called MPI_Abort instead of ending cleanly")
         ok = False
     left = [f for f in glob.glob(os.path.join(a.work, "**", "*"), recursive=True) if ".tmp." in f or ".part." in f]
     if left:
         print("FAIL half-written files left:", left)
         ok = False
     summary = os.path.join(a.work, "out", "summary.json")
-    if accepted and not os.path.exists(summary):
+    if accepted and not os.path.isfile(summary):
         print("FAIL no summary.json")
         ok = False
-    if os.path.exists(summary):
+    if os.path.isfile(summary):  # not a directory (summary_not_writable)
         with open(summary) as f:
             status = json.load(f).get("status")
         if status != ("completed" if accepted else "failed"):

@@ -117,7 +117,8 @@ namespace clbc::fracture
     history.push_back({step, t, area_});
     while (history.size() > 1 && history.front().step + 15 < step)
       history.pop_front();
-    speed_ = 0.;
+    // between windows (an observation off the check interval) the last
+    // speed stands
     if (history.front().step + 15 == step && t > history.front().time)
       speed_ = (area_ - history.front().area) / (t - history.front().time) /
                prm.thickness;

@@ -96,9 +96,10 @@ namespace clbc::problems
           << initial.worst_material
           << "); choose a step at most that, or 0 for it";
         if (!tp.allow_unstable)
-          throw std::invalid_argument(m.str() +
-                                      " ('Time/Allow unstable time step' "
-                                      "runs it anyway)");
+          throw std::invalid_argument(
+            m.str() +
+            " ('Time/Limit to stable estimate' takes the estimate instead, "
+            "'Time/Allow unstable time step' runs it anyway)");
         log << "  warning: " << m.str() << std::endl;
       }
     // equal steps that end exactly at the end time
@@ -180,8 +181,10 @@ namespace clbc::problems
 
     double       output_time = 0.; // in output steps
     unsigned int n_outputs   = 0;
-    auto         write_output = [&]() {
-      const auto t0 = Clock::now();
+    unsigned int last_output_step = 0;
+    auto         write_output     = [&]() {
+      const auto t0    = Clock::now();
+      last_output_step = solver.step_number();
       if (vtu)
         {
           vtu->write(*sim.lattice,
@@ -382,6 +385,8 @@ namespace clbc::problems
             const auto t0 = Clock::now();
             energy_csv.write(comm);
             crack_csv.write(comm);
+            if (!probe_points.empty())
+              probe_csv.write(comm);
             output_time += seconds_since(t0);
             last_progress      = Clock::now();
             last_progress_step = step;
@@ -393,8 +398,9 @@ namespace clbc::problems
     const bool   completed  = stop_reason.empty();
     if (!completed)
       log << "  stopped: " << stop_reason << std::endl;
-    // the last state, unless it is not finite
-    if (solver.state_is_finite())
+    // the last state (when the loop ended before writing it), unless it is
+    // not finite
+    if (solver.state_is_finite() && last_output_step != solver.step_number())
       {
         if (solver.step_number() != last_series_step)
           {
@@ -409,6 +415,8 @@ namespace clbc::problems
       {
         energy_csv.write(comm);
         crack_csv.write(comm);
+        if (!probe_points.empty())
+          probe_csv.write(comm);
       }
 
     // results

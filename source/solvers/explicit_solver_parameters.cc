@@ -21,8 +21,9 @@ namespace clbc::solvers
       Double(),
       "Dynamic problems: time step of the central-difference integration "
       "(s), > 0. Refused at the start if above 'Safety factor' times the "
-      "stable estimate of the initial state (unless 'Allow unstable time "
-      "step'); 0 picks that bound.");
+      "stable estimate of the initial state (unless 'Limit to stable "
+      "estimate', which takes that smaller step, or 'Allow unstable time "
+      "step'); 0 picks that step.");
     prm.declare_entry(
       "Safety factor",
       "0.9",
@@ -36,8 +37,9 @@ namespace clbc::solvers
       Integer(1),
       "Time steps between checks of the stable time step against the current "
       "state (bonds stiffen steeply in compression). When the time step "
-      "exceeds the current bound the run stops with the step, time and cell, "
-      "before any NaN reaches a force or an output.");
+      "exceeds the current estimate, the step is reduced ('Adapt time step') "
+      "or the run stops with the step, time and cell, before any NaN reaches "
+      "a force or an output.");
     prm.declare_entry(
       "Limit to stable estimate",
       "false",

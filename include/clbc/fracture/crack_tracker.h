@@ -52,7 +52,8 @@ namespace clbc::fracture
       return n_over;
     }
     /// (A(t) - A(t')) / (t - t') / thickness (m/s), t' the time 15 steps
-    /// back; 0 until 15 steps have been observed.
+    /// back, at observations on the check interval (others keep the last
+    /// value); 0 until 15 steps have been observed.
     double
     speed() const
     {
@@ -64,7 +65,8 @@ namespace clbc::fracture
       return max_speed_;
     }
     /// The facet centroid farthest from the notch tip along the tip
-    /// direction; NaN while there is no crack.
+    /// direction; NaN until the first crack facet (then the last tip seen,
+    /// should the over-stretched set empty again).
     const dealii::Point<3> &
     tip() const
     {

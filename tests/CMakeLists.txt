@@ -53,3 +53,6 @@ endforeach()
 add_test(NAME doc.parameter_reference_is_current
   COMMAND ${CLBC_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/make_parameter_reference.py
           --clbc $<TARGET_FILE:clbc> --check)
+
+# explicit dynamics
+clbc_add_python_test(check.bar_wave_speed checks/check_bar_wave_speed.py)

@@ -58,3 +58,4 @@ add_test(NAME doc.parameter_reference_is_current
 clbc_add_python_test(check.bar_wave_speed checks/check_bar_wave_speed.py)
 clbc_add_python_test(check.load_ramp checks/check_load_ramp.py)
 clbc_add_python_test(check.free_vibration_energy checks/check_free_vibration_energy.py)
+clbc_add_python_test(check.energy_balance checks/check_energy_balance.py)

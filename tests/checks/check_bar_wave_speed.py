@@ -51,7 +51,9 @@ rho, v1, t1 = 2400.0, 0.01, 70e-6
 x1, x2 = 0.05, 0.25
 mesh = ["Mesh/Box upper corner=0.4, 0.02, 0.02", "Mesh/Box subdivisions=80, 4, 4",
         "Potential/Type=linear", "Material/Young modulus=10e9", "Material/Poisson ratio=0.2",
-        f"Material/Density={rho}", "Output/Write VTU=false"]
+        f"Material/Density={rho}", "Output/Write VTU=false",
+        # not every step an output step (each rewrites every CSV series)
+        "Output/VTU interval=1000000000"]
 
 static = run(args, None, mesh + [
     "Problem/Type=calibration check",

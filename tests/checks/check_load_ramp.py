@@ -50,7 +50,7 @@ s = run(args, None, [
     f"Loads/Prescribed displacement=start: y: {d0} * sin({w} * t)",
     f"Time/End time={T}", f"Time/Time step={dt}",
     f"Output/Probe points={L}, 0.005, 0.005; 0, 0.01, 0",
-    "Output/Series interval=1", "Output/Write VTU=false"], "ramp")
+    "Output/Series interval=1", "Output/Write VTU=false", "Output/VTU interval=1000000000"], "ramp")
 check(s["end_time_reached"] and s["n_time_steps"] == 200, f"200 steps to {T} s ({s['n_time_steps']})")
 p = read_series(args.work + "/ramp", "probes.csv")
 n = np.arange(len(p["time"]))

@@ -20,7 +20,11 @@ dt = 1e-7 s (the stable estimate is about 1e-6 s), 200 steps to 2e-5 s.
   instead of its midpoint is off by v1 dt^2/(2 t1) per step, 1/n relative
   after n steps (1e-2): far outside.
 - Node set 'start' (the plane x = 0): y displacement g(t) = d0 sin(w t),
-  d0 = 1e-7 m, w = 2e5 rad/s: u(t_n) = g(t_n) to round-off (1e-15).
+  d0 = 1e-7 m, w = 2e5 rad/s: u(t_n) = g(t_n) to 1e-12 of the amplitude d0
+  (not of u itself: the solver's time t_n = t_(n-1) + dt carries a
+  round-off of up to n ulp(t)/2, 3e-19 s after 157 steps, which is
+  d0 w 3e-19 s = 6e-21 m of u, large relative to u near the zeros of the
+  sine but 6e-14 of d0).
 
 Resolution of the file: probes.csv is written with a fixed number of
 significant digits (10 today: csv_series.cc). A value printed with d
@@ -77,15 +81,15 @@ expected = V(t) + np.where(n >= k + 1, delta, 0.0)
 print(f"kink in step {k} -> {k + 1}: delta = {delta:.6e} m "
       f"(closed form v1 tau^2/(2 t1) = {v1 * (t1 - k * dt) ** 2 / (2 * t1):.6e} m)")
 
-for name, col, exact in (("velocity ramp", "p0_ux", expected),
-                         ("displacement item", "p1_uy", d0 * np.sin(w * t))):
+for name, col, exact, scale in (("velocity ramp", "p0_ux", expected, np.abs(expected)),
+                                ("displacement item", "p1_uy", d0 * np.sin(w * t), d0)):
     u = p[col]
     digits = printed_digits(p, col)
-    tol = 1e-12 * np.abs(exact) + half_unit(u, digits)
+    tol = 1e-12 * scale + half_unit(u, digits)
     err = np.abs(u - exact)
     worst = int(np.argmax(err / np.maximum(tol, 1e-300)))
     check((err <= tol).all(),
-          f"{name}: |u - exact| <= 1e-12 |u| + half a unit of the {digits} printed digits at all "
+          f"{name}: |u - exact| <= 1e-12 {'|u|' if col == 'p0_ux' else 'd0'} + half a unit of the {digits} printed digits at all "
           f"{len(u)} rows (worst row {worst}: error {err[worst]:.3e} m, tolerance {tol[worst]:.3e} m)")
 # the kink correction is resolved: without it the check would fail
 after = n >= k + 1

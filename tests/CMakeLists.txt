@@ -61,3 +61,4 @@ clbc_add_python_test(check.free_vibration_energy checks/check_free_vibration_ene
 clbc_add_python_test(check.energy_balance checks/check_energy_balance.py)
 clbc_add_python_test(check.mpi_dynamics checks/check_mpi_dynamics.py)
 clbc_add_python_test(check.series_precision checks/check_series_precision.py)
+clbc_add_python_test(check.stopped_run_energy checks/check_stopped_run_energy.py)

@@ -55,7 +55,6 @@ asserted at full precision through summary.json (a run stopped at 3.6 us,
 K, U and W_ext to 17 digits), and the CSV rows resolve about 1e-10 of
 their values until the series carry full precision.
 """
-import json
 import os
 
 import numpy as np

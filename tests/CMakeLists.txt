@@ -54,4 +54,15 @@ endforeach()
 add_test(NAME doc.parameter_reference_is_current
   COMMAND ${CLBC_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/make_parameter_reference.py
           --clbc $<TARGET_FILE:clbc> --check)
+
+# corrupted Gmsh files, a fixed-seed corpus
 clbc_add_python_test(bad_input.corrupt_msh_corpus bad_input/check_corrupt_msh.py)
+
+# explicit dynamics
+clbc_add_python_test(check.bar_wave_speed checks/check_bar_wave_speed.py)
+clbc_add_python_test(check.load_ramp checks/check_load_ramp.py)
+clbc_add_python_test(check.free_vibration_energy checks/check_free_vibration_energy.py)
+clbc_add_python_test(check.energy_balance checks/check_energy_balance.py)
+clbc_add_python_test(check.mpi_dynamics checks/check_mpi_dynamics.py)
+clbc_add_python_test(check.series_precision checks/check_series_precision.py)
+clbc_add_python_test(check.stopped_run_energy checks/check_stopped_run_energy.py)

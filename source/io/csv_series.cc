@@ -28,7 +28,7 @@ namespace clbc::io
       write_file_atomically(path, [&](std::ostream &o) {
         for (std::size_t k = 0; k < columns.size(); ++k)
           o << (k ? "," : "") << columns[k];
-        o << '\n' << std::setprecision(10);
+        o << '\n' << std::setprecision(17); // round-trip exact
         for (const auto &r : rows)
           {
             for (std::size_t k = 0; k < r.size(); ++k)

@@ -270,10 +270,10 @@ namespace clbc::problems
         const unsigned int next = solver.step_number() + 1;
         const bool is_series = next % series == 0 || last;
         const bool is_output =
-          last || (vtu_steps > 0 ?
+          last || (prm.output.write_vtu && (vtu_steps > 0 ?
                      next % vtu_steps == 0 :
                      solver.time() + solver.time_step() >=
-                       next_output_time * (1. - 1e-12));
+                       next_output_time * (1. - 1e-12)));
         solver.step(is_series || is_output);
         const unsigned int step = solver.step_number();
         const double       t    = solver.time();
@@ -404,6 +404,7 @@ namespace clbc::problems
       {
         if (solver.step_number() != last_series_step)
           {
+            solver.update_strain_energy();
             tracker.observe(solver.positions(), solver.time(), solver.step_number());
             crack_row();
             probe_row();

@@ -96,6 +96,14 @@ namespace clbc::solvers
       return x;
     }
 
+    /// Evaluates the strain energy of the current state (when the last step
+    /// did not).
+    void
+    update_strain_energy()
+    {
+      compute_accelerations(true);
+    }
+
     /// Global energies (collective): kinetic 1/2 v.M.v, strain W - W(rest)
     /// of the last step computed with energy, and the work done on the body
     /// by the prescribed DoFs' reactions and the tractions since t = 0.

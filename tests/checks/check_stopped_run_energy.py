@@ -33,7 +33,7 @@ base = [
     "Material/Young modulus=50e9", "Material/Poisson ratio=0.2", "Material/Density=2400",
     "Material/Crack strain=1.3e-4", "Potential/Type=nonlinear", "Potential/Cut-off=1.0114",
     "Loads/Prescribed velocity=0: x: -0.5 * min(t / 2e-6, 1); 1: x: 0.5 * min(t / 2e-6, 1)",
-    "Time/Time step=1.2e-7", "Time/Stability check interval=20",
+    "Time/Time step=1.2e-7", "Time/Stability check interval=20", "Time/Adapt time step=false",
     "Fracture/Thickness=0.01", "Fracture/Notch tip=0.02, 0.005, 0.005",
     "Output/Write VTU=false", "Output/VTU interval=1000000000"]
 # clbc exits with 2 when a run stops before its end time
@@ -58,7 +58,10 @@ with open(os.path.join(args.work, "reference", "summary.json")) as f:
 check(b["n_time_steps"] == n, f"reference run ends at step {b['n_time_steps']} ({n})")
 ea = read_series(os.path.join(args.work, "stopped"), "energy.csv")
 eb = read_series(os.path.join(args.work, "reference"), "energy.csv")
-check(ea["time"][-1] == eb["time"][-1], f"last rows at t = {ea['time'][-1]:.6e} and {eb['time'][-1]:.6e} s")
+# the time is a sum of steps (the reference's last step ends exactly at its
+# end time): equal to round-off
+check(abs(ea["time"][-1] - eb["time"][-1]) <= 1e-12 * eb["time"][-1],
+      f"last rows at t = {ea['time'][-1]:.17e} and {eb['time'][-1]:.17e} s")
 scale = abs(eb["external_work"][-1])
 for c in ("kinetic", "strain", "external_work", "residual"):
     ref = eb[c][-1]

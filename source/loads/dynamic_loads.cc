@@ -122,6 +122,12 @@ namespace clbc::loads
             std::to_string(item.target.boundary_id) +
             " (a traction acts on boundary faces; faces inside the body carry "
             "no boundary id)");
+        // each listed component got the area once: the first one's total
+        double first = 0.;
+        for (unsigned int l = 0; l < n_owned; ++l)
+          if (owned_component[l] == item.components.front())
+            first += area.local_element(l);
+        traction_area.push_back(Utilities::MPI::sum(first, comm));
         for (unsigned int l = 0; l < n_owned; ++l)
           if (area.local_element(l) > 0. && !held_mask[l])
             tractions.push_back(

@@ -67,6 +67,10 @@ namespace clbc::problems
     log << "Dynamic fracture: " << loads.n_prescribed_global
         << " prescribed degrees of freedom, " << loads.n_traction_global
         << " loaded by tractions" << std::endl;
+    for (unsigned int k = 0; k < loads.traction_area.size(); ++k)
+      log << "  traction '" << prm.loads.traction[k].text << "' on "
+          << loads.traction_area[k] << " m^2" << std::endl;
+    results["traction_areas"] = loads.traction_area;
 
     // the time step: the user's, checked against the initial state's bound
     const auto            &tp = prm.time;

@@ -55,6 +55,9 @@ s = run(args, None, [
     "Output/Series interval=5", "Output/Write VTU=false",
     "Output/VTU interval=1000000000"], "balance")
 check(s["end_time_reached"], f"reached the end time {T} s")
+# the traction's nodal shares add up to the loaded faces (0.1 x 0.02 m^2 each)
+check(len(s["traction_areas"]) == 2 and all(abs(a - 2e-3) <= 1e-12 * 2e-3 for a in s["traction_areas"]),
+      f"traction areas {s['traction_areas']} m^2 = the faces' 2e-3 m^2")
 check(not s["crack_initiated"], "no crack initiated")
 c = read_series(args.work + "/balance", "crack.csv")
 check((c["n_overstretched_cells"] == 0).all() and s["final_overstretched_cells"] == 0,

@@ -93,6 +93,10 @@ namespace clbc::loads
       return held_mask;
     }
 
+    /// Per traction item: the loaded boundary area (m^2, all ranks), the sum
+    /// of the per-DoF shares of its first component.
+    std::vector<double> traction_area;
+
     /// Global count of prescribed DoFs and of traction DoFs.
     unsigned int n_prescribed_global = 0, n_traction_global = 0;
 

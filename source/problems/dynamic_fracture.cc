@@ -372,8 +372,14 @@ namespace clbc::problems
               while (next_output_time <= t * (1. + 1e-12))
                 next_output_time += prm.output.output_time_interval;
           }
+        // Progress lines write the CSVs (collectively): the wall clock of
+        // rank 0 decides for all, or ranks would part ways.
         const double since = seconds_since(last_progress);
-        if ((since >= prm.output.progress_interval && is_series) || last)
+        bool         progress = last;
+        if (is_series && !last)
+          progress = Utilities::MPI::broadcast(
+            comm, since >= prm.output.progress_interval, 0);
+        if (progress)
           {
             const double rate = (step - last_progress_step) / std::max(since, 1e-9);
             const double sim_rate = (t - last_progress_t) / std::max(since, 1e-9);

@@ -76,7 +76,10 @@ base = [
     "Fracture/Thickness=0.01", "Fracture/Notch tip=0.02, 0.005, 0.005", "Fracture/Tip direction=0, 1, 0",
     f"Fracture/Check interval={check_interval}",
     "Output/Probe points=0.01, 0.005, 0.005; 0.03, 0.005, 0.005",
-    "Output/Series interval=1", "Output/Write VTU=false", "Output/VTU interval=1000000000"]
+    "Output/Series interval=1", "Output/Write VTU=false", "Output/VTU interval=1000000000",
+    # progress lines write the CSVs collectively: with a 0.1 ms interval the
+    # ranks' clocks disagree at some step; rank 0's must decide (else a hang)
+    "Output/Progress interval=1e-4"]
 
 
 def pair(name, end_time):

@@ -41,25 +41,19 @@ namespace clbc::fracture
     Point<3> weighted_centroid;
     for (unsigned int c = 0; c < A.n_cells(); ++c)
       {
-        double xc[12], il[6], rt[6];
-        A.gather_cell(c, x.data(), xc, il);
-        const int g      = A.cell_group[c];
+        double rt[6];
+        A.cell_stretches(c, x.data(), rt);
+        const int g        = A.cell_group[c];
         int       n_over_c = 0, n_broken = 0;
-        const auto &edges = model::CellTopology::tetrahedron().edges();
         for (int e = 0; e < 6; ++e)
           {
-            const int i = edges[e].first, j = edges[e].second;
-            const double d0 = xc[3 * j] - xc[3 * i],
-                         d1 = xc[3 * j + 1] - xc[3 * i + 1],
-                         d2 = xc[3 * j + 2] - xc[3 * i + 2];
-            rt[e] = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2) * il[e];
             n_over_c += rt[e] > threshold[g];
             n_broken += rt[e] >= cutoff[g];
           }
         if (n_over_c < 3)
           continue;
         // the facet in the reference configuration
-        double Xc[12];
+        double Xc[12], il[6];
         A.gather_cell(c, A.X.data(), Xc, il);
         Facet f;
         if (!model::crack_facet(Xc, rt, threshold[g], f.geometry))

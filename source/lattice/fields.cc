@@ -2,7 +2,6 @@
 
 #include <deal.II/base/mpi.h>
 
-#include <cmath>
 
 namespace clbc::lattice
 {
@@ -43,19 +42,11 @@ namespace clbc::lattice
             F.material_id[k]    = lattice.group_material_ids()[g];
             const double threshold =
               lattice.materials()[g].overstretch_threshold();
-            double xc[12], il[6];
-            lat.gather_cell(c, x.data(), xc, il);
-            const auto &edges = model::CellTopology::tetrahedron().edges();
+            double rt[6];
+            lat.cell_stretches(c, x.data(), rt);
             unsigned int n_over = 0;
             for (unsigned int e = 0; e < 6; ++e)
-              {
-                const int i = edges[e].first, j = edges[e].second;
-                double    L2 = 0.;
-                for (int m = 0; m < 3; ++m)
-                  L2 += (xc[3 * j + m] - xc[3 * i + m]) *
-                        (xc[3 * j + m] - xc[3 * i + m]);
-                n_over += std::sqrt(L2) * il[e] > threshold;
-              }
+              n_over += rt[e] > threshold;
             F.n_overstretched[k] = n_over;
           }
       },

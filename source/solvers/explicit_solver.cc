@@ -36,12 +36,8 @@ namespace clbc::solvers
     a.assign(n_owned, 0.);
     node_local = layout.node_local_index();
     f_node.assign(node_local.size(), 0.);
-    free_dof.assign(n_owned, true);
     for (const auto &p : loads.prescribed())
-      {
-        free_dof[p.local] = false;
-        work_dofs.push_back(p.local);
-      }
+      work_dofs.push_back(p.local);
     for (const auto &d : loads.traction_dofs())
       work_dofs.push_back(d.local);
     work_u.assign(work_dofs.size(), 0.);
@@ -100,10 +96,11 @@ namespace clbc::solvers
         work_force[k] = F;
         work_u[k]     = ul;
       }
-    double sum = 0.;
+    double                   sum  = 0.;
+    const std::vector<bool> &held_dof = loads.is_prescribed();
     for (unsigned int l = 0; l < n_owned; ++l)
       {
-        a[l] = free_dof[l] ? fl[l] * inv_mass[l] : 0.;
+        a[l] = held_dof[l] ? 0. : fl[l] * inv_mass[l];
         sum += a[l];
       }
     for (unsigned int k = held.size(); k < work_dofs.size(); ++k)

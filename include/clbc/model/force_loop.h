@@ -95,6 +95,23 @@ namespace clbc::model
         il[e] = edge_inv_l0[cell_edges[6 * c + e]];
     }
 
+    /// The normalised lengths rt = L / l0 of cell c's 6 bonds at positions x
+    /// (3 per node), in the order of cell_edges.
+    void
+    cell_stretches(const unsigned int c, const double *x, double *rt) const
+    {
+      constexpr int ends[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+      for (int e = 0; e < 6; ++e)
+        {
+          const double *xi = x + 3 * cell_nodes[4 * c + ends[e][0]];
+          const double *xj = x + 3 * cell_nodes[4 * c + ends[e][1]];
+          double        L2 = 0.;
+          for (int k = 0; k < 3; ++k)
+            L2 += (xj[k] - xi[k]) * (xj[k] - xi[k]);
+          rt[e] = std::sqrt(L2) * edge_inv_l0[cell_edges[6 * c + e]];
+        }
+    }
+
     /// Builds the arrays from reference positions and cell connectivity
     /// (4 local node indices per cell), per-cell constants a, b and the
     /// cells' material groups (empty: all cells in group 0). Throws

@@ -133,13 +133,6 @@ namespace clbc::solvers
       return time_spent;
     }
 
-    /// Cell-steps done on this rank (cells x steps).
-    double
-    cell_steps() const
-    {
-      return double(lat.arrays().n_cells()) * n_steps;
-    }
-
   private:
     void
     compute_accelerations(bool compute_energy);
@@ -151,7 +144,6 @@ namespace clbc::solvers
     std::vector<double>        inv_mass, mass, a;
     std::vector<double>        x, f_node;
     std::vector<unsigned int>  node_local;
-    std::vector<bool>          free_dof;
     // the external work: the DoFs where external forces act, their
     // displacement and force at the previous step
     std::vector<unsigned int> work_dofs;

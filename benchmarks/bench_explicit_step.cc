@@ -11,7 +11,8 @@
 //           check or output
 // Reports the medians in ns per cell-step and core (time x ranks / cells).
 //
-//   mpirun -np R build/benchmarks/bench_explicit_step <hexes per side | mesh.msh> [steps] [rounds]
+//   mpirun -np R build/benchmarks/bench_explicit_step <hexes per side | mesh.msh> [steps] [rounds] [node ordering]
+// (node ordering: a Mesh/Node ordering value, default space-filling curve)
 #include <clbc/lattice/dof_layout.h>
 #include <clbc/lattice/lattice.h>
 #include <clbc/loads/dynamic_loads.h>
@@ -55,6 +56,8 @@ main(int argc, char **argv)
     }
   else
     handler.set("Box subdivisions", what + ", " + what + ", " + what);
+  if (argc > 4)
+    handler.set("Node ordering", std::string(argv[4]));
   handler.leave_subsection();
   handler.enter_subsection("Material");
   handler.set("Young modulus", "50e9");
@@ -78,7 +81,8 @@ main(int argc, char **argv)
   info = Utilities::MPI::broadcast(comm, info, 0);
   parallel::fullydistributed::Triangulation<3> tria(comm);
   clbc::mesh::distribute(serial, tria, prm.mesh.partitioner);
-  const clbc::lattice::DofLayout layout(tria, true);
+  const clbc::lattice::DofLayout layout(
+    tria, clbc::lattice::node_ordering(prm.mesh.node_ordering));
   clbc::lattice::Lattice         lat(layout, prm.material, info.material_ids);
   const clbc::loads::DynamicLoads loads(
     prm.loads, layout, [](const auto &, unsigned int, const std::string &) {

@@ -48,7 +48,8 @@ main(int argc, char **argv)
   clbc::mesh::make_serial_mesh(prm.mesh, serial, ".");
   parallel::fullydistributed::Triangulation<3> tria(MPI_COMM_WORLD);
   clbc::mesh::distribute(serial, tria, prm.mesh.partitioner);
-  const clbc::lattice::DofLayout layout(tria, prm.mesh.cuthill_mckee);
+  const clbc::lattice::DofLayout layout(
+    tria, clbc::lattice::node_ordering(prm.mesh.node_ordering));
   clbc::lattice::Lattice         lat(layout, prm.material, {0});
 
   // a small uniform stretch: every bond in the cut-off's range, none broken

@@ -85,11 +85,21 @@ namespace clbc::mesh
       Selection("metis|zoltan"),
       "Graph partitioner distributing the cells over MPI ranks.");
     prm.declare_entry(
+      "Node ordering",
+      "space-filling curve",
+      Selection("space-filling curve|Cuthill-McKee|none"),
+      "Order of the particles (the locally owned degrees of freedom) and with "
+      "them of the cells in the lattice arrays: 'space-filling curve' (a "
+      "Morton curve through the positions: neighbours in space are "
+      "neighbours in memory, the fastest force loop), 'Cuthill-McKee' (least "
+      "matrix bandwidth) or 'none' (deal.II's order). Results agree to "
+      "round-off between orderings.");
+    prm.declare_entry(
       "Renumber Cuthill-McKee",
       "true",
       Bool(),
-      "Reorder the degrees of freedom, and with them the lattice arrays, by "
-      "Cuthill-McKee for memory locality and matrix bandwidth.");
+      "Kept for older parameter files: false means Node ordering = none "
+      "whatever Node ordering says; true leaves Node ordering in charge.");
     prm.declare_entry(
       "Node sets",
       "",
@@ -144,18 +154,20 @@ namespace clbc::mesh
              prm.get("Characteristic length"),
              "must be > 0 (m)");
     geometry_parameters.clear();
-    for (const auto &item : dealii::Utilities::split_string_list(
-           prm.get("Geometry parameters"), ';'))
+    for (const auto &item :
+         dealii::Utilities::split_string_list(prm.get("Geometry parameters"),
+                                              ';'))
       {
         if (item.empty())
           continue;
-        const auto eq = item.find('=');
+        const auto        eq = item.find('=');
         const std::string name =
           dealii::Utilities::trim(item.substr(0, std::min(eq, item.size())));
         bool valid = eq != std::string::npos && !name.empty() &&
                      !std::isdigit(static_cast<unsigned char>(name[0]));
         for (const char c : name)
-          valid = valid && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+          valid =
+            valid && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
         if (!valid)
           reject("Mesh/Geometry parameters",
                  item,
@@ -163,21 +175,27 @@ namespace clbc::mesh
                  "digits, '_'), e.g. 'gamma = 0.5'");
         geometry_parameters.emplace_back(
           name,
-          io::parse_number(item.substr(eq + 1), "Mesh/Geometry parameters", item));
+          io::parse_number(item.substr(eq + 1),
+                           "Mesh/Geometry parameters",
+                           item));
       }
     boundary_ids_from_bounding_box = prm.get("Boundary ids") == "bounding box";
     degenerate_tolerance = prm.get_double("Degenerate cell tolerance");
     partitioner          = prm.get("Partitioner");
-    cuthill_mckee        = prm.get_bool("Renumber Cuthill-McKee");
+    node_ordering        = prm.get_bool("Renumber Cuthill-McKee") ?
+                             prm.get("Node ordering") :
+                             "none";
     node_sets.clear();
-    for (const auto &f : io::split_items(prm.get("Node sets"),
-                                         2,
-                                         "Mesh/Node sets",
-                                         "load_patch: 0.11, 0.0762, 0, 0.12, 0.0762, 0.0254"))
+    for (const auto &f :
+         io::split_items(prm.get("Node sets"),
+                         2,
+                         "Mesh/Node sets",
+                         "load_patch: 0.11, 0.0762, 0, 0.12, 0.0762, 0.0254"))
       {
         bool valid = true;
         for (const char c : f[0])
-          valid = valid && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+          valid =
+            valid && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
         if (!valid || std::isdigit(static_cast<unsigned char>(f[0][0])))
           reject("Mesh/Node sets",
                  f[0],
@@ -187,9 +205,10 @@ namespace clbc::mesh
           reject("Mesh/Node sets", f[0], "the name is used twice");
         const auto c = dealii::Utilities::split_string_list(f[1], ',');
         if (c.size() != 6)
-          reject("Mesh/Node sets",
-                 f[0] + ": " + f[1],
-                 "expected six numbers: lower corner x, y, z, upper corner x, y, z (m)");
+          reject(
+            "Mesh/Node sets",
+            f[0] + ": " + f[1],
+            "expected six numbers: lower corner x, y, z, upper corner x, y, z (m)");
         NodeSetBox box;
         box.name = f[0];
         for (unsigned int d = 0; d < 3; ++d)
@@ -197,9 +216,10 @@ namespace clbc::mesh
             box.lower[d] = io::parse_number(c[d], "Mesh/Node sets", f[1]);
             box.upper[d] = io::parse_number(c[d + 3], "Mesh/Node sets", f[1]);
             if (box.upper[d] < box.lower[d])
-              reject("Mesh/Node sets",
-                     f[0] + ": " + f[1],
-                     "each upper-corner coordinate must be >= the lower corner's");
+              reject(
+                "Mesh/Node sets",
+                f[0] + ": " + f[1],
+                "each upper-corner coordinate must be >= the lower corner's");
           }
         node_sets.push_back(box);
       }

@@ -2,6 +2,7 @@
 #include <clbc/model/force_loop.h>
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -49,15 +50,17 @@ namespace clbc::model
       throw std::invalid_argument(
         "TetLattice::build: inconsistent array sizes");
     TetLattice L;
-    L.n_nodes    = n_nodes;
-    L.X          = X;
+    L.n_nodes = n_nodes;
+    L.X       = X;
+    // nodes in increasing order: each cell edge then runs like its record
     L.cell_nodes = cell_nodes;
-    L.cell_a     = a;
-    L.cell_b     = b;
+    for (unsigned int c = 0; c < n_cells; ++c)
+      std::sort(&L.cell_nodes[4 * c], &L.cell_nodes[4 * c] + 4);
+    L.cell_a = a;
+    L.cell_b = b;
     L.cell_group =
       cell_group.empty() ? std::vector<int>(n_cells, 0) : cell_group;
     L.cell_edges.resize(6 * n_cells);
-    L.cell_flip.assign(n_cells, 0);
     L.cell_c0.resize(12 * n_cells);
 
     int max_group = 0;
@@ -87,17 +90,16 @@ namespace clbc::model
         double             Xc[12], inv_l0[6];
         for (int v = 0; v < 4; ++v)
           for (int k = 0; k < 3; ++k)
-            Xc[3 * v + k] = X[3 * cell_nodes[4 * c + v] + k];
+            Xc[3 * v + k] = X[3 * L.cell_nodes[4 * c + v] + k];
         compute_reference_geometry(tet, Xc, inv_l0, &L.cell_c0[12 * c]);
         for (int e = 0; e < 6; ++e)
           {
-            int n0 = cell_nodes[4 * c + tet.edges()[e].first];
-            int n1 = cell_nodes[4 * c + tet.edges()[e].second];
-            if (n0 > n1)
-              {
-                std::swap(n0, n1);
-                L.cell_flip[c] |= 1u << e;
-              }
+            const int n0 = L.cell_nodes[4 * c + tet.edges()[e].first];
+            const int n1 = L.cell_nodes[4 * c + tet.edges()[e].second];
+            if (!(n0 < n1))
+              throw std::invalid_argument("TetLattice::build: cell " +
+                                          std::to_string(c) + " holds node " +
+                                          std::to_string(n0) + " twice");
             const EdgeKey key{(std::uint64_t(n0) << 32) | std::uint32_t(n1), g};
             auto [it, inserted] = edge_id.emplace(key, tmp_inv_l0.size());
             if (inserted)
@@ -134,6 +136,32 @@ namespace clbc::model
       }
     for (int &e : L.cell_edges)
       e = position[e];
+
+    // the angle pass's lane-major batches
+    constexpr unsigned int W = simd::width;
+    static_assert(sizeof(EdgeScratch::Edge) == 8 * sizeof(double));
+    if (8. * n_edges > double(std::numeric_limits<int>::max()))
+      throw std::invalid_argument(
+        "TetLattice::build: too many edges for 32-bit gather offsets");
+    const unsigned int n_batches = (n_cells + W - 1) / W;
+    L.batch_width                = W;
+    L.batch_edge_offset.resize(6 * W * n_batches);
+    L.batch_c0.resize(12 * W * n_batches);
+    L.batch_a.resize(W * n_batches);
+    L.batch_b.resize(W * n_batches);
+    for (unsigned int k = 0; k < n_batches; ++k)
+      for (unsigned int l = 0; l < W; ++l)
+        {
+          const unsigned int c    = std::min(W * k + l, n_cells - 1);
+          const bool         real = W * k + l < n_cells;
+          for (int e = 0; e < 6; ++e)
+            L.batch_edge_offset[(6 * k + e) * W + l] =
+              8 * L.cell_edges[6 * c + e];
+          for (int t = 0; t < 12; ++t)
+            L.batch_c0[(12 * k + t) * W + l] = L.cell_c0[12 * c + t];
+          L.batch_a[W * k + l] = real ? L.cell_a[c] : 0.;
+          L.batch_b[W * k + l] = real ? L.cell_b[c] : 0.;
+        }
     return L;
   }
 } // namespace clbc::model

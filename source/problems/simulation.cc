@@ -49,7 +49,8 @@ namespace clbc::problems
           << " rank(s) with " << prm.mesh.partitioner << " ("
           << timer.wall_time() << " s)" << std::endl;
     }
-    layout  = std::make_unique<lattice::DofLayout>(tria, prm.mesh.cuthill_mckee);
+    layout  = std::make_unique<lattice::DofLayout>(
+      tria, lattice::node_ordering(prm.mesh.node_ordering));
     lattice = std::make_unique<lattice::Lattice>(*layout,
                                                  prm.material,
                                                  mesh_info.material_ids);

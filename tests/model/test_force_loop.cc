@@ -372,10 +372,19 @@ TEST(ForceLoop, EdgeRecordsPerGroup)
   for (unsigned c = 0; c < s.n_cells(); ++c)
     for (int k = 0; k < 6; ++k)
       {
-        int n0 = s.cells[4 * c + edges[k].first],
-            n1 = s.cells[4 * c + edges[k].second];
-        if (n0 > n1)
-          std::swap(n0, n1);
+        // the cell's nodes are stored in increasing order, so that each cell
+        // edge runs like its record
+        const int n0 = lat.cell_nodes[4 * c + edges[k].first],
+                  n1 = lat.cell_nodes[4 * c + edges[k].second];
+        ASSERT_LT(n0, n1);
+        if (k == 0)
+          {
+            std::vector<int> in(&s.cells[4 * c], &s.cells[4 * c] + 4);
+            std::sort(in.begin(), in.end());
+            EXPECT_EQ(in,
+                      std::vector<int>(&lat.cell_nodes[4 * c],
+                                       &lat.cell_nodes[4 * c] + 4));
+          }
         a_sum[{n0, n1, s.group[c]}] += s.a[c];
         const unsigned e = lat.cell_edges[6 * c + k];
         ASSERT_GE(e, gb[s.group[c]]);

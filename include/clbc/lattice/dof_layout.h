@@ -13,6 +13,7 @@
 #include <deal.II/lac/trilinos_vector.h>
 
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace clbc::lattice
@@ -24,11 +25,24 @@ namespace clbc::lattice
   /// with one partitioner shared by all.
   using DistributedVector = dealii::LinearAlgebra::distributed::Vector<double>;
 
+  /// How the locally owned DoFs, and with them the particles and the cells
+  /// of the flat arrays, are ordered.
+  enum class NodeOrdering
+  {
+    space_filling_curve, ///< Morton (Z-order) curve of the positions
+    cuthill_mckee,       ///< deal.II's Cuthill-McKee (least bandwidth)
+    none                 ///< deal.II's order after distribute_dofs()
+  };
+
+  /// The ordering of a Mesh/Node ordering value.
+  NodeOrdering
+  node_ordering(const std::string &name);
+
   class DofLayout
   {
   public:
     DofLayout(const dealii::parallel::fullydistributed::Triangulation<3> &tria,
-              bool cuthill_mckee);
+              NodeOrdering ordering);
 
     const dealii::DoFHandler<3> &
     dof_handler() const
@@ -71,7 +85,7 @@ namespace clbc::lattice
     }
 
     /// Particles: the vertices of the locally owned cells, numbered
-    /// 0..n_nodes()-1 in DoF order (Cuthill-McKee order when renumbered).
+    /// 0..n_nodes()-1 in DoF order (the NodeOrdering's for owned ones).
     unsigned int
     n_nodes() const
     {
@@ -113,16 +127,16 @@ namespace clbc::lattice
     }
 
   private:
-    MPI_Comm                                                  comm;
-    dealii::FESystem<3>                                       fe;
-    dealii::DoFHandler<3>                                     dofs;
-    dealii::IndexSet                                          owned, relevant;
+    MPI_Comm                                                   comm;
+    dealii::FESystem<3>                                        fe;
+    dealii::DoFHandler<3>                                      dofs;
+    dealii::IndexSet                                           owned, relevant;
     std::shared_ptr<const dealii::Utilities::MPI::Partitioner> partition;
-    std::vector<global_dof_index>                             node_dofs_;
-    std::vector<global_dof_index>                             node_keys; // sorted x-DoFs
-    std::vector<double>                                       X;
-    std::vector<unsigned int>                                 node_local;
-    std::vector<int> node_ghost_lid, node_owned_lid;
+    std::vector<global_dof_index>                              node_dofs_;
+    std::vector<global_dof_index> node_keys; // sorted x-DoFs
+    std::vector<double>           X;
+    std::vector<unsigned int>     node_local;
+    std::vector<int>              node_ghost_lid, node_owned_lid;
   };
 } // namespace clbc::lattice
 

@@ -32,7 +32,8 @@ namespace clbc::mesh
     bool                                        boundary_ids_from_bounding_box;
     double                                      degenerate_tolerance;
     std::string                                 partitioner;
-    bool                                        cuthill_mckee;
+    /// "space-filling curve", "Cuthill-McKee" or "none"
+    std::string                                 node_ordering;
     std::vector<NodeSetBox>                     node_sets;
 
     /// The node set called `name`, or nullptr.

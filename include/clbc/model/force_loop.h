@@ -22,10 +22,12 @@
 
 #include <clbc/model/cell_kernel.h>
 #include <clbc/model/potential.h>
+#include <clbc/model/simd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -48,16 +50,32 @@ namespace clbc::model
     std::vector<double>       edge_a; ///< sum of its group's holding cells' a
     std::vector<unsigned int> group_edge_begin; ///< n_groups() + 1 offsets
 
-    std::vector<int> cell_nodes; ///< 4 per cell
+    /// 4 per cell, in increasing order: every cell edge (a, b), a < b, then
+    /// runs from its lower to its higher node, the direction of its record.
+    std::vector<int> cell_nodes;
     std::vector<int>
       cell_edges; ///< 6 per cell, local edges (0,1)(0,2)(0,3)(1,2)(1,3)(2,3)
-    std::vector<std::uint8_t>
-      cell_flip; ///< bit e: edge e is stored from its higher local vertex
     std::vector<int>    cell_group; ///< material group, 0..n_groups()-1
     std::vector<double> cell_a;     ///< two-body constant (J)
     std::vector<double> cell_b;     ///< three-body constant (J)
     std::vector<double>
       cell_c0; ///< 12 per cell: reference cosines, CellTopology order
+
+    /// The angle pass's copy of the cell data, in batches of batch_width
+    /// cells, lane-major so that one vector load reads a batch's value:
+    /// batch k's slot s of lane l at [(k * slots + s) * batch_width + l].
+    /// The last batch is padded with copies of the last cell with b = 0.
+    unsigned int        batch_width = 0;
+    std::vector<int>    batch_edge_offset; ///< 6 slots: 8 * edge index
+    std::vector<double> batch_c0;          ///< 12 slots
+    std::vector<double> batch_a;           ///< 1 slot
+    std::vector<double> batch_b;           ///< 1 slot
+
+    unsigned int
+    n_batches() const
+    {
+      return batch_b.size() / std::max(batch_width, 1u);
+    }
 
     unsigned int
     n_cells() const
@@ -100,7 +118,8 @@ namespace clbc::model
     void
     cell_stretches(const unsigned int c, const double *x, double *rt) const
     {
-      constexpr int ends[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+      constexpr int ends[6][2] = {
+        {0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
       for (int e = 0; e < 6; ++e)
         {
           const double *xi = x + 3 * cell_nodes[4 * c + ends[e][0]];
@@ -129,12 +148,15 @@ namespace clbc::model
   /// Per-edge scratch of one force evaluation: sized once, reused every step.
   struct EdgeScratch
   {
-    struct Edge
+    /// One cache line per edge, gathered field by field by the angle pass.
+    struct alignas(64) Edge
     {
       double u[3]; ///< unit vector from first to second node
       double inv_L;
-      double G;  ///< radial factor of the angle terms
-      double dG; ///< dG/dL
+      double G;   ///< radial factor of the angle terms
+      double dG;  ///< dG/dL
+      double dPl; ///< dP/drt / l0: the two-body force per unit a
+      double pad;
     };
     std::vector<Edge>   edges;
     std::vector<double> rt, dP, G, dG; // SoA for the vectorised potential pass
@@ -144,18 +166,178 @@ namespace clbc::model
   {
     // For each local vertex: its three edges (toward other vertices in
     // increasing order) and whether the edge points away from it.
-    constexpr int  tet_vertex_edge[4][3]  = {{0, 1, 2},
-                                             {0, 3, 4},
-                                             {1, 3, 5},
-                                             {2, 4, 5}};
-    constexpr bool tet_vertex_out[4][3]   = {{true, true, true},
-                                             {false, true, true},
-                                             {false, false, true},
-                                             {false, false, false}};
-    constexpr int  tet_vertex_other[4][3] = {{1, 2, 3},
-                                             {0, 2, 3},
-                                             {0, 1, 3},
-                                             {0, 1, 2}};
+    constexpr int  tet_vertex_edge[4][3] = {{0, 1, 2},
+                                            {0, 3, 4},
+                                            {1, 3, 5},
+                                            {2, 4, 5}};
+    constexpr bool tet_vertex_out[4][3]  = {{true, true, true},
+                                            {false, true, true},
+                                            {false, false, true},
+                                            {false, false, false}};
+    constexpr int  tet_edge_ends[6][2] =
+      {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+    constexpr int tet_vertex_other[4][3] = {{1, 2, 3},
+                                            {0, 2, 3},
+                                            {0, 1, 3},
+                                            {0, 1, 2}};
+
+    /// The three angle terms b (cos - c0)^2 G_p G_q at vertex i of a batch of
+    /// cells, added to the node gradients g = dW/dx. With w_r = s_r v[e_r]
+    /// the unit vectors from i along its edges r = 0, 1, 2 (s_r = +-1: the
+    /// record runs from the lower node) and the pair terms
+    ///   Wc_t = 2 b d_t G_p G_q,  E_t = b d_t^2,  d_t = w_p.w_q - c0_t,
+    /// the gradient at the far node j_r of edge r is a combination of the
+    /// three w:
+    ///   g_j_r = iL_r sum_{t = (r, o)} Wc_t w_o
+    ///           + (dG_r sum_t E_t G_o - iL_r sum_t Wc_t cos_t) w_r,
+    /// and g_i = -(g_j_0 + g_j_1 + g_j_2): 36 multiply-adds per vertex
+    /// instead of two projections per angle.
+    template <int i, class V>
+    inline __attribute__((always_inline)) void
+    angle_vertex(const V (&v)[6][3],
+                 const V (&iL)[6],
+                 const V (&G)[6],
+                 const V (&dG)[6],
+                 const double *c0,
+                 const V       b,
+                 V (&g)[4][3],
+                 V &energy)
+    {
+      constexpr int    W    = sizeof(V) / sizeof(double);
+      constexpr int    e[3] = {tet_vertex_edge[i][0],
+                               tet_vertex_edge[i][1],
+                               tet_vertex_edge[i][2]};
+      constexpr int    j[3] = {tet_vertex_other[i][0],
+                               tet_vertex_other[i][1],
+                               tet_vertex_other[i][2]};
+      constexpr double s[3] = {tet_vertex_out[i][0] ? 1. : -1.,
+                               tet_vertex_out[i][1] ? 1. : -1.,
+                               tet_vertex_out[i][2] ? 1. : -1.};
+      // pairs t = (0,1), (0,2), (1,2)
+      constexpr int p[3] = {0, 0, 1}, q[3] = {1, 2, 2};
+      V             cs[3], Wc[3], E[3];
+      for (int t = 0; t < 3; ++t)
+        {
+          const int ep = e[p[t]], eq = e[q[t]];
+          const V   dot =
+            v[ep][0] * v[eq][0] + v[ep][1] * v[eq][1] + v[ep][2] * v[eq][2];
+          cs[t] = (s[p[t]] * s[q[t]]) * dot;
+          V c0t;
+          std::memcpy(&c0t, c0 + (3 * i + t) * W, sizeof(V));
+          const V d  = cs[t] - c0t;
+          const V bd = b * d;
+          Wc[t]      = 2. * bd * G[ep] * G[eq];
+          E[t]       = bd * d;
+          energy += E[t] * G[ep] * G[eq];
+        }
+      // K[r][o]: coefficient of w_o in g_j_r
+      V K[3][3];
+      K[0][1] = iL[e[0]] * Wc[0];
+      K[0][2] = iL[e[0]] * Wc[1];
+      K[1][0] = iL[e[1]] * Wc[0];
+      K[1][2] = iL[e[1]] * Wc[2];
+      K[2][0] = iL[e[2]] * Wc[1];
+      K[2][1] = iL[e[2]] * Wc[2];
+      K[0][0] = dG[e[0]] * (E[0] * G[e[1]] + E[1] * G[e[2]]) -
+                (K[0][1] * cs[0] + K[0][2] * cs[1]);
+      K[1][1] = dG[e[1]] * (E[0] * G[e[0]] + E[2] * G[e[2]]) -
+                (K[1][0] * cs[0] + K[1][2] * cs[2]);
+      K[2][2] = dG[e[2]] * (E[1] * G[e[0]] + E[2] * G[e[1]]) -
+                (K[2][0] * cs[1] + K[2][1] * cs[2]);
+      V col[3] = {};
+      for (int r = 0; r < 3; ++r)
+        for (int o = 0; o < 3; ++o)
+          {
+            // on the stored vector v[e_o] = s_o w_o
+            const V c = s[o] * K[r][o];
+            col[o] += c;
+            for (int d = 0; d < 3; ++d)
+              g[j[r]][d] += c * v[e[o]][d];
+          }
+      for (int o = 0; o < 3; ++o)
+        for (int d = 0; d < 3; ++d)
+          g[i][d] -= col[o] * v[e[o]][d];
+    }
+  } // namespace internal
+
+  namespace internal
+  {
+    /// The angle pass of add_internal_forces() for F(c) = (c - c0)^2: adds
+    /// the angle terms' forces to `force` and returns their energy. One
+    /// function for the force-only and the energy evaluations (not inlined:
+    /// the compiler's multiply-add contraction then cannot differ between
+    /// them), so both give the same forces bit for bit.
+    template <class Potential>
+    __attribute__((noinline)) double
+    cosine_squared_angle_pass(const TetLattice  &lat,
+                              const EdgeScratch &scratch,
+                              double            *force)
+    {
+      // The 12 angle terms, simd::width cells at a time: each batch gathers its
+      // cells' 6 edge records field by field, evaluates the angles of each
+      // vertex in the closed form of angle_vertex() and scatters the 4 node
+      // gradients (scalar: cells share nodes).
+      using simd::vdouble;
+      constexpr int W = simd::width;
+      if (lat.batch_width != W)
+        throw std::logic_error(
+          "add_internal_forces: the lattice was built for batches of " +
+          std::to_string(lat.batch_width) + " cells, this code computes " +
+          std::to_string(W));
+      const double *const rec =
+        reinterpret_cast<const double *>(scratch.edges.data());
+      const int *const   cn        = lat.cell_nodes.data();
+      const unsigned int n_cells   = lat.n_cells();
+      const unsigned int n_batches = lat.n_batches();
+      vdouble            en{};
+      for (unsigned int k = 0; k < n_batches; ++k)
+        {
+          const int *const eo = &lat.batch_edge_offset[6 * W * k];
+          const vdouble    a  = simd::load(&lat.batch_a[W * k]);
+          vdouble          v[6][3], iL[6], G[6], dG[6];
+          vdouble          g[4][3]{};
+          for (int e = 0; e < 6; ++e)
+            {
+              const int *idx = eo + W * e;
+              v[e][0]        = simd::gather(rec, idx);
+              v[e][1]        = simd::gather(rec + 1, idx);
+              v[e][2]        = simd::gather(rec + 2, idx);
+              iL[e]          = simd::gather(rec + 3, idx);
+              G[e]           = simd::gather(rec + 4, idx);
+              dG[e]          = simd::gather(rec + 5, idx);
+              // the cell's two-body term a P(L / l0) on edge e: gradient
+              // a dP/dL v at the edge's higher vertex, minus that at the lower
+              const vdouble f = a * simd::gather(rec + 6, idx);
+              for (int d = 0; d < 3; ++d)
+                {
+                  g[tet_edge_ends[e][1]][d] += f * v[e][d];
+                  g[tet_edge_ends[e][0]][d] -= f * v[e][d];
+                }
+            }
+          const double *const c0 = &lat.batch_c0[12 * W * k];
+          const vdouble       b  = simd::load(&lat.batch_b[W * k]);
+          angle_vertex<0>(v, iL, G, dG, c0, b, g, en);
+          angle_vertex<1>(v, iL, G, dG, c0, b, g, en);
+          angle_vertex<2>(v, iL, G, dG, c0, b, g, en);
+          angle_vertex<3>(v, iL, G, dG, c0, b, g, en);
+          alignas(64) double gs[4][3][W];
+          for (int a = 0; a < 4; ++a)
+            for (int d = 0; d < 3; ++d)
+              simd::store(gs[a][d], g[a][d]);
+          const unsigned int c_begin = W * k;
+          const unsigned int n_lanes =
+            std::min<unsigned int>(W, n_cells - c_begin);
+          for (unsigned int l = 0; l < n_lanes; ++l)
+            for (int a = 0; a < 4; ++a)
+              {
+                double *f = force + 3 * cn[4 * (c_begin + l) + a];
+                f[0] -= gs[a][0][l];
+                f[1] -= gs[a][1][l];
+                f[2] -= gs[a][2][l];
+              }
+        }
+      return simd::sum(en);
+    }
   } // namespace internal
 
   /// The generic cell kernel (energy, and gradient / exact Hessian when the
@@ -244,118 +426,137 @@ namespace clbc::model
         // taken relative to its (cohesive, negative) value at rest, where it
         // is small
         const double P_rest = compute_energy ? potential.pair(1.).v : 0.;
-        // Pass 3: two-body forces.
+        // Pass 3: the radial factors into the records; the two-body forces
+        // here only for a generic angular(), the closed-form angle pass adds
+        // each cell's share a_c dP/dL itself (no scatter per edge)
         for (unsigned int e = e_begin; e < e_end; ++e)
           {
-            const int          n0 = en[2 * e], n1 = en[2 * e + 1];
             EdgeScratch::Edge &E = es[e];
             E.G                  = scratch.G[e];
             E.dG                 = scratch.dG[e] * lat.edge_inv_l0[e];
+            E.dPl                = scratch.dP[e] * lat.edge_inv_l0[e];
             if constexpr (compute_energy)
               energy +=
                 lat.edge_a[e] * (potential.pair(scratch.rt[e]).v - P_rest);
-            const double f = lat.edge_a[e] * scratch.dP[e] * lat.edge_inv_l0[e];
-            for (int k = 0; k < 3; ++k)
+            if constexpr (!Potential::cosine_squared_angles)
               {
-                force[3 * n0 + k] += f * E.u[k];
-                force[3 * n1 + k] -= f * E.u[k];
+                const int    n0 = en[2 * e], n1 = en[2 * e + 1];
+                const double f = lat.edge_a[e] * E.dPl;
+                for (int k = 0; k < 3; ++k)
+                  {
+                    force[3 * n0 + k] += f * E.u[k];
+                    force[3 * n1 + k] -= f * E.u[k];
+                  }
               }
           }
       }
 
-    // The 12 angle terms, cells in batches of `lanes`: gathered into small
-    // lane-major arrays so the arithmetic vectorises (AVX2: 4 cells at once);
-    // the scatter to the nodes stays scalar (cells share nodes).
-    constexpr int             lanes   = 4;
-    const int *const          cn      = lat.cell_nodes.data();
-    const int *const          ce      = lat.cell_edges.data();
-    const std::uint8_t *const cf      = lat.cell_flip.data();
-    const double *const       c0s     = lat.cell_c0.data();
-    const unsigned int        n_cells = lat.n_cells();
-    for (unsigned int c_begin = 0; c_begin < n_cells; c_begin += lanes)
+    if constexpr (Potential::cosine_squared_angles)
       {
-        const unsigned int n_lanes =
-          std::min<unsigned int>(lanes, n_cells - c_begin);
-        alignas(64) double v[6][3][lanes], iL[6][lanes], G[6][lanes],
-          dG[6][lanes];
-        alignas(64) double b[lanes], c0[12][lanes], g[4][3][lanes] = {};
-        alignas(64) double en[lanes] = {};
-        for (int l = 0; l < lanes; ++l)
+        const double angle_energy =
+          internal::cosine_squared_angle_pass<Potential>(lat, scratch, force);
+        if constexpr (compute_energy)
+          energy += angle_energy;
+      }
+    else
+      {
+        // any angular(): the generic batched form
+        // The 12 angle terms, cells in batches of `lanes`: gathered into small
+        // lane-major arrays so the arithmetic vectorises (AVX2: 4 cells at
+        // once); the scatter to the nodes stays scalar (cells share nodes).
+        constexpr int       lanes   = 4;
+        const int *const    cn      = lat.cell_nodes.data();
+        const int *const    ce      = lat.cell_edges.data();
+        const double *const c0s     = lat.cell_c0.data();
+        const unsigned int  n_cells = lat.n_cells();
+        for (unsigned int c_begin = 0; c_begin < n_cells; c_begin += lanes)
           {
-            // padding lanes repeat the last cell with b = 0: they add nothing
-            const unsigned int c = c_begin + std::min<int>(l, n_lanes - 1);
-            for (int k = 0; k < 6; ++k)
+            const unsigned int n_lanes =
+              std::min<unsigned int>(lanes, n_cells - c_begin);
+            alignas(64) double v[6][3][lanes], iL[6][lanes], G[6][lanes],
+              dG[6][lanes];
+            alignas(64) double b[lanes], c0[12][lanes], g[4][3][lanes] = {};
+            alignas(64) double en[lanes] = {};
+            for (int l = 0; l < lanes; ++l)
               {
-                const EdgeScratch::Edge &E = es[ce[6 * c + k]];
-                const double             s = (cf[c] >> k) & 1 ? -1. : 1.;
-                v[k][0][l]                 = s * E.u[0];
-                v[k][1][l]                 = s * E.u[1];
-                v[k][2][l]                 = s * E.u[2];
-                iL[k][l]                   = E.inv_L;
-                G[k][l]                    = E.G;
-                dG[k][l]                   = E.dG;
-              }
-            for (int t = 0; t < 12; ++t)
-              c0[t][l] = c0s[12 * c + t];
-            b[l] = l < static_cast<int>(n_lanes) ? lat.cell_b[c] : 0.;
-          }
-        for (int i = 0; i < 4; ++i)
-          {
-            constexpr int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
-            for (int t = 0; t < 3; ++t)
-              {
-                const int p = pairs[t][0], q = pairs[t][1];
-                const int ep    = tet_vertex_edge[i][p],
-                          eq    = tet_vertex_edge[i][q];
-                const double sp = tet_vertex_out[i][p] ? 1. : -1.;
-                const double sq = tet_vertex_out[i][q] ? 1. : -1.;
-                const int    jp = tet_vertex_other[i][p],
-                          jq    = tet_vertex_other[i][q];
-#pragma omp simd
-                for (int l = 0; l < lanes; ++l)
+                // padding lanes repeat the last cell with b = 0: they add
+                // nothing
+                const unsigned int c = c_begin + std::min<int>(l, n_lanes - 1);
+                for (int k = 0; k < 6; ++k)
                   {
-                    const double wp[3] = {sp * v[ep][0][l],
-                                          sp * v[ep][1][l],
-                                          sp * v[ep][2][l]};
-                    const double wq[3] = {sq * v[eq][0][l],
-                                          sq * v[eq][1][l],
-                                          sq * v[eq][2][l]};
-                    const double cs =
-                      wp[0] * wq[0] + wp[1] * wq[1] + wp[2] * wq[2];
-                    const double Gpq = G[ep][l] * G[eq][l];
-                    // a broken bond has G = dG = 0: the term vanishes, no
-                    // branch
-                    const Derivs2 F = Potential::angular(cs, c0[3 * i + t][l]);
-                    if constexpr (compute_energy)
-                      en[l] += b[l] * F.v * Gpq;
-                    const double Wc = b[l] * F.d1 * Gpq;
-                    const double Wp = b[l] * F.v * dG[ep][l] * G[eq][l];
-                    const double Wq = b[l] * F.v * G[ep][l] * dG[eq][l];
-                    for (int k = 0; k < 3; ++k)
+                    const EdgeScratch::Edge &E = es[ce[6 * c + k]];
+                    v[k][0][l]                 = E.u[0];
+                    v[k][1][l]                 = E.u[1];
+                    v[k][2][l]                 = E.u[2];
+                    iL[k][l]                   = E.inv_L;
+                    G[k][l]                    = E.G;
+                    dG[k][l]                   = E.dG;
+                  }
+                for (int t = 0; t < 12; ++t)
+                  c0[t][l] = c0s[12 * c + t];
+                b[l] = l < static_cast<int>(n_lanes) ? lat.cell_b[c] : 0.;
+              }
+            for (int i = 0; i < 4; ++i)
+              {
+                constexpr int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+                for (int t = 0; t < 3; ++t)
+                  {
+                    const int p = pairs[t][0], q = pairs[t][1];
+                    const int ep    = tet_vertex_edge[i][p],
+                              eq    = tet_vertex_edge[i][q];
+                    const double sp = tet_vertex_out[i][p] ? 1. : -1.;
+                    const double sq = tet_vertex_out[i][q] ? 1. : -1.;
+                    const int    jp = tet_vertex_other[i][p],
+                              jq    = tet_vertex_other[i][q];
+#pragma omp simd
+                    for (int l = 0; l < lanes; ++l)
                       {
-                        const double gp =
-                          Wc * (wq[k] - cs * wp[k]) * iL[ep][l] + Wp * wp[k];
-                        const double gq =
-                          Wc * (wp[k] - cs * wq[k]) * iL[eq][l] + Wq * wq[k];
-                        g[jp][k][l] += gp;
-                        g[jq][k][l] += gq;
-                        g[i][k][l] -= gp + gq;
+                        const double wp[3] = {sp * v[ep][0][l],
+                                              sp * v[ep][1][l],
+                                              sp * v[ep][2][l]};
+                        const double wq[3] = {sq * v[eq][0][l],
+                                              sq * v[eq][1][l],
+                                              sq * v[eq][2][l]};
+                        const double cs =
+                          wp[0] * wq[0] + wp[1] * wq[1] + wp[2] * wq[2];
+                        const double Gpq = G[ep][l] * G[eq][l];
+                        // a broken bond has G = dG = 0: the term vanishes, no
+                        // branch
+                        const Derivs2 F =
+                          Potential::angular(cs, c0[3 * i + t][l]);
+                        if constexpr (compute_energy)
+                          en[l] += b[l] * F.v * Gpq;
+                        const double Wc = b[l] * F.d1 * Gpq;
+                        const double Wp = b[l] * F.v * dG[ep][l] * G[eq][l];
+                        const double Wq = b[l] * F.v * G[ep][l] * dG[eq][l];
+                        for (int k = 0; k < 3; ++k)
+                          {
+                            const double gp =
+                              Wc * (wq[k] - cs * wp[k]) * iL[ep][l] +
+                              Wp * wp[k];
+                            const double gq =
+                              Wc * (wp[k] - cs * wq[k]) * iL[eq][l] +
+                              Wq * wq[k];
+                            g[jp][k][l] += gp;
+                            g[jq][k][l] += gq;
+                            g[i][k][l] -= gp + gq;
+                          }
                       }
                   }
               }
-          }
-        for (unsigned int l = 0; l < n_lanes; ++l)
-          {
-            const unsigned int c = c_begin + l;
-            for (int a = 0; a < 4; ++a)
+            for (unsigned int l = 0; l < n_lanes; ++l)
               {
-                double *f = force + 3 * cn[4 * c + a];
-                f[0] -= g[a][0][l];
-                f[1] -= g[a][1][l];
-                f[2] -= g[a][2][l];
+                const unsigned int c = c_begin + l;
+                for (int a = 0; a < 4; ++a)
+                  {
+                    double *f = force + 3 * cn[4 * c + a];
+                    f[0] -= g[a][0][l];
+                    f[1] -= g[a][1][l];
+                    f[2] -= g[a][2][l];
+                  }
+                if constexpr (compute_energy)
+                  energy += en[l];
               }
-            if constexpr (compute_energy)
-              energy += en[l];
           }
       }
     return energy;

@@ -119,6 +119,9 @@ namespace clbc::model
       return r;
     }
 
+    /// The force loop's closed-form angle pass relies on this F.
+    static constexpr bool cosine_squared_angles = true;
+
     /// F(c) = (c - c0)^2 and derivatives in c.
     static Derivs2
     angular(const double c, const double c0)
@@ -258,6 +261,8 @@ namespace clbc::model
     {
       return {1., 0., 0.};
     }
+
+    static constexpr bool cosine_squared_angles = false;
 
     /// F(c) = 1/2 (acos c - acos c0)^2 and derivatives in c. The 1/sin(theta)
     /// of dtheta/dc is singular for collinear bonds: sin is floored at 1e-8.

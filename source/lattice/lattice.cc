@@ -3,6 +3,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <map>
 
 namespace clbc::lattice
@@ -43,6 +44,7 @@ namespace clbc::lattice
       int          nodes[4];
       double       volume;
       int          group;
+      int          part;
     };
     std::vector<CellRecord> records;
     const auto             &X = layout.reference_positions();
@@ -63,12 +65,45 @@ namespace clbc::lattice
           r.volume   = std::abs(model::tetrahedron_volume(Xc));
           records.push_back(r);
         }
-    // cells in order of their lowest particle: neighbours in memory
+    // particles owned by another rank: their positions arrive last
+    const unsigned int n_owned_dofs =
+      layout.partitioner()->locally_owned_size();
+    const auto               &node_local = layout.node_local_index();
+    std::vector<std::uint8_t> node_is_ghost(layout.n_nodes());
+    for (unsigned int i = 0; i < layout.n_nodes(); ++i)
+      {
+        node_is_ghost[i] = node_local[3 * i] >= n_owned_dofs;
+        (node_is_ghost[i] ? ghost_nodes : owned_nodes).push_back(i);
+      }
+    // the cells in three parts for the overlapped evaluation (see
+    // ForceStage): half of those without a ghost particle, those with one,
+    // the other half; within a part in order of the lowest particle, so
+    // that neighbours in space are neighbours in memory
+    for (auto &r : records)
+      r.part = std::any_of(r.nodes,
+                           r.nodes + 4,
+                           [&](const int n) { return node_is_ghost[n] != 0; }) ?
+                 1 :
+                 0;
     std::stable_sort(records.begin(),
                      records.end(),
                      [](const CellRecord &a, const CellRecord &b) {
-                       return a.min_node < b.min_node;
+                       return a.part != b.part ? a.part < b.part :
+                                                 a.min_node < b.min_node;
                      });
+    const unsigned int n_interior =
+      std::count_if(records.begin(), records.end(), [](const CellRecord &r) {
+        return r.part == 0;
+      });
+    // interior cells: the first half before the ghost cells, the rest after
+    std::rotate(records.begin() + n_interior / 2,
+                records.begin() + n_interior,
+                records.end());
+    const std::vector<unsigned int> parts = {
+      0,
+      n_interior / 2,
+      static_cast<unsigned int>(records.size()) - (n_interior - n_interior / 2),
+      static_cast<unsigned int>(records.size())};
 
     const unsigned int  n_cells = records.size();
     std::vector<int>    cell_nodes(4 * n_cells), cell_group(n_cells);
@@ -93,7 +128,7 @@ namespace clbc::lattice
           pots);
       }
     lat = model::TetLattice::build(
-      layout.n_nodes(), X, cell_nodes, a, b, cell_group);
+      layout.n_nodes(), X, cell_nodes, a, b, cell_group, node_is_ghost, parts);
 
     const auto &owned_lid = layout.node_trilinos_owned_lid();
     for (unsigned int i = 0; i < owned_lid.size(); ++i)
@@ -132,6 +167,46 @@ namespace clbc::lattice
       xs[i] = lat.X[i] + uv[lid[i]];
   }
 
+  void
+  Lattice::positions(const DistributedVector &u,
+                     std::vector<double>     &xs,
+                     const bool               ghost_particles) const
+  {
+    const double *const uv  = u.begin();
+    const auto         &lid = dof_layout.node_local_index();
+    xs.resize(lat.X.size());
+    for (const unsigned int i : ghost_particles ? ghost_nodes : owned_nodes)
+      for (unsigned int k = 3 * i; k < 3 * i + 3; ++k)
+        xs[k] = lat.X[k] + uv[lid[k]];
+  }
+
+  double
+  Lattice::add_internal_forces(const double    *xs,
+                               double          *fs,
+                               const bool       compute_energy,
+                               const ForceStage stage)
+  {
+    const model::EdgeSet edges = stage == ForceStage::without_ghosts ?
+                                   model::EdgeSet::without_ghosts :
+                                   model::EdgeSet::with_ghosts;
+    const unsigned int   part  = static_cast<unsigned int>(stage);
+    return std::visit(
+      [&](const auto &p) {
+        using P  = typename std::decay_t<decltype(p)>::value_type;
+        double e = 0.;
+        if (stage != ForceStage::after_ghosts)
+          e += compute_energy ? model::add_edge_terms<P, true>(
+                                  p.data(), lat, xs, fs, scratch, edges) :
+                                model::add_edge_terms<P, false>(
+                                  p.data(), lat, xs, fs, scratch, edges);
+        e += compute_energy ?
+               model::add_angle_terms<P, true>(lat, scratch, fs, part) :
+               model::add_angle_terms<P, false>(lat, scratch, fs, part);
+        return e;
+      },
+      pots);
+  }
+
   double
   Lattice::add_internal_forces(const double *xs,
                                double       *fs,
@@ -140,9 +215,10 @@ namespace clbc::lattice
     return std::visit(
       [&](const auto &p) {
         using P = typename std::decay_t<decltype(p)>::value_type;
-        return compute_energy ?
-                 model::add_internal_forces<P, true>(p.data(), lat, xs, fs, scratch) :
-                 model::add_internal_forces<P, false>(p.data(), lat, xs, fs, scratch);
+        return compute_energy ? model::add_internal_forces<P, true>(
+                                  p.data(), lat, xs, fs, scratch) :
+                                model::add_internal_forces<P, false>(
+                                  p.data(), lat, xs, fs, scratch);
       },
       pots);
   }
@@ -152,11 +228,12 @@ namespace clbc::lattice
   {
     positions(u, x);
     std::fill(f.begin(), f.end(), 0.);
-    const double energy = add_internal_forces(x.data(), f.data(), compute_energy);
+    const double energy =
+      add_internal_forces(x.data(), f.data(), compute_energy);
     // scatter -f: owned entries straight into the local array, the few
     // entries owned by other ranks through Trilinos' off-processor add
-    g                = 0.;
-    double *const gv = g.trilinos_vector()[0];
+    g                 = 0.;
+    double *const gv  = g.trilinos_vector()[0];
     const auto   &lid = dof_layout.node_trilinos_owned_lid();
     for (unsigned int i = 0; i < f.size(); ++i)
       if (lid[i] >= 0)

@@ -36,19 +36,30 @@ namespace clbc::model
   } // namespace
 
   TetLattice
-  TetLattice::build(const unsigned int         n_nodes,
-                    const std::vector<double> &X,
-                    const std::vector<int>    &cell_nodes,
-                    const std::vector<double> &a,
-                    const std::vector<double> &b,
-                    const std::vector<int>    &cell_group)
+  TetLattice::build(const unsigned int               n_nodes,
+                    const std::vector<double>       &X,
+                    const std::vector<int>          &cell_nodes,
+                    const std::vector<double>       &a,
+                    const std::vector<double>       &b,
+                    const std::vector<int>          &cell_group,
+                    const std::vector<std::uint8_t> &node_is_ghost,
+                    const std::vector<unsigned int> &cell_part_begin)
   {
     const unsigned int n_cells = cell_nodes.size() / 4;
     if (X.size() != 3 * n_nodes || cell_nodes.size() != 4 * n_cells ||
         a.size() != n_cells || b.size() != n_cells ||
-        !(cell_group.empty() || cell_group.size() == n_cells))
+        !(cell_group.empty() || cell_group.size() == n_cells) ||
+        !(node_is_ghost.empty() || node_is_ghost.size() == n_nodes))
       throw std::invalid_argument(
         "TetLattice::build: inconsistent array sizes");
+    const std::vector<unsigned int> parts =
+      cell_part_begin.empty() ? std::vector<unsigned int>{0, n_cells} :
+                                cell_part_begin;
+    if (parts.size() < 2 || parts.front() != 0 || parts.back() != n_cells ||
+        !std::is_sorted(parts.begin(), parts.end()))
+      throw std::invalid_argument(
+        "TetLattice::build: cell parts must be increasing offsets from 0 to "
+        "the number of cells");
     TetLattice L;
     L.n_nodes = n_nodes;
     L.X       = X;
@@ -79,7 +90,9 @@ namespace clbc::model
     std::vector<int>          tmp_nodes;
     std::vector<double>       tmp_inv_l0, tmp_a;
     std::vector<unsigned int> tmp_group, tmp_rank;
-    std::vector<unsigned int> group_count(n_groups, 0);
+    std::vector<std::uint8_t> tmp_ghost;
+    // per group and class (0: no ghost node, 1: a ghost node)
+    std::vector<unsigned int> group_count(2 * n_groups, 0);
 
     const CellTopology &tet = CellTopology::tetrahedron();
     std::unordered_map<EdgeKey, unsigned int, EdgeKeyHash> edge_id;
@@ -108,8 +121,12 @@ namespace clbc::model
                 tmp_nodes.push_back(n1);
                 tmp_inv_l0.push_back(inv_l0[e]);
                 tmp_a.push_back(0.);
+                const std::uint8_t ghost =
+                  !node_is_ghost.empty() &&
+                  (node_is_ghost[n0] != 0 || node_is_ghost[n1] != 0);
                 tmp_group.push_back(g);
-                tmp_rank.push_back(group_count[g]++);
+                tmp_ghost.push_back(ghost);
+                tmp_rank.push_back(group_count[2 * g + ghost]++);
               }
             tmp_a[it->second] += a[c];
             L.cell_edges[6 * c + e] = it->second;
@@ -117,12 +134,19 @@ namespace clbc::model
       }
 
     L.group_edge_begin.assign(n_groups + 1, 0);
+    L.group_edge_split.assign(n_groups, 0);
     for (unsigned int g = 0; g < n_groups; ++g)
-      L.group_edge_begin[g + 1] = L.group_edge_begin[g] + group_count[g];
+      {
+        L.group_edge_split[g] = L.group_edge_begin[g] + group_count[2 * g];
+        L.group_edge_begin[g + 1] =
+          L.group_edge_split[g] + group_count[2 * g + 1];
+      }
     const unsigned int        n_edges = tmp_inv_l0.size();
     std::vector<unsigned int> position(n_edges);
     for (unsigned int e = 0; e < n_edges; ++e)
-      position[e] = L.group_edge_begin[tmp_group[e]] + tmp_rank[e];
+      position[e] = (tmp_ghost[e] ? L.group_edge_split[tmp_group[e]] :
+                                    L.group_edge_begin[tmp_group[e]]) +
+                    tmp_rank[e];
     L.edge_nodes.resize(2 * n_edges);
     L.edge_inv_l0.resize(n_edges);
     L.edge_a.resize(n_edges);
@@ -143,25 +167,36 @@ namespace clbc::model
     if (8. * n_edges > double(std::numeric_limits<int>::max()))
       throw std::invalid_argument(
         "TetLattice::build: too many edges for 32-bit gather offsets");
-    const unsigned int n_batches = (n_cells + W - 1) / W;
+    L.part_cell_begin = parts;
+    L.part_batch_begin.assign(1, 0);
+    for (unsigned int p = 0; p + 1 < parts.size(); ++p)
+      L.part_batch_begin.push_back(L.part_batch_begin.back() +
+                                   (parts[p + 1] - parts[p] + W - 1) / W);
+    const unsigned int n_batches = L.part_batch_begin.back();
     L.batch_width                = W;
     L.batch_edge_offset.resize(6 * W * n_batches);
     L.batch_c0.resize(12 * W * n_batches);
     L.batch_a.resize(W * n_batches);
     L.batch_b.resize(W * n_batches);
-    for (unsigned int k = 0; k < n_batches; ++k)
-      for (unsigned int l = 0; l < W; ++l)
-        {
-          const unsigned int c    = std::min(W * k + l, n_cells - 1);
-          const bool         real = W * k + l < n_cells;
-          for (int e = 0; e < 6; ++e)
-            L.batch_edge_offset[(6 * k + e) * W + l] =
-              8 * L.cell_edges[6 * c + e];
-          for (int t = 0; t < 12; ++t)
-            L.batch_c0[(12 * k + t) * W + l] = L.cell_c0[12 * c + t];
-          L.batch_a[W * k + l] = real ? L.cell_a[c] : 0.;
-          L.batch_b[W * k + l] = real ? L.cell_b[c] : 0.;
-        }
+    for (unsigned int p = 0; p + 1 < parts.size(); ++p)
+      for (unsigned int k = L.part_batch_begin[p];
+           k < L.part_batch_begin[p + 1];
+           ++k)
+        for (unsigned int l = 0; l < W; ++l)
+          {
+            // padding lanes: the part's last cell with a = b = 0
+            const unsigned int c0 =
+              parts[p] + W * (k - L.part_batch_begin[p]) + l;
+            const bool         real = c0 < parts[p + 1];
+            const unsigned int c    = real ? c0 : parts[p + 1] - 1;
+            for (int e = 0; e < 6; ++e)
+              L.batch_edge_offset[(6 * k + e) * W + l] =
+                8 * L.cell_edges[6 * c + e];
+            for (int t = 0; t < 12; ++t)
+              L.batch_c0[(12 * k + t) * W + l] = L.cell_c0[12 * c + t];
+            L.batch_a[W * k + l] = real ? L.cell_a[c] : 0.;
+            L.batch_b[W * k + l] = real ? L.cell_b[c] : 0.;
+          }
     return L;
   }
 } // namespace clbc::model

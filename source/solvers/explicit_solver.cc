@@ -1,6 +1,6 @@
 #include <clbc/model/stable_time_step.h>
-#include <clbc/solvers/scoped_timer.h>
 #include <clbc/solvers/explicit_solver.h>
+#include <clbc/solvers/scoped_timer.h>
 
 #include <deal.II/base/mpi.h>
 
@@ -21,10 +21,10 @@ namespace clbc::solvers
     , n_owned(lattice.layout().partitioner()->locally_owned_size())
     , dt(dt)
   {
-    const auto &layout = lat.layout();
-    u                  = layout.make_distributed_vector();
-    v                  = layout.make_distributed_vector();
-    f                  = layout.make_distributed_vector();
+    const auto &layout        = lat.layout();
+    u                         = layout.make_distributed_vector();
+    v                         = layout.make_distributed_vector();
+    f                         = layout.make_distributed_vector();
     const DistributedVector m = lat.lumped_mass();
     mass.resize(n_owned);
     inv_mass.resize(n_owned);
@@ -54,32 +54,78 @@ namespace clbc::solvers
     loads.initial_velocity(v);
     loads.apply_prescribed(0., dt, u, v, false);
     u.update_ghost_values();
-    compute_accelerations(true);
+    compute_accelerations(true, false);
     work_local = 0.;
     for (unsigned int k = 0; k < work_dofs.size(); ++k)
       work_u[k] = u.local_element(work_dofs[k]);
   }
 
   void
-  ExplicitSolver::compute_accelerations(const bool compute_energy)
+  ExplicitSolver::compute_accelerations(const bool compute_energy,
+                                        const bool ghosts_in_flight)
   {
+    using lattice::ForceStage;
+    // The forces in the three stages of ForceStage, the ghost exchanges in
+    // between: the import of u (when ghosts_in_flight: started by the
+    // caller) is finished after the cells without ghost particles, and the
+    // forces on the ghost particles travel back while the last cells run.
+    const auto   &node_local = lat.layout().node_local_index();
+    double *const fl         = f.begin();
     {
       ScopedTimer timer{time_spent.forces};
-      lat.positions(u, x);
       std::fill(f_node.begin(), f_node.end(), 0.);
-      energy_local = lat.add_internal_forces(x.data(), f_node.data(), compute_energy);
+      if (ghosts_in_flight)
+        lat.positions(u, x, false);
+      else
+        lat.positions(u, x);
+      energy_local = lat.add_internal_forces(x.data(),
+                                             f_node.data(),
+                                             compute_energy,
+                                             ForceStage::without_ghosts);
+    }
+    if (ghosts_in_flight)
+      {
+        {
+          ScopedTimer timer{time_spent.communication};
+          u.update_ghost_values_finish();
+        }
+        ScopedTimer timer{time_spent.forces};
+        lat.positions(u, x, true);
+      }
+    {
+      ScopedTimer timer{time_spent.forces};
+      energy_local += lat.add_internal_forces(x.data(),
+                                              f_node.data(),
+                                              compute_energy,
+                                              ForceStage::with_ghosts);
       f.zero_out_ghost_values();
       std::fill(f.begin(), f.end(), 0.);
-      double *const fl = f.begin();
-      for (unsigned int i = 0; i < f_node.size(); ++i)
-        fl[node_local[i]] += f_node[i];
+      for (const unsigned int i : lat.ghost_particles())
+        for (unsigned int k = 3 * i; k < 3 * i + 3; ++k)
+          fl[node_local[k]] += f_node[k];
     }
     {
       ScopedTimer timer{time_spent.communication};
-      f.compress(VectorOperation::add);
+      f.compress_start(0, VectorOperation::add);
     }
-    ScopedTimer   timer{time_spent.update};
-    const double *fl = f.begin();
+    {
+      ScopedTimer timer{time_spent.forces};
+      energy_local += lat.add_internal_forces(x.data(),
+                                              f_node.data(),
+                                              compute_energy,
+                                              ForceStage::after_ghosts);
+    }
+    {
+      ScopedTimer timer{time_spent.communication};
+      f.compress_finish(VectorOperation::add);
+    }
+    {
+      ScopedTimer timer{time_spent.forces};
+      for (const unsigned int i : lat.owned_particles())
+        for (unsigned int k = 3 * i; k < 3 * i + 3; ++k)
+          fl[node_local[k]] += f_node[k];
+    }
+    ScopedTimer timer{time_spent.update};
     // the external forces and their work since the last step (trapezoidal):
     // reactions R = m a_prescribed - f_int at held DoFs, tractions elsewhere
     const auto &held = loads.prescribed();
@@ -87,16 +133,17 @@ namespace clbc::solvers
     for (unsigned int k = 0; k < work_dofs.size(); ++k)
       {
         const unsigned int l = work_dofs[k];
-        const double F = k < held.size() ?
-                           mass[l] * loads.prescribed_acceleration(held[k], t, dt) - fl[l] :
-                           loads.traction_force(trac[k - held.size()], t);
+        const double       F =
+          k < held.size() ?
+                  mass[l] * loads.prescribed_acceleration(held[k], t, dt) - fl[l] :
+                  loads.traction_force(trac[k - held.size()], t);
         const double ul = u.local_element(l);
         if (n_steps > 0)
           work_local += 0.5 * (work_force[k] + F) * (ul - work_u[k]);
         work_force[k] = F;
         work_u[k]     = ul;
       }
-    double                   sum  = 0.;
+    double                   sum      = 0.;
     const std::vector<bool> &held_dof = loads.is_prescribed();
     for (unsigned int l = 0; l < n_owned; ++l)
       {
@@ -137,9 +184,9 @@ namespace clbc::solvers
     }
     {
       ScopedTimer timer{time_spent.communication};
-      u.update_ghost_values();
+      u.update_ghost_values_start();
     }
-    compute_accelerations(compute_energy);
+    compute_accelerations(compute_energy, true);
     ScopedTimer   timer{time_spent.update};
     double *const vv = v.begin();
     for (unsigned int l = 0; l < n_owned; ++l)
@@ -179,10 +226,10 @@ namespace clbc::solvers
   StableStep
   ExplicitSolver::stable_time_step()
   {
-    ScopedTimer        timer{time_spent.stability};
-    const auto        &A     = lat.arrays();
-    double             w2    = 0.;
-    unsigned int       worst = 0;
+    ScopedTimer  timer{time_spent.stability};
+    const auto  &A     = lat.arrays();
+    double       w2    = 0.;
+    unsigned int worst = 0;
     std::visit(
       [&](const auto &pots) {
         for (unsigned int c = 0; c < A.n_cells(); ++c)
@@ -199,13 +246,14 @@ namespace clbc::solvers
             const double w = bound / lat.cell_particle_mass()[c];
             if (!(w <= w2)) // NaN or larger
               {
-                w2    = std::isnan(w) ? std::numeric_limits<double>::infinity() : w;
+                w2 =
+                  std::isnan(w) ? std::numeric_limits<double>::infinity() : w;
                 worst = c;
               }
           }
       },
       lat.potentials());
-    StableStep s;
+    StableStep   s;
     const double local_dt =
       w2 > 0. ? 2. / std::sqrt(w2) : std::numeric_limits<double>::max();
     const MPI_Comm comm = lat.layout().communicator();
@@ -213,14 +261,15 @@ namespace clbc::solvers
     s.dt                = mm.min;
     // the rank with the smallest step tells where it is
     std::vector<double> where(4, 0.);
-    if (Utilities::MPI::this_mpi_process(comm) == mm.min_index && A.n_cells() > 0)
+    if (Utilities::MPI::this_mpi_process(comm) == mm.min_index &&
+        A.n_cells() > 0)
       {
         for (int vtx = 0; vtx < 4; ++vtx)
           for (int k = 0; k < 3; ++k)
             where[k] += 0.25 * A.X[3 * A.cell_nodes[4 * worst + vtx] + k];
         where[3] = lat.group_material_ids()[A.cell_group[worst]];
       }
-    where = Utilities::MPI::broadcast(comm, where, mm.min_index);
+    where            = Utilities::MPI::broadcast(comm, where, mm.min_index);
     s.worst_cell     = Point<3>(where[0], where[1], where[2]);
     s.worst_material = static_cast<unsigned int>(where[3]);
     return s;

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <map>
 #include <random>
 #include <set>
@@ -436,4 +437,100 @@ TEST(ForceLoop, EdgeRecordsPerGroup)
   bad.pop_back();
   EXPECT_THROW(TetLattice::build(s.X.size() / 3, s.X, s.cells, s.a, s.b, bad),
                std::invalid_argument);
+}
+
+// The evaluation in stages that overlaps the MPI ghost exchange: with some
+// nodes marked as ghosts and the cells in three parts (the second holding
+// every cell with a ghost node), the edges without ghosts plus part 0, then
+// the edges with ghosts plus part 1, then part 2 give the forces and energy
+// of the one-stage evaluation of the same cells, and the first stage never
+// reads a ghost node's position (they are NaN until the second stage).
+TEST(ForceLoop, StagedEvaluationMatchesOneStage)
+{
+  const std::vector<NonlinearSW> pots{NonlinearSW({12., 6., 1.0114, 0.8}),
+                                      NonlinearSW({12., 6., 1.0144, 0.8})};
+  const Case     s = make_case(pots, {1., 2.5}, {0.1, 0.3}, 1.5);
+  const unsigned n_nodes = s.X.size() / 3;
+  // ghosts: the nodes with x above 2.2, as if another rank owned them
+  std::vector<std::uint8_t> ghost(n_nodes, 0);
+  for (unsigned i = 0; i < n_nodes; ++i)
+    ghost[i] = s.X[3 * i] > 2.2;
+  // cells reordered: half of the interior ones, the ghost cells, the rest
+  std::vector<unsigned> interior, with_ghost;
+  for (unsigned c = 0; c < s.n_cells(); ++c)
+    {
+      bool g = false;
+      for (int v = 0; v < 4; ++v)
+        g = g || ghost[s.cells[4 * c + v]];
+      (g ? with_ghost : interior).push_back(c);
+    }
+  ASSERT_GT(with_ghost.size(), 20u);
+  ASSERT_GT(interior.size(), 20u);
+  std::vector<unsigned> order(interior.begin(),
+                              interior.begin() + interior.size() / 2);
+  order.insert(order.end(), with_ghost.begin(), with_ghost.end());
+  order.insert(order.end(),
+               interior.begin() + interior.size() / 2,
+               interior.end());
+  std::vector<int>    cells, group;
+  std::vector<double> a, b;
+  for (const unsigned c : order)
+    {
+      cells.insert(cells.end(), &s.cells[4 * c], &s.cells[4 * c] + 4);
+      group.push_back(s.group[c]);
+      a.push_back(s.a[c]);
+      b.push_back(s.b[c]);
+    }
+  const unsigned   n1 = interior.size() / 2, n2 = n1 + with_ghost.size();
+  const TetLattice staged = TetLattice::build(
+    n_nodes, s.X, cells, a, b, group, ghost, {0, n1, n2, s.n_cells()});
+  ASSERT_EQ(staged.n_parts(), 3u);
+  for (unsigned g = 0; g < 2; ++g)
+    {
+      // group 0 (x < 1.5) has no ghost node, group 1 has both kinds
+      EXPECT_LT(staged.group_edge_begin[g], staged.group_edge_split[g]);
+      if (g == 1)
+        EXPECT_LT(staged.group_edge_split[g], staged.group_edge_begin[g + 1]);
+      for (unsigned e = staged.group_edge_begin[g];
+           e < staged.group_edge_begin[g + 1];
+           ++e)
+        EXPECT_EQ(e >= staged.group_edge_split[g],
+                  ghost[staged.edge_nodes[2 * e]] ||
+                    ghost[staged.edge_nodes[2 * e + 1]]);
+    }
+
+  const auto          x = deformed(s.X, 0.003, -0.0005, 0.001);
+  std::vector<double> f_ref(x.size(), 0.), f(x.size(), 0.);
+  EdgeScratch         scratch_ref, scratch;
+  const double        W_ref = add_internal_forces<NonlinearSW, true>(
+    pots.data(), s.lat, x.data(), f_ref.data(), scratch_ref);
+
+  std::vector<double> xs = x;
+  for (unsigned i = 0; i < n_nodes; ++i)
+    if (ghost[i])
+      for (int k = 0; k < 3; ++k)
+        xs[3 * i + k] = std::numeric_limits<double>::quiet_NaN();
+  double W = add_edge_terms<NonlinearSW, true>(
+    pots.data(), staged, xs.data(), f.data(), scratch, EdgeSet::without_ghosts);
+  W += add_angle_terms<NonlinearSW, true>(staged, scratch, f.data(), 0);
+  for (unsigned i = 0; i < f.size(); ++i)
+    ASSERT_TRUE(std::isfinite(f[i])) << "stage 1 read a ghost position";
+  xs = x;
+  W += add_edge_terms<NonlinearSW, true>(
+    pots.data(), staged, xs.data(), f.data(), scratch, EdgeSet::with_ghosts);
+  W += add_angle_terms<NonlinearSW, true>(staged, scratch, f.data(), 1);
+  // after stage 2 the forces on the ghost nodes are complete
+  std::vector<double> f_after_2 = f;
+  W += add_angle_terms<NonlinearSW, true>(staged, scratch, f.data(), 2);
+
+  double f_max = 0.;
+  for (const double v : f_ref)
+    f_max = std::max(f_max, std::abs(v));
+  for (unsigned i = 0; i < f.size(); ++i)
+    {
+      EXPECT_NEAR(f[i], f_ref[i], 1e-13 * f_max) << i;
+      if (ghost[i / 3])
+        EXPECT_EQ(f_after_2[i], f[i]) << i;
+    }
+  EXPECT_NEAR(W, W_ref, 1e-12 * std::abs(W_ref));
 }

@@ -19,6 +19,18 @@ namespace clbc::lattice
   using Potentials =
     std::variant<std::vector<model::NonlinearSW>, std::vector<model::LinearSW>>;
 
+  /// The three stages of a force evaluation overlapped with the ghost
+  /// exchange, in this order: the cells and bonds without a ghost particle
+  /// (a first half of the cells: while the ghosts' positions travel), those
+  /// with one (once they have arrived), the other half of the cells (while
+  /// the forces on the ghosts travel back).
+  enum class ForceStage
+  {
+    without_ghosts = 0,
+    with_ghosts    = 1,
+    after_ghosts   = 2
+  };
+
   class Lattice
   {
   public:
@@ -42,7 +54,8 @@ namespace clbc::lattice
     {
       return pots;
     }
-    /// Constants per material group (cell c is of group arrays().cell_group[c]).
+    /// Constants per material group (cell c is of group
+    /// arrays().cell_group[c]).
     const std::vector<MaterialConstants> &
     materials() const
     {
@@ -78,11 +91,39 @@ namespace clbc::lattice
     void
     positions(const DistributedVector &u_ghosted, std::vector<double> &x) const;
 
+    /// The positions of the particles owned by this rank (or of the ghost
+    /// particles only): x = X + u there, the rest of x untouched.
+    void
+    positions(const DistributedVector &u,
+              std::vector<double>     &x,
+              bool                     ghost_particles) const;
+
     /// Adds the internal forces -dW/dx at positions x (3 per particle) to f.
     /// Returns the strain energy W - W(rest) of the local cells (J) when
     /// `compute_energy`, else 0.
     double
     add_internal_forces(const double *x, double *f, bool compute_energy);
+    /// The same in stages (all three, in order, give the above): each stage
+    /// reads only the positions it needs (without_ghosts: no ghost
+    /// particle's) and, after with_ghosts, the forces on the ghost particles
+    /// are complete.
+    double
+    add_internal_forces(const double *x,
+                        double       *f,
+                        bool          compute_energy,
+                        ForceStage    stage);
+
+    /// The particles owned by this rank and the others (ghosts).
+    const std::vector<unsigned int> &
+    owned_particles() const
+    {
+      return owned_nodes;
+    }
+    const std::vector<unsigned int> &
+    ghost_particles() const
+    {
+      return ghost_nodes;
+    }
 
     /// gradient = dW/du over the locally owned cells, summed over ranks (the
     /// static solver's residual). Returns the global strain energy when
@@ -106,6 +147,7 @@ namespace clbc::lattice
     model::EdgeScratch             scratch;
     std::vector<unsigned int>      active_index;
     std::vector<double>            volume, particle_mass;
+    std::vector<unsigned int>      owned_nodes, ghost_nodes;
     std::vector<double>            x, f; // scratch of gradient()
     // scatter of gradient(): DoFs owned elsewhere
     std::vector<global_dof_index> ghost_dofs;

@@ -31,6 +31,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace clbc::model
@@ -49,6 +50,9 @@ namespace clbc::model
     std::vector<double>       edge_inv_l0; ///< 1 / reference length
     std::vector<double>       edge_a; ///< sum of its group's holding cells' a
     std::vector<unsigned int> group_edge_begin; ///< n_groups() + 1 offsets
+    /// Per group: its edges with a ghost node (see build()) are the last,
+    /// [group_edge_split[g], group_edge_begin[g + 1]).
+    std::vector<unsigned int> group_edge_split;
 
     /// 4 per cell, in increasing order: every cell edge (a, b), a < b, then
     /// runs from its lower to its higher node, the direction of its record.
@@ -71,10 +75,20 @@ namespace clbc::model
     std::vector<double> batch_a;           ///< 1 slot
     std::vector<double> batch_b;           ///< 1 slot
 
+    /// Cells come in parts (one unless build() was given more), part p the
+    /// cells [part_cell_begin[p], part_cell_begin[p + 1]) and the batches
+    /// [part_batch_begin[p], part_batch_begin[p + 1]) (each part padded).
+    std::vector<unsigned int> part_cell_begin, part_batch_begin;
+
     unsigned int
     n_batches() const
     {
       return batch_b.size() / std::max(batch_width, 1u);
+    }
+    unsigned int
+    n_parts() const
+    {
+      return part_cell_begin.empty() ? 0 : part_cell_begin.size() - 1;
     }
 
     unsigned int
@@ -133,16 +147,30 @@ namespace clbc::model
 
     /// Builds the arrays from reference positions and cell connectivity
     /// (4 local node indices per cell), per-cell constants a, b and the
-    /// cells' material groups (empty: all cells in group 0). Throws
-    /// std::invalid_argument for inconsistent sizes or a group outside
-    /// [0, max_groups).
+    /// cells' material groups (empty: all cells in group 0). For a force
+    /// evaluation in stages (MPI: the ghost exchange overlapped with work),
+    /// `node_is_ghost` marks the nodes whose positions come last (their
+    /// edges are stored after the others of their group) and
+    /// `cell_part_begin` splits the cells, in the given order, into parts
+    /// (empty: one part). Throws std::invalid_argument for inconsistent
+    /// sizes or a group outside [0, max_groups).
     static TetLattice
-    build(unsigned int               n_nodes,
-          const std::vector<double> &X,
-          const std::vector<int>    &cell_nodes,
-          const std::vector<double> &a,
-          const std::vector<double> &b,
-          const std::vector<int>    &cell_group = {});
+    build(unsigned int                     n_nodes,
+          const std::vector<double>       &X,
+          const std::vector<int>          &cell_nodes,
+          const std::vector<double>       &a,
+          const std::vector<double>       &b,
+          const std::vector<int>          &cell_group      = {},
+          const std::vector<std::uint8_t> &node_is_ghost   = {},
+          const std::vector<unsigned int> &cell_part_begin = {});
+  };
+
+  /// Which edges an edge pass covers.
+  enum class EdgeSet
+  {
+    all,
+    without_ghosts, ///< edges between non-ghost nodes only
+    with_ghosts     ///< edges with a ghost node
   };
 
   /// Per-edge scratch of one force evaluation: sized once, reused every step.
@@ -271,7 +299,8 @@ namespace clbc::model
     __attribute__((noinline)) double
     cosine_squared_angle_pass(const TetLattice  &lat,
                               const EdgeScratch &scratch,
-                              double            *force)
+                              double            *force,
+                              const unsigned int part)
     {
       // The 12 angle terms, simd::width cells at a time: each batch gathers its
       // cells' 6 edge records field by field, evaluates the angles of each
@@ -286,11 +315,13 @@ namespace clbc::model
           std::to_string(W));
       const double *const rec =
         reinterpret_cast<const double *>(scratch.edges.data());
-      const int *const   cn        = lat.cell_nodes.data();
-      const unsigned int n_cells   = lat.n_cells();
-      const unsigned int n_batches = lat.n_batches();
+      const int *const   cn      = lat.cell_nodes.data();
+      const unsigned int c_first = lat.part_cell_begin[part];
+      const unsigned int c_end   = lat.part_cell_begin[part + 1];
+      const unsigned int k_first = lat.part_batch_begin[part];
+      const unsigned int k_end   = lat.part_batch_begin[part + 1];
       vdouble            en{};
-      for (unsigned int k = 0; k < n_batches; ++k)
+      for (unsigned int k = k_first; k < k_end; ++k)
         {
           const int *const eo = &lat.batch_edge_offset[6 * W * k];
           const vdouble    a  = simd::load(&lat.batch_a[W * k]);
@@ -324,9 +355,9 @@ namespace clbc::model
           for (int a = 0; a < 4; ++a)
             for (int d = 0; d < 3; ++d)
               simd::store(gs[a][d], g[a][d]);
-          const unsigned int c_begin = W * k;
+          const unsigned int c_begin = c_first + W * (k - k_first);
           const unsigned int n_lanes =
-            std::min<unsigned int>(W, n_cells - c_begin);
+            std::min<unsigned int>(W, c_end - c_begin);
           for (unsigned int l = 0; l < n_lanes; ++l)
             for (int a = 0; a < 4; ++a)
               {
@@ -366,56 +397,57 @@ namespace clbc::model
                          hess);
   }
 
-  /// Adds the internal forces f = -dW/dx of all cells to `force` (3 per node)
-  /// for current positions x (3 per node), with potentials[g] the potential
-  /// of material group g (lat.n_groups() of them). Returns the strain energy
-  /// W - W(rest) when compute_energy, else 0.
+  /// The edge passes of add_internal_forces() over the edges of `set`:
+  /// bond geometry, the potential's radial factors into `scratch` and, for a
+  /// generic angular(), the two-body forces. Returns the bonds' strain
+  /// energy when compute_energy, else 0.
   template <class Potential, bool compute_energy = false>
   double
-  add_internal_forces(const Potential  *potentials,
-                      const TetLattice &lat,
-                      const double     *x,
-                      double           *force,
-                      EdgeScratch      &scratch)
+  add_edge_terms(const Potential  *potentials,
+                 const TetLattice &lat,
+                 const double     *x,
+                 double           *force,
+                 EdgeScratch      &scratch,
+                 const EdgeSet     set = EdgeSet::all)
   {
-    // The angle pass below serves the cells of all groups with one angular():
-    // it must not depend on the potential's constants.
-    static_assert(std::is_same_v<decltype(&Potential::angular),
-                                 Derivs2 (*)(double, double)>,
-                  "Potential::angular must be a static function");
-    using namespace internal;
-    double energy = 0.;
-    scratch.edges.resize(lat.n_edges());
-    EdgeScratch::Edge *const es = scratch.edges.data();
-    const int *const         en = lat.edge_nodes.data();
-
-    // Edge pass 1: geometry.
+    double             energy  = 0.;
     const unsigned int n_edges = lat.n_edges();
+    scratch.edges.resize(n_edges);
     scratch.rt.resize(n_edges);
     scratch.dP.resize(n_edges);
     scratch.G.resize(n_edges);
     scratch.dG.resize(n_edges);
-    for (unsigned int e = 0; e < n_edges; ++e)
-      {
-        const int          n0 = en[2 * e], n1 = en[2 * e + 1];
-        const double       d0 = x[3 * n1] - x[3 * n0];
-        const double       d1 = x[3 * n1 + 1] - x[3 * n0 + 1];
-        const double       d2 = x[3 * n1 + 2] - x[3 * n0 + 2];
-        const double       L  = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
-        const double       iL = 1. / L;
-        EdgeScratch::Edge &E  = es[e];
-        E.u[0]                = d0 * iL;
-        E.u[1]                = d1 * iL;
-        E.u[2]                = d2 * iL;
-        E.inv_L               = iL;
-        scratch.rt[e]         = L * lat.edge_inv_l0[e];
-      }
+    EdgeScratch::Edge *const  es    = scratch.edges.data();
+    const int *const          en    = lat.edge_nodes.data();
+    const unsigned int *const gb    = lat.group_edge_begin.data();
+    const unsigned int *const gs    = lat.group_edge_split.data();
+    const auto                range = [&](const unsigned int g) {
+      return std::pair<unsigned int, unsigned int>(
+        set == EdgeSet::with_ghosts ? gs[g] : gb[g],
+        set == EdgeSet::without_ghosts ? gs[g] : gb[g + 1]);
+    };
+    // Edge pass 1: geometry.
+    for (unsigned int g = 0; g < lat.n_groups(); ++g)
+      for (unsigned int e = range(g).first; e < range(g).second; ++e)
+        {
+          const int          n0 = en[2 * e], n1 = en[2 * e + 1];
+          const double       d0 = x[3 * n1] - x[3 * n0];
+          const double       d1 = x[3 * n1 + 1] - x[3 * n0 + 1];
+          const double       d2 = x[3 * n1 + 2] - x[3 * n0 + 2];
+          const double       L  = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+          const double       iL = 1. / L;
+          EdgeScratch::Edge &E  = es[e];
+          E.u[0]                = d0 * iL;
+          E.u[1]                = d1 * iL;
+          E.u[2]                = d2 * iL;
+          E.inv_L               = iL;
+          scratch.rt[e]         = L * lat.edge_inv_l0[e];
+        }
     // Edge passes 2 and 3, per group over its contiguous edge range.
-    const unsigned int *const gb = lat.group_edge_begin.data();
     for (unsigned int g = 0; g < lat.n_groups(); ++g)
       {
-        const Potential   &potential = potentials[g];
-        const unsigned int e_begin = gb[g], e_end = gb[g + 1];
+        const Potential &potential  = potentials[g];
+        const auto [e_begin, e_end] = range(g);
         // Pass 2: the potential's exponentials, vectorised.
         potential.edge_terms_batch(scratch.rt.data() + e_begin,
                                    e_end - e_begin,
@@ -451,16 +483,37 @@ namespace clbc::model
           }
       }
 
+    return energy;
+  }
+
+  /// The angle pass of add_internal_forces() over the cells of part `part`
+  /// (and, for F(c) = (c - c0)^2, their two-body terms), from the records
+  /// the edge passes left in `scratch` for all their edges. Returns the
+  /// angle (and two-body) terms' energy when compute_energy, else 0.
+  template <class Potential, bool compute_energy = false>
+  double
+  add_angle_terms(const TetLattice  &lat,
+                  const EdgeScratch &scratch,
+                  double            *force,
+                  const unsigned int part)
+  {
+    // The angle pass serves the cells of all groups with one angular(): it
+    // must not depend on the potential's constants.
+    static_assert(std::is_same_v<decltype(&Potential::angular),
+                                 Derivs2 (*)(double, double)>,
+                  "Potential::angular must be a static function");
+    using namespace internal;
     if constexpr (Potential::cosine_squared_angles)
       {
-        const double angle_energy =
-          internal::cosine_squared_angle_pass<Potential>(lat, scratch, force);
-        if constexpr (compute_energy)
-          energy += angle_energy;
+        const double e =
+          cosine_squared_angle_pass<Potential>(lat, scratch, force, part);
+        return compute_energy ? e : 0.;
       }
     else
       {
-        // any angular(): the generic batched form
+        double                         energy  = 0.;
+        const EdgeScratch::Edge *const es      = scratch.edges.data();
+        const unsigned int             c_first = lat.part_cell_begin[part];
         // The 12 angle terms, cells in batches of `lanes`: gathered into small
         // lane-major arrays so the arithmetic vectorises (AVX2: 4 cells at
         // once); the scatter to the nodes stays scalar (cells share nodes).
@@ -468,8 +521,9 @@ namespace clbc::model
         const int *const    cn      = lat.cell_nodes.data();
         const int *const    ce      = lat.cell_edges.data();
         const double *const c0s     = lat.cell_c0.data();
-        const unsigned int  n_cells = lat.n_cells();
-        for (unsigned int c_begin = 0; c_begin < n_cells; c_begin += lanes)
+        const unsigned int  n_cells = lat.part_cell_begin[part + 1];
+        for (unsigned int c_begin = c_first; c_begin < n_cells;
+             c_begin += lanes)
           {
             const unsigned int n_lanes =
               std::min<unsigned int>(lanes, n_cells - c_begin);
@@ -558,7 +612,27 @@ namespace clbc::model
                   energy += en[l];
               }
           }
+        return energy;
       }
+  }
+
+  /// Adds the internal forces f = -dW/dx of all cells to `force` (3 per node)
+  /// for current positions x (3 per node), with potentials[g] the potential
+  /// of material group g (lat.n_groups() of them). Returns the strain energy
+  /// W - W(rest) when compute_energy, else 0.
+  template <class Potential, bool compute_energy = false>
+  double
+  add_internal_forces(const Potential  *potentials,
+                      const TetLattice &lat,
+                      const double     *x,
+                      double           *force,
+                      EdgeScratch      &scratch)
+  {
+    double energy = add_edge_terms<Potential, compute_energy>(
+      potentials, lat, x, force, scratch, EdgeSet::all);
+    for (unsigned int p = 0; p < lat.n_parts(); ++p)
+      energy +=
+        add_angle_terms<Potential, compute_energy>(lat, scratch, force, p);
     return energy;
   }
 

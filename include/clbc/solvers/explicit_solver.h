@@ -1,9 +1,11 @@
 // Explicit central differences (velocity Verlet) with lumped mass on the
 // lattice's flat arrays:
 //   v(n+1/2) = v(n) + dt/2 a(n),  u(n+1) = u(n) + dt v(n+1/2),
-//   a(n+1) = (f_int(u(n+1)) + f_ext(t(n+1))) / m,  v(n+1) = v(n+1/2) + dt/2 a(n+1)
+//   a(n+1) = (f_int(u(n+1)) + f_ext(t(n+1))) / m,  v(n+1) = v(n+1/2) + dt/2
+//   a(n+1)
 // with the prescribed DoFs set from their functions of time. One ghost
-// exchange of u and one of f per step, both built once. Knows nothing of
+// exchange of u and one of f per step, both built once and both overlapped
+// with cells that do not need them (lattice::ForceStage). Knows nothing of
 // cracks or files.
 #ifndef clbc_solvers_explicit_solver_h
 #define clbc_solvers_explicit_solver_h
@@ -28,8 +30,8 @@ namespace clbc::solvers
   /// The stable time step estimate and where it is set.
   struct StableStep
   {
-    double           dt = 0.;       // 2 / omega_max (s)
-    dealii::Point<3> worst_cell;    // centroid of the cell with the largest bound
+    double           dt = 0.;    // 2 / omega_max (s)
+    dealii::Point<3> worst_cell; // centroid of the cell with the largest bound
     unsigned int     worst_material = 0;
   };
 
@@ -101,7 +103,7 @@ namespace clbc::solvers
     void
     update_strain_energy()
     {
-      compute_accelerations(true);
+      compute_accelerations(true, false);
     }
 
     /// Global energies (collective): kinetic 1/2 v.M.v, strain W - W(rest)
@@ -134,8 +136,10 @@ namespace clbc::solvers
     }
 
   private:
+    /// Forces and accelerations at the current u; `ghosts_in_flight`: u's
+    /// ghost import was started and is finished in here.
     void
-    compute_accelerations(bool compute_energy);
+    compute_accelerations(bool compute_energy, bool ghosts_in_flight);
 
     lattice::Lattice          &lat;
     const loads::DynamicLoads &loads;
@@ -148,12 +152,12 @@ namespace clbc::solvers
     // displacement and force at the previous step
     std::vector<unsigned int> work_dofs;
     std::vector<double>       work_u, work_force;
-    double                    work_local = 0.;
+    double                    work_local   = 0.;
     double                    energy_local = 0.;
     double                    dt;
-    double                    t            = 0.;
-    unsigned int              n_steps      = 0;
-    bool                      finite       = true;
+    double                    t       = 0.;
+    unsigned int              n_steps = 0;
+    bool                      finite  = true;
     ExplicitTimings           time_spent;
   };
 } // namespace clbc::solvers

@@ -11,7 +11,8 @@
 //           check or output
 // Reports the medians in ns per cell-step and core (time x ranks / cells).
 //
-//   mpirun -np R build/benchmarks/bench_explicit_step <hexes per side | mesh.msh> [steps] [rounds] [node ordering]
+//   mpirun -np R build/benchmarks/bench_explicit_step <hexes per side |
+//   mesh.msh> [steps] [rounds] [node ordering]
 // (node ordering: a Mesh/Node ordering value, default space-filling curve)
 #include <clbc/lattice/dof_layout.h>
 #include <clbc/lattice/lattice.h>
@@ -66,13 +67,15 @@ main(int argc, char **argv)
   handler.set("Cut-off", "1.0114");
   handler.leave_subsection();
   handler.enter_subsection("Loads");
-  handler.set("Initial velocity", "0.01*sin(1e3*x+2e3*y); 0.01*cos(3e3*y-1e3*z); 0.01*sin(2e3*z+x)");
+  handler.set(
+    "Initial velocity",
+    "0.01*sin(1e3*x+2e3*y); 0.01*cos(3e3*y-1e3*z); 0.01*sin(2e3*z+x)");
   handler.leave_subsection();
   clbc::problems::Parameters prm;
   prm.parse_parameters(handler, "");
 
-  Triangulation<3>               serial;
-  clbc::mesh::MeshInfo           info;
+  Triangulation<3>     serial;
+  clbc::mesh::MeshInfo info;
   if (root)
     {
       clbc::mesh::make_serial_mesh(prm.mesh, serial, ".");
@@ -83,7 +86,7 @@ main(int argc, char **argv)
   clbc::mesh::distribute(serial, tria, prm.mesh.partitioner);
   const clbc::lattice::DofLayout layout(
     tria, clbc::lattice::node_ordering(prm.mesh.node_ordering));
-  clbc::lattice::Lattice         lat(layout, prm.material, info.material_ids);
+  clbc::lattice::Lattice          lat(layout, prm.material, info.material_ids);
   const clbc::loads::DynamicLoads loads(
     prm.loads, layout, [](const auto &, unsigned int, const std::string &) {
       return std::vector<clbc::lattice::global_dof_index>();
@@ -98,8 +101,8 @@ main(int argc, char **argv)
 
   const double        n_cells = info.n_cells;
   const double        n_ranks = Utilities::MPI::n_mpi_processes(comm);
-  std::vector<double> x = solver.positions(), f(x.size());
-  auto                timed = [&](auto &&fn) {
+  std::vector<double> x       = solver.positions(), f(x.size());
+  auto                timed   = [&](auto &&fn) {
     MPI_Barrier(comm);
     const auto t0 = std::chrono::steady_clock::now();
     for (int s = 0; s < steps; ++s)
@@ -130,6 +133,17 @@ main(int argc, char **argv)
         std::cerr << "the benchmark state is not finite\n";
       return 1;
     }
+  // the ghost exchange per step: u imported (n_ghost values received,
+  // n_import sent), forces sent back (the reverse), 8 bytes each
+  const auto  &part  = *layout.partitioner();
+  const double sent  = 8. * (part.n_import_indices() + part.n_ghost_indices());
+  const auto   bytes = Utilities::MPI::min_max_avg(sent, comm);
+  const auto   cells_here =
+    Utilities::MPI::min_max_avg(double(lat.arrays().n_cells()), comm);
+  if (root)
+    std::cout << "cells per rank " << cells_here.min << "-" << cells_here.max
+              << ", ghost exchange per step and rank: " << bytes.avg
+              << " bytes sent (max " << bytes.max << ") and as many received\n";
   if (root)
     std::cout << "cells " << info.n_cells << ", ranks " << n_ranks
               << ", steps/round " << steps << ", rounds " << rounds << "\n"

@@ -160,6 +160,11 @@ namespace clbc::model
       }
     for (int &e : L.cell_edges)
       e = position[e];
+    L.edge_offset[0].resize(n_edges);
+    L.edge_offset[1].resize(n_edges);
+    for (unsigned int e = 0; e < n_edges; ++e)
+      for (int k = 0; k < 2; ++k)
+        L.edge_offset[k][e] = 3 * L.edge_nodes[2 * e + k];
 
     // the angle pass's lane-major batches
     constexpr unsigned int W = simd::width;

@@ -46,7 +46,9 @@ namespace clbc::model
     /// Edge records, group-major: those of group g are
     /// [group_edge_begin[g], group_edge_begin[g + 1]), within a group in the
     /// order the cells first reach them.
-    std::vector<int>          edge_nodes;  ///< 2 per edge, first < second
+    std::vector<int> edge_nodes; ///< 2 per edge, first < second
+    /// 3 x first node and 3 x second node of each edge: gather offsets
+    std::vector<int>          edge_offset[2];
     std::vector<double>       edge_inv_l0; ///< 1 / reference length
     std::vector<double>       edge_a; ///< sum of its group's holding cells' a
     std::vector<unsigned int> group_edge_begin; ///< n_groups() + 1 offsets
@@ -315,18 +317,27 @@ namespace clbc::model
           std::to_string(W));
       const double *const rec =
         reinterpret_cast<const double *>(scratch.edges.data());
-      const int *const   cn      = lat.cell_nodes.data();
-      const unsigned int c_first = lat.part_cell_begin[part];
-      const unsigned int c_end   = lat.part_cell_begin[part + 1];
-      const unsigned int k_first = lat.part_batch_begin[part];
-      const unsigned int k_end   = lat.part_batch_begin[part + 1];
-      vdouble            en{};
+      const int *const       cn      = lat.cell_nodes.data();
+      const unsigned int     c_first = lat.part_cell_begin[part];
+      const unsigned int     c_end   = lat.part_cell_begin[part + 1];
+      const unsigned int     k_first = lat.part_batch_begin[part];
+      const unsigned int     k_end   = lat.part_batch_begin[part + 1];
+      vdouble                en{};
+      constexpr unsigned int prefetch_distance = 4;
       for (unsigned int k = k_first; k < k_end; ++k)
         {
           const int *const eo = &lat.batch_edge_offset[6 * W * k];
-          const vdouble    a  = simd::load(&lat.batch_a[W * k]);
-          vdouble          v[6][3], iL[6], G[6], dG[6];
-          vdouble          g[4][3]{};
+          // the gathers wait on the slowest of their W records: ask for the
+          // records of a batch ahead now (its edge offsets stream in order)
+          if (k + prefetch_distance < k_end)
+            {
+              const int *const next = eo + 6 * W * prefetch_distance;
+              for (int i = 0; i < 6 * W; ++i)
+                __builtin_prefetch(rec + next[i]);
+            }
+          const vdouble a = simd::load(&lat.batch_a[W * k]);
+          vdouble       v[6][3], iL[6], G[6], dG[6];
+          vdouble       g[4][3]{};
           for (int e = 0; e < 6; ++e)
             {
               const int *idx = eo + W * e;
@@ -426,23 +437,54 @@ namespace clbc::model
         set == EdgeSet::with_ghosts ? gs[g] : gb[g],
         set == EdgeSet::without_ghosts ? gs[g] : gb[g + 1]);
     };
-    // Edge pass 1: geometry.
+    // Edge pass 1: geometry, simd::width edges at a time (positions
+    // gathered, one vector square root and division), the rest one by one.
+    const auto geometry = [&](const unsigned int e) {
+      const int          n0 = en[2 * e], n1 = en[2 * e + 1];
+      const double       d0 = x[3 * n1] - x[3 * n0];
+      const double       d1 = x[3 * n1 + 1] - x[3 * n0 + 1];
+      const double       d2 = x[3 * n1 + 2] - x[3 * n0 + 2];
+      const double       L  = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+      const double       iL = 1. / L;
+      EdgeScratch::Edge &E  = es[e];
+      E.u[0]                = d0 * iL;
+      E.u[1]                = d1 * iL;
+      E.u[2]                = d2 * iL;
+      E.inv_L               = iL;
+      scratch.rt[e]         = L * lat.edge_inv_l0[e];
+    };
+    constexpr unsigned int W  = simd::width;
+    const int *const       o0 = lat.edge_offset[0].data();
+    const int *const       o1 = lat.edge_offset[1].data();
     for (unsigned int g = 0; g < lat.n_groups(); ++g)
-      for (unsigned int e = range(g).first; e < range(g).second; ++e)
-        {
-          const int          n0 = en[2 * e], n1 = en[2 * e + 1];
-          const double       d0 = x[3 * n1] - x[3 * n0];
-          const double       d1 = x[3 * n1 + 1] - x[3 * n0 + 1];
-          const double       d2 = x[3 * n1 + 2] - x[3 * n0 + 2];
-          const double       L  = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
-          const double       iL = 1. / L;
-          EdgeScratch::Edge &E  = es[e];
-          E.u[0]                = d0 * iL;
-          E.u[1]                = d1 * iL;
-          E.u[2]                = d2 * iL;
-          E.inv_L               = iL;
-          scratch.rt[e]         = L * lat.edge_inv_l0[e];
-        }
+      {
+        const auto [e_begin, e_end] = range(g);
+        unsigned int e              = e_begin;
+        for (; e + W <= e_end; e += W)
+          {
+            using simd::vdouble;
+            const vdouble d0 =
+              simd::gather(x, o1 + e) - simd::gather(x, o0 + e);
+            const vdouble d1 =
+              simd::gather(x + 1, o1 + e) - simd::gather(x + 1, o0 + e);
+            const vdouble d2 =
+              simd::gather(x + 2, o1 + e) - simd::gather(x + 2, o0 + e);
+            const vdouble L  = simd::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+            const vdouble iL = 1. / L;
+            const vdouble u0 = d0 * iL, u1 = d1 * iL, u2 = d2 * iL;
+            simd::store(&scratch.rt[e], L * simd::load(&lat.edge_inv_l0[e]));
+            for (unsigned int l = 0; l < W; ++l)
+              {
+                EdgeScratch::Edge &E = es[e + l];
+                E.u[0]               = u0[l];
+                E.u[1]               = u1[l];
+                E.u[2]               = u2[l];
+                E.inv_L              = iL[l];
+              }
+          }
+        for (; e < e_end; ++e)
+          geometry(e);
+      }
     // Edge passes 2 and 3, per group over its contiguous edge range.
     for (unsigned int g = 0; g < lat.n_groups(); ++g)
       {

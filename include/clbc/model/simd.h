@@ -6,6 +6,7 @@
 #ifndef clbc_model_simd_h
 #define clbc_model_simd_h
 
+#include <cmath>
 #include <cstring>
 
 #if defined(__AVX2__) || defined(__AVX512F__)
@@ -66,6 +67,21 @@ namespace clbc::model::simd
     for (int l = 0; l < width; ++l)
       v[l] = base[idx[l]];
     return v;
+#endif
+  }
+
+  inline vdouble
+  sqrt(const vdouble v)
+  {
+#if defined(__AVX512F__) && !(defined(CLBC_SIMD_WIDTH) && CLBC_SIMD_WIDTH == 4)
+    return (vdouble)_mm512_sqrt_pd((__m512d)v);
+#elif defined(__AVX2__) && !(defined(CLBC_SIMD_WIDTH) && CLBC_SIMD_WIDTH == 8)
+    return (vdouble)_mm256_sqrt_pd((__m256d)v);
+#else
+    vdouble r;
+    for (int l = 0; l < width; ++l)
+      r[l] = std::sqrt(v[l]);
+    return r;
 #endif
   }
 

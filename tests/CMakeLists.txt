@@ -66,3 +66,12 @@ clbc_add_python_test(check.energy_balance checks/check_energy_balance.py)
 clbc_add_python_test(check.mpi_dynamics checks/check_mpi_dynamics.py)
 clbc_add_python_test(check.series_precision checks/check_series_precision.py)
 clbc_add_python_test(check.stopped_run_energy checks/check_stopped_run_energy.py)
+
+# the LAMMPS data of the peer benchmark (benchmarks/peer; LAMMPS itself is not
+# needed)
+add_executable(clbc_peer_tests peer/test_lammps_data.cc
+  ${CMAKE_SOURCE_DIR}/benchmarks/peer/lammps_data.cc)
+target_include_directories(clbc_peer_tests PRIVATE ${CMAKE_SOURCE_DIR}/benchmarks)
+target_link_libraries(clbc_peer_tests clbc_model GTest::gtest_main)
+target_compile_options(clbc_peer_tests PRIVATE ${CLBC_PLAIN_FLAGS})
+gtest_discover_tests(clbc_peer_tests TEST_PREFIX "peer." DISCOVERY_TIMEOUT 60)

@@ -167,6 +167,8 @@ namespace
     // its range and no angle is near 0 or 180 degrees)
     const double    min_l0 = 1. / *std::max_element(arrays.edge_inv_l0.begin(),
                                                  arrays.edge_inv_l0.end());
+    const double    max_l0 = 1. / *std::min_element(arrays.edge_inv_l0.begin(),
+                                                 arrays.edge_inv_l0.end());
     std::mt19937_64 rng(20261213);
     std::uniform_real_distribution<double> uniform(-1., 1.);
     std::vector<double>                    x(X.size()), f(X.size(), 0.);
@@ -217,14 +219,15 @@ namespace
       std::snprintf(line,
                     sizeof(line),
                     "cells %u\natoms %u\nbonds %zu\nangles %zu\ndt %.17g\n"
-                    "steps %d\nmin_edge %.17g\n",
+                    "steps %d\nmin_edge %.17g\nmax_edge %.17g\n",
                     arrays.n_cells(),
                     n,
                     bonds.size(),
                     angles.size(),
                     dt,
                     steps,
-                    min_l0);
+                    min_l0,
+                    max_l0);
       out << line;
     });
     std::cout << "wrote " << dir << ": " << arrays.n_cells() << " cells, " << n

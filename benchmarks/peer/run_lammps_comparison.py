@@ -52,6 +52,9 @@ pair_style      {pair}
 special_bonds   lj/coul 0.0 0.0 0.0
 neighbor        {skin:.17g} bin
 neigh_modify    every 1 delay 0 check yes binsize {binsize:.17g}
+# one rank, fixed boundaries: no ghost atoms either way; a cut-off beyond the
+# angle span (two longest bonds), as LAMMPS asks for bonded systems
+comm_modify     cutoff {comm:.17g}
 thermo_style    custom step time
 thermo_modify   norm no
 """
@@ -112,7 +115,7 @@ def system_script(args, info):
     # here: either off (keep our Cuthill-McKee order) or in bins of an edge
     sort = "0 0.0" if args.sort == "off" else "1000 {:.17g}".format(2 * h)
     return LAMMPS_SYSTEM.format(pair=pair, pair_coeff=coeff, sort=sort,
-                                skin=0.1 * h, binsize=2 * h)
+                                skin=0.1 * h, binsize=2 * h, comm=2 * info["max_edge"])
 
 
 def check(args, work, info):
@@ -124,11 +127,16 @@ def check(args, work, info):
     x_lmp = read_by_id(os.path.join(work, "final_lmp.txt"), 9)[:, 1:4]
     x_ours = read_by_id(os.path.join(work, "final_ours.txt"), 1)[:, 1:4]
     X = read_by_id(os.path.join(work, "start.dump"), 9)[:, 1:4]
-    traj_err = np.abs(x_lmp - x_ours).max() / np.abs(x_ours - X).max()
+    u_max = np.abs(x_ours - X).max()
+    traj_err = np.abs(x_lmp - x_ours).max() / u_max
+    # LAMMPS integrates the positions themselves, we the displacements: its
+    # round-off per step is eps |x|, not eps |u|
+    floor = info["steps"] * np.finfo(float).eps * np.abs(X).max() / u_max
     builds = re.findall(r"Neighbor list builds = (\d+)", log)
     print("forces, deformed state:   max|f_lmp - f_ours| / max|f_ours| = %.2e" % force_err)
     print("positions after %d steps: max|x_lmp - x_ours| / max|u_ours|  = %.2e"
-          % (info["steps"], traj_err))
+          " (bound on the round-off of LAMMPS's positions, steps eps max|x| / max|u|: %.1e)"
+          % (info["steps"], traj_err, floor))
     print("LAMMPS neighbour list builds during the runs:", ", ".join(builds))
     return force_err, traj_err
 

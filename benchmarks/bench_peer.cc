@@ -13,11 +13,11 @@
 //                       dump for read_dump)
 //       final_ours.txt  our positions after <steps> explicit steps from there
 //       info.txt        cells, atoms, bonds, angles, dt, steps
-//   bench_peer time <mesh.msh> [steps] [rounds] [dt]
-//     With the NONLINEAR potential: the force loop alone and ExplicitSolver::
-//     step, <rounds> rounds of <steps> calls each, interleaved; prints the
-//     medians in ns per cell-step (time x ranks / (cells x steps)). dt
-//     defaults to half the stable step.
+//   bench_peer time <mesh.msh> [steps] [rounds] [dt] [nonlinear|linear]
+//     With the NONLINEAR potential (or the one named): the force loop alone
+//     and ExplicitSolver::step, <rounds> rounds of <steps> calls each,
+//     interleaved; prints the medians in ns per cell-step (time x ranks /
+//     (cells x steps)). dt defaults to half the stable step.
 //
 // Both use the material of bench_explicit_step (E = 50 GPa, nu = 0.2,
 // rho = 2400 kg/m^3, Case I cut-off 1.0114) and its initial velocity field.
@@ -237,9 +237,13 @@ namespace
   }
 
   int
-  time_ours(const std::string &mesh, int steps, int rounds, double dt)
+  time_ours(const std::string &mesh,
+            int                steps,
+            int                rounds,
+            double             dt,
+            const std::string &potential_type)
   {
-    Setup s(mesh, "nonlinear");
+    Setup s(mesh, potential_type);
     if (!(dt > 0.))
       dt = 0.5 * s.stable_dt();
     clbc::solvers::ExplicitSolver solver(*s.lat, *s.loads, dt);
@@ -281,10 +285,11 @@ namespace
       std::sort(v.begin(), v.end());
       return v[v.size() / 2];
     };
-    std::cout << "cells " << s.info.n_cells << " ranks " << n_ranks << " steps "
-              << steps << " rounds " << rounds << " dt " << dt
-              << "\nforce_loop_ns_per_cell_step " << median(t_forces)
-              << "\nexplicit_step_ns_per_cell_step " << median(t_step) << "\n";
+    std::cout << potential_type << " potential, cells " << s.info.n_cells
+              << " ranks " << n_ranks << " steps " << steps << " rounds "
+              << rounds << " dt " << dt << "\nforce_loop_ns_per_cell_step "
+              << median(t_forces) << "\nexplicit_step_ns_per_cell_step "
+              << median(t_step) << "\n";
     return 0;
   }
 } // namespace
@@ -295,11 +300,14 @@ main(int argc, char **argv)
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const std::string                mode = argc > 1 ? argv[1] : "";
   if (Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) != 1 || argc < 3 ||
-      (mode != "write" && mode != "time") || (mode == "write" && argc < 4))
+      (mode != "write" && mode != "time") || (mode == "write" && argc < 4) ||
+      (mode == "time" && argc > 6 && std::string(argv[6]) != "nonlinear" &&
+       std::string(argv[6]) != "linear"))
     {
       std::cerr << "usage (one rank):\n"
                    "  bench_peer write <mesh.msh> <dir> [steps]\n"
-                   "  bench_peer time <mesh.msh> [steps] [rounds] [dt]\n";
+                   "  bench_peer time <mesh.msh> [steps] [rounds] [dt] "
+                   "[nonlinear|linear]\n";
       return 1;
     }
   try
@@ -311,7 +319,8 @@ main(int argc, char **argv)
       return time_ours(argv[2],
                        argc > 3 ? std::atoi(argv[3]) : 100,
                        argc > 4 ? std::atoi(argv[4]) : 3,
-                       argc > 5 ? std::atof(argv[5]) : 0.);
+                       argc > 5 ? std::atof(argv[5]) : 0.,
+                       argc > 6 ? argv[6] : "nonlinear");
     }
   catch (const std::exception &e)
     {

@@ -158,7 +158,7 @@ def time_lammps(args, work, info):
 def time_ours(args, info):
     out = subprocess.run(
         [args.bench, "time", args.mesh, str(args.steps), str(args.rounds),
-         "%.17g" % info["dt"]],
+         "%.17g" % info["dt"], args.ours],
         env=dict(os.environ, OMP_NUM_THREADS="1"), check=True,
         capture_output=True, text=True).stdout
     get = lambda key: float(re.search(key + r" (\S+)", out).group(1))
@@ -180,6 +180,8 @@ def main():
                    help="LAMMPS pair style (no pair interactions either way)")
     p.add_argument("--sort", choices=["off", "on"], default="off",
                    help="LAMMPS atom sorting (off: keep our node order)")
+    p.add_argument("--ours", choices=["nonlinear", "linear"], default="nonlinear",
+                   help="our potential in the timed runs (LAMMPS: always the linear lattice)")
     p.add_argument("--no-check", action="store_true", help="timing only")
     p.add_argument("--reuse", action="store_true",
                    help="reuse the inputs already in --work (same mesh and steps)")
@@ -203,8 +205,9 @@ def main():
         t_lmp = time_lammps(args, work, info)
         t_step, t_loop = time_ours(args, info)
         ratios.append(t_lmp / t_step)
-        print("pair %d: LAMMPS %.0f ns/cell-step, ours %.1f ns/cell-step "
-              "(force loop %.1f): ratio %.1f" % (k + 1, t_lmp, t_step, t_loop, ratios[-1]))
+        print("pair %d: LAMMPS %.0f ns/cell-step, ours (%s) %.1f ns/cell-step "
+              "(force loop %.1f): ratio %.1f"
+              % (k + 1, t_lmp, args.ours, t_step, t_loop, ratios[-1]))
         sys.stdout.flush()
     if ratios:
         print("median ratio LAMMPS / ours: %.1f" % statistics.median(ratios))

@@ -1,6 +1,7 @@
 // The linear CLBC lattice as a LAMMPS molecular system, for the side-by-side
-// benchmark against LAMMPS (benchmarks/peer/README.md): one harmonic bond per
-// unique edge and 12 harmonic angles per cell.
+// benchmark against LAMMPS (run_lammps_comparison.py, doc/performance.md
+// section (e)): one harmonic bond per unique edge and 12 harmonic angles per
+// cell.
 //
 // The linear potential (model::LinearSW, paper Eq. 4) of a cell is
 //   W = sum_edges a/2 (L/l0 - 1)^2 + sum_angles b/2 (theta - theta0)^2,

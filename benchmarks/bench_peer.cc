@@ -84,11 +84,12 @@ namespace
       tria =
         std::make_unique<parallel::fullydistributed::Triangulation<3>>(comm);
       clbc::mesh::distribute(serial, *tria, prm.mesh.partitioner);
-      layout = std::make_unique<clbc::lattice::DofLayout>(*tria, true);
-      lat    = std::make_unique<clbc::lattice::Lattice>(*layout,
+      layout = std::make_unique<clbc::lattice::DofLayout>(
+        *tria, clbc::lattice::node_ordering(prm.mesh.node_ordering));
+      lat   = std::make_unique<clbc::lattice::Lattice>(*layout,
                                                      prm.material,
                                                      info.material_ids);
-      loads  = std::make_unique<clbc::loads::DynamicLoads>(
+      loads = std::make_unique<clbc::loads::DynamicLoads>(
         prm.loads,
         *layout,
         [](const auto &, unsigned int, const std::string &) {

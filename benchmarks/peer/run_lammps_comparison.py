@@ -112,7 +112,7 @@ def system_script(args, info):
     else:
         pair, coeff = "zero {:.17g} nocoeff".format(0.1 * h), "pair_coeff      * *"
     # atom sorting bins of the neighbour cut-off's size would be ~1e9 bins
-    # here: either off (keep our Cuthill-McKee order) or in bins of an edge
+    # here: either off (keep our node order) or in bins of an edge
     sort = "0 0.0" if args.sort == "off" else "1000 {:.17g}".format(2 * h)
     return LAMMPS_SYSTEM.format(pair=pair, pair_coeff=coeff, sort=sort,
                                 skin=0.1 * h, binsize=2 * h, comm=2 * info["max_edge"])

@@ -39,6 +39,7 @@ clbc_add_python_test(check.calibration_spec_mesh checks/check_calibration.py)
 clbc_add_python_test(check.mpi_matches_serial checks/check_mpi.py)
 clbc_add_python_test(check.newton_quadratic checks/check_newton.py)
 clbc_add_python_test(check.vtu_output checks/check_vtu.py)
+clbc_add_python_test(check.xdmf_output checks/check_xdmf_output.py)
 clbc_add_python_test(check.stress_strain_case_I checks/check_stress_strain.py)
 clbc_add_python_test(check.command_line checks/check_command_line.py)
 

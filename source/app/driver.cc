@@ -235,7 +235,12 @@ namespace clbc::app
         log << "Results in "
             << std::filesystem::absolute(prm.output.directory).string()
             << "/ (summary.json"
-            << (prm.output.write_vtu ? ", solution.pvd for ParaView" : "")
+            << (prm.output.write_vtu && prm.output.format_vtu ?
+                  ", solution.pvd for ParaView" :
+                  "")
+            << (prm.output.write_vtu && prm.output.format_hdf5 ?
+                  ", solution.xdmf for ParaView" :
+                  "")
             << "); wall time "
             << std::chrono::duration<double>(std::chrono::steady_clock::now() -
                                              t0)

@@ -1,38 +1,90 @@
 #include <clbc/io/crack_surface_output.h>
 #include <clbc/io/files.h>
+#include <clbc/io/hdf5_file.h>
 
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/base/mpi.h>
+
+#include <sstream>
 
 
 namespace clbc::io
 {
   using namespace dealii;
 
-  CrackSurfaceOutput::CrackSurfaceOutput(const std::string &dir, MPI_Comm comm)
-    : series(dir, "crack_surface", comm)
-  {}
+  namespace
+  {
+    // per facet: n_points, 4 x 3 coordinates, time_appeared, damage, area
+    constexpr int facet_size = 16;
+
+    // the grid's heavy data: `file`:/<name>
+    void
+    data_item(std::ostream      &o,
+              const std::string &dimensions,
+              const char        *number_type,
+              int                precision,
+              const std::string &file,
+              const std::string &name)
+    {
+      o << "          <DataItem Dimensions=\"" << dimensions
+        << "\" NumberType=\"" << number_type << "\" Precision=\"" << precision
+        << "\" Format=\"HDF\">" << file << ":/" << name << "</DataItem>\n";
+    }
+  } // namespace
+
+  CrackSurfaceOutput::CrackSurfaceOutput(const OutputParameters &prm,
+                                         MPI_Comm                comm,
+                                         const bool              background)
+    : comm(comm)
+  {
+    if (prm.format_vtu)
+      vtu = std::make_unique<VtuSeries>(prm.directory,
+                                        "crack_surface",
+                                        comm,
+                                        background);
+    if (prm.format_hdf5)
+      xdmf = std::make_unique<XdmfSeries>(prm.directory, "crack_surface", comm);
+  }
 
   void
   CrackSurfaceOutput::write(const std::vector<fracture::Facet> &facets,
                             const unsigned int                  step,
                             const double                        time)
   {
+    if (xdmf)
+      write_hdf5(facets, step, time);
+    if (vtu)
+      write_vtu(facets, step, time);
+  }
+
+  void
+  CrackSurfaceOutput::finish()
+  {
+    if (vtu)
+      vtu->finish();
+  }
+
+  void
+  CrackSurfaceOutput::write_vtu(const std::vector<fracture::Facet> &facets,
+                                const unsigned int                  step,
+                                const double                        time)
+  {
     const std::vector<std::string> names{"time_appeared", "damage", "area"};
-    std::vector<DataOutBase::Patch<2, 3>> patches;
-    patches.reserve(facets.size());
+    auto patches = std::make_shared<std::vector<DataOutBase::Patch<2, 3>>>();
+    patches->reserve(facets.size());
     for (const auto &f : facets)
       {
         DataOutBase::Patch<2, 3> p;
         const auto              &g = f.geometry;
         p.n_subdivisions           = 1;
         p.points_are_available     = false;
-        p.patch_index              = patches.size();
+        p.patch_index              = patches->size();
         if (g.n_points == 3)
           {
             p.reference_cell = ReferenceCells::Triangle;
             for (unsigned int v = 0; v < 3; ++v)
-              p.vertices[v] = Point<3>(g.points[v][0], g.points[v][1], g.points[v][2]);
+              p.vertices[v] =
+                Point<3>(g.points[v][0], g.points[v][1], g.points[v][2]);
           }
         else
           {
@@ -52,23 +104,129 @@ namespace clbc::io
             p.data(1, v) = f.damage;
             p.data(2, v) = g.area;
           }
-        patches.push_back(std::move(p));
+        patches->push_back(std::move(p));
       }
     DataOutBase::VtkFlags flags;
-    flags.time = time;
-    const std::vector<std::tuple<unsigned int,
-                                 unsigned int,
-                                 std::string,
-                                 DataComponentInterpretation::DataComponentInterpretation>>
-      no_vectors;
-    series.write(
+    flags.time   = time;
+    using Ranges = std::vector<
+      std::tuple<unsigned int,
+                 unsigned int,
+                 std::string,
+                 DataComponentInterpretation::DataComponentInterpretation>>;
+    // the writers own their data: they may run after this returns
+    vtu->write(
       step,
       time,
-      [&](std::ostream &o) {
-        DataOutBase::write_vtu(patches, names, no_vectors, flags, o);
+      [patches, names, flags](std::ostream &o) {
+        DataOutBase::write_vtu(*patches, names, Ranges(), flags, o);
       },
-      [&](std::ostream &o, const std::vector<std::string> &pieces) {
-        DataOutBase::write_pvtu_record(o, pieces, names, no_vectors, flags);
+      [names, flags](std::ostream &o, const std::vector<std::string> &pieces) {
+        DataOutBase::write_pvtu_record(o, pieces, names, Ranges(), flags);
       });
+  }
+
+  void
+  CrackSurfaceOutput::write_hdf5(const std::vector<fracture::Facet> &facets,
+                                 const unsigned int                  step,
+                                 const double                        time)
+  {
+    std::vector<double> local;
+    local.reserve(facet_size * facets.size());
+    for (const auto &f : facets)
+      {
+        const auto &g = f.geometry;
+        local.push_back(g.n_points);
+        for (int v = 0; v < 4; ++v)
+          for (int c = 0; c < 3; ++c)
+            local.push_back(v < g.n_points ? g.points[v][c] : 0.);
+        local.push_back(f.time_appeared);
+        local.push_back(f.damage);
+        local.push_back(g.area);
+      }
+    // gather to rank 0 in rank order (the order of the VTU pieces)
+    const int        rank = Utilities::MPI::this_mpi_process(comm);
+    const int        size = local.size();
+    std::vector<int> sizes(rank == 0 ? Utilities::MPI::n_mpi_processes(comm) :
+                                       0);
+    MPI_Gather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, comm);
+    std::vector<int> offsets(sizes.size(), 0);
+    for (unsigned int r = 1; r < sizes.size(); ++r)
+      offsets[r] = offsets[r - 1] + sizes[r - 1];
+    std::vector<double> all(rank == 0 ? offsets.back() + sizes.back() : 0);
+    MPI_Gatherv(local.data(),
+                size,
+                MPI_DOUBLE,
+                all.data(),
+                sizes.data(),
+                offsets.data(),
+                MPI_DOUBLE,
+                0,
+                comm);
+
+    const std::string file = xdmf->h5_file(step);
+    std::string       grid;
+    on_root(comm, [&]() {
+      // XDMF Mixed topology: per cell its type (4 triangle, 5
+      // quadrilateral) and its vertices, here each facet's own
+      H5Dataset nodes{"nodes", 3, std::vector<double>()},
+        cells{"cells", 1, std::vector<std::uint32_t>()};
+      std::vector<double> fields[3];
+      auto               &x    = std::get<0>(nodes.data);
+      auto               &conn = std::get<1>(cells.data);
+      for (std::size_t f = 0; f < all.size(); f += facet_size)
+        {
+          const int n = all[f];
+          conn.push_back(n == 3 ? 4 : 5);
+          for (int v = 0; v < n; ++v)
+            {
+              conn.push_back(x.size() / 3);
+              for (int c = 0; c < 3; ++c)
+                x.push_back(all[f + 1 + 3 * v + c]);
+            }
+          for (int k = 0; k < 3; ++k)
+            fields[k].push_back(all[f + 13 + k]);
+        }
+      const std::size_t  n_facets = fields[0].size();
+      std::ostringstream o;
+      o.precision(17);
+      o << "      <Grid Name=\"crack_surface\" GridType=\"Uniform\">\n"
+        << "        <Time Value=\"" << time << "\"/>\n"
+        << "        <Geometry GeometryType=\"XYZ\">\n";
+      if (n_facets == 0)
+        {
+          // ParaView's XDMF 2 reader fails on an empty geometry: one unused
+          // point, inline, and no file
+          o << "          <DataItem Dimensions=\"1 3\" NumberType=\"Float\" "
+               "Precision=\"8\" Format=\"XML\">0 0 0</DataItem>\n"
+            << "        </Geometry>\n"
+            << "        <Topology TopologyType=\"Mixed\" NumberOfElements=\"0\"/>\n"
+            << "      </Grid>\n";
+          grid = o.str();
+          return;
+        }
+      const std::vector<std::string> names{"time_appeared", "damage", "area"};
+      std::vector<H5Dataset>         datasets{nodes, cells};
+      for (int k = 0; k < 3; ++k)
+        datasets.push_back(H5Dataset{names[k], 1, fields[k]});
+      write_hdf5_file(xdmf->path(file), datasets);
+
+      data_item(
+        o, std::to_string(x.size() / 3) + " 3", "Float", 8, file, "nodes");
+      o << "        </Geometry>\n"
+        << "        <Topology TopologyType=\"Mixed\" NumberOfElements=\""
+        << n_facets << "\">\n";
+      data_item(o, std::to_string(conn.size()), "UInt", 4, file, "cells");
+      o << "        </Topology>\n";
+      for (const auto &name : names)
+        {
+          o << "        <Attribute Name=\"" << name
+            << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n";
+          data_item(o, std::to_string(n_facets), "Float", 8, file, name);
+          o << "        </Attribute>\n";
+        }
+      o << "      </Grid>\n";
+      grid = o.str();
+    });
+    xdmf->add(grid);
   }
 } // namespace clbc::io

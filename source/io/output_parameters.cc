@@ -26,7 +26,29 @@ namespace clbc::io
       Bool(),
       "Write VTU pieces, a PVTU record per output step and a .pvd series for "
       "ParaView (and, in dynamic fracture, the crack surface series "
-      "crack_surface.pvd).");
+      "crack_surface.pvd). With 'Format' = hdf5 the same output goes to "
+      "HDF5 files and XDMF series instead; false: no field output at all.");
+    prm.declare_entry(
+      "Format",
+      "vtu",
+      Selection("vtu|hdf5|vtu and hdf5"),
+      "File format of the field output (when 'Write VTU' is true). 'vtu': "
+      "vtu/<name>_<step>.<rank>.vtu pieces, a .pvtu record per step, "
+      "solution.pvd and crack_surface.pvd. 'hdf5': one HDF5 file per step "
+      "for all ranks (hdf5/solution_<step>.h5, written collectively; the "
+      "static mesh once in hdf5/solution_mesh.h5) and the crack surface "
+      "(hdf5/crack_surface_<step>.h5), listed with their times in "
+      "solution.xdmf and crack_surface.xdmf (XDMF 2: ParaView's 'Xdmf "
+      "Reader'), in double precision. 'vtu and hdf5': both.");
+    prm.declare_entry(
+      "Write in background",
+      "true",
+      Bool(),
+      "Dynamic problems: each rank writes its VTU pieces on a second thread "
+      "while the next time steps run; the .pvtu record and the .pvd naming "
+      "them follow at the next output or at the end (a run killed in "
+      "between lists only the complete steps). The HDF5 files are written "
+      "collectively and stay on the main thread.");
     prm.declare_entry(
       "VTU interval",
       "1",
@@ -82,18 +104,22 @@ namespace clbc::io
       reject("Output/Directory",
              directory,
              "must name a directory (use '.' for the working directory)");
-    write_vtu            = prm.get_bool("Write VTU");
-    vtu_interval         = prm.get_integer("VTU interval");
-    output_time_interval = prm.get_double("Output time interval");
-    series_interval      = prm.get_integer("Series interval");
-    progress_interval    = prm.get_double("Progress interval");
+    write_vtu                = prm.get_bool("Write VTU");
+    const std::string format = prm.get("Format");
+    format_vtu               = format != "hdf5";
+    format_hdf5              = format != "vtu";
+    write_in_background      = prm.get_bool("Write in background");
+    vtu_interval             = prm.get_integer("VTU interval");
+    output_time_interval     = prm.get_double("Output time interval");
+    series_interval          = prm.get_integer("Series interval");
+    progress_interval        = prm.get_double("Progress interval");
     probe_points.clear();
     for (const auto &p :
          dealii::Utilities::split_string_list(prm.get("Probe points"), ';'))
       if (!p.empty())
         probe_points.push_back(parse_point(p, "Output/Probe points"));
-    regression_file      = prm.get("Regression file");
-    verbosity            = prm.get_integer("Verbosity");
+    regression_file = prm.get("Regression file");
+    verbosity       = prm.get_integer("Verbosity");
     prm.leave_subsection();
   }
 } // namespace clbc::io

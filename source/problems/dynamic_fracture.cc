@@ -1,7 +1,7 @@
 #include <clbc/fracture/crack_tracker.h>
 #include <clbc/io/crack_surface_output.h>
 #include <clbc/io/csv_series.h>
-#include <clbc/io/vtu_output.h>
+#include <clbc/io/field_output.h>
 #include <clbc/loads/dynamic_loads.h>
 #include <clbc/problems/dynamic_fracture.h>
 #include <clbc/solvers/explicit_solver.h>
@@ -124,12 +124,14 @@ namespace clbc::problems
       c_R = std::min(c_R, m.rayleigh_wave_speed());
 
     fracture::CrackTracker tracker(*sim.lattice, prm.fracture);
-    std::unique_ptr<io::VtuOutput>          vtu;
+    std::unique_ptr<io::FieldOutput>        vtu;
     std::unique_ptr<io::CrackSurfaceOutput> crack_vtu;
     if (prm.output.write_vtu)
       {
-        vtu       = std::make_unique<io::VtuOutput>(prm.output.directory, comm);
-        crack_vtu = std::make_unique<io::CrackSurfaceOutput>(prm.output.directory, comm);
+        const bool background = prm.output.write_in_background;
+        vtu = std::make_unique<io::FieldOutput>(prm.output, comm, background);
+        crack_vtu =
+          std::make_unique<io::CrackSurfaceOutput>(prm.output, comm, background);
       }
     io::CsvSeries energy_csv(prm.output.directory + "/energy.csv",
                              {"time", "kinetic", "strain", "external_work", "residual"});
@@ -428,6 +430,13 @@ namespace clbc::problems
         crack_csv.write(comm);
         if (!probe_points.empty())
           probe_csv.write(comm);
+      }
+    if (vtu) // the records of the last output written in the background
+      {
+        const auto t0 = Clock::now();
+        vtu->finish();
+        crack_vtu->finish();
+        output_time += seconds_since(t0);
       }
 
     // results

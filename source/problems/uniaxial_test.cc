@@ -1,5 +1,5 @@
 #include <clbc/io/files.h>
-#include <clbc/io/vtu_output.h>
+#include <clbc/io/field_output.h>
 #include <clbc/problems/uniaxial_test.h>
 #include <clbc/solvers/static_solver.h>
 
@@ -250,7 +250,7 @@ namespace clbc::problems
         << std::endl;
     if (prm.output.write_vtu)
       {
-        io::VtuOutput vtu(prm.output.directory, sim.comm);
+        io::FieldOutput vtu(prm.output, sim.comm);
         auto          ug = sim.layout->make_ghosted_vector();
         ug               = u;
         vtu.write(*sim.lattice, ug, 1, bc.prescribed_displacement);
@@ -270,9 +270,9 @@ namespace clbc::problems
     auto         ug     = sim.layout->make_ghosted_vector();
     const double length = specimen.length, area = specimen.area;
 
-    std::unique_ptr<io::VtuOutput> vtu;
+    std::unique_ptr<io::FieldOutput> vtu;
     if (prm.output.write_vtu)
-      vtu = std::make_unique<io::VtuOutput>(prm.output.directory, sim.comm);
+      vtu = std::make_unique<io::FieldOutput>(prm.output, sim.comm);
     std::vector<std::pair<double, double>> curve{{0., 0.}};
     double                                 peak = 0., strain_at_peak = 0.;
     bool                                   past_peak   = false;

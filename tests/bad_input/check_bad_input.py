@@ -188,6 +188,8 @@ CASES = {
     "cutoff_below_one": ({}, GOOD + "subsection Potential\n  set Cut-off = 0.99\nend\n", [],
                          ["Potential/Cut-off", "> 1"]),
     "p_not_above_q": ({}, GOOD + "subsection Potential\n  set p = 5\nend\n", [], ["Potential/p", "larger than q"]),
+    "bad_output_format": ({}, GOOD + "subsection Output\n  set Format = netcdf\nend\n", [],
+                          ["Format", "netcdf", "vtu|hdf5|vtu and hdf5"]),
     "bad_potential_type": ({}, GOOD + "subsection Potential\n  set Type = morse\nend\n", [], ["Type", "morse"]),
     "unknown_option": ({}, GOOD, ["--frobnicate"], ["--frobnicate"]),
     "set_unknown_entry": ({}, GOOD, ["--set", "Material/Stiffness=3"], ["Material/Stiffness=3", "Stiffness"]),
@@ -217,6 +219,9 @@ CASES = {
     "regression_file_not_writable": ({"regression.txt/": None},
                                      GOOD + "subsection Output\n  set Regression file = regression.txt\nend\n", [],
                                      ["regression.txt", "cannot write"]),
+    "hdf5_file_not_writable": ({"out/hdf5/solution_mesh.h5/": None},
+                               GOOD + "subsection Output\n  set Write VTU = true\n  set Format = hdf5\nend\n", [],
+                               ["hdf5/solution_mesh.h5", "cannot write"]),
     # dynamic fracture
     "dynamic_unstable_time_step": ({}, dynamic("Time", Time_step="4e-4"), [], ["Time/Time step", "stable"]),
     "dynamic_node_set_selects_nothing": ({}, dynamic("Mesh", Node_sets="bottom: 0, 0, 0, 1, 1, 0; nowhere: 2, 2, 2, 3, 3, 3")
@@ -261,7 +266,7 @@ ACCEPTED = {"graded_mesh_accepted": check_graded}
 # output, and its errors must end every rank (no hang in a collective call).
 MPI_CASES = ["degenerate_cell", "broken_geo_file", "pinned_point_off_mesh", "output_directory_not_creatable",
              "missing_boundary_id", "summary_not_writable", "regression_file_not_writable",
-             "dynamic_dof_prescribed_twice", "dynamic_node_set_selects_nothing"]
+             "dynamic_dof_prescribed_twice", "dynamic_node_set_selects_nothing", "hdf5_file_not_writable"]
 for name in MPI_CASES:
     CASES[name + "_2_ranks"] = CASES[name]
 

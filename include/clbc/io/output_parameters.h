@@ -13,14 +13,17 @@ namespace clbc::io
   struct OutputParameters
   {
     std::string  directory;
-    bool         write_vtu;
-    unsigned int vtu_interval;          // load steps or time steps
-    double       output_time_interval;  // s of simulated time, 0: off
-    unsigned int series_interval;       // time steps between CSV rows
-    double       progress_interval;     // s of wall time between progress lines
+    bool         write_vtu;            // field output on (in `format`)
+    bool         format_vtu;           // 'Format': VTU pieces + .pvd
+    bool         format_hdf5;          // 'Format': HDF5 + .xdmf
+    bool         write_in_background;  // dynamic runs' VTU pieces
+    unsigned int vtu_interval;         // load steps or time steps
+    double       output_time_interval; // s of simulated time, 0: off
+    unsigned int series_interval;      // time steps between CSV rows
+    double       progress_interval;    // s of wall time between progress lines
     std::vector<dealii::Point<3>> probe_points; // m
-    std::string  regression_file;
-    unsigned int verbosity;
+    std::string                   regression_file;
+    unsigned int                  verbosity;
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);

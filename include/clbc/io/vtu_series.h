@@ -2,12 +2,17 @@
 // rank (<directory>/vtu/<name>_<step>.<rank>.vtu), a PVTU record naming
 // them, and <directory>/<name>.pvd listing every step, all written whole
 // (temp + rename), the record only once every piece exists.
+//
+// In the background mode each rank writes its piece on a second thread
+// while the caller goes on; the record and the .pvd follow at the next
+// write() or at finish(), on the calling thread (they are collective).
 #ifndef clbc_io_vtu_series_h
 #define clbc_io_vtu_series_h
 
-#include <mpi.h>
-
 #include <functional>
+#include <future>
+#include <memory>
+#include <mpi.h>
 #include <ostream>
 #include <string>
 #include <utility>
@@ -18,22 +23,50 @@ namespace clbc::io
   class VtuSeries
   {
   public:
-    VtuSeries(const std::string &directory, const std::string &name, MPI_Comm comm);
+    using PieceWriter = std::function<void(std::ostream &)>;
+    using RecordWriter =
+      std::function<void(std::ostream &, const std::vector<std::string> &)>;
+
+    VtuSeries(const std::string &directory,
+              const std::string &name,
+              MPI_Comm           comm,
+              bool               background = false);
+
+    /// Waits for a piece still being written (no record: a failed or
+    /// abandoned run keeps the series of its complete steps).
+    ~VtuSeries();
 
     /// Writes step `step` at time `time` (collective): this rank's piece
     /// through `write_piece`, then on rank 0 the record through
-    /// `write_record(stream, piece file names)` and the .pvd.
+    /// `write_record(stream, piece file names)` and the .pvd. In the
+    /// background mode both writers must own what they write (they run
+    /// after this call returns) and `write_piece` runs on another thread.
     void
-    write(unsigned int                                    step,
-          double                                          time,
-          const std::function<void(std::ostream &)>      &write_piece,
-          const std::function<void(std::ostream &, const std::vector<std::string> &)>
-            &write_record);
+    write(unsigned int        step,
+          double              time,
+          const PieceWriter  &write_piece,
+          const RecordWriter &write_record);
+
+    /// Completes the step in flight (collective; a no-op without one):
+    /// call after the last write() in the background mode. Throws on every
+    /// rank if any rank's piece or the record failed.
+    void
+    finish();
 
   private:
+    struct Pending
+    {
+      std::string       base; // <name>_<step>
+      double            time;
+      RecordWriter      write_record;
+      std::future<void> piece;
+    };
+
     std::string                                 directory, name;
     MPI_Comm                                    comm;
+    bool                                        background;
     std::vector<std::pair<double, std::string>> series;
+    std::unique_ptr<Pending>                    pending;
   };
 } // namespace clbc::io
 

@@ -1,0 +1,206 @@
+#include <clbc/io/field_output.h>
+#include <clbc/io/files.h>
+#include <clbc/lattice/fields.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/fe/fe_simplex_p.h>
+#include <deal.II/fe/mapping_fe.h>
+#include <deal.II/numerics/data_out.h>
+
+#include <sstream>
+
+
+namespace clbc::io
+{
+  using namespace dealii;
+
+  namespace
+  {
+    using Ranges = std::vector<
+      std::tuple<unsigned int,
+                 unsigned int,
+                 std::string,
+                 DataComponentInterpretation::DataComponentInterpretation>>;
+
+    // What the VTU writers need, owned: a DataOut refers to the vectors it
+    // was given, which the time steps go on changing.
+    struct Snapshot
+    {
+      std::vector<DataOutBase::Patch<3, 3>> patches;
+      std::vector<std::string>              names;
+      Ranges                                ranges;
+    };
+
+    class SnapshotDataOut : public DataOut<3>
+    {
+    public:
+      // takes the patches (the DataOut is spent)
+      std::shared_ptr<const Snapshot>
+      take_snapshot()
+      {
+        auto s     = std::make_shared<Snapshot>();
+        s->names   = get_dataset_names();
+        s->ranges  = get_nonscalar_data_ranges();
+        s->patches = std::move(patches);
+        return s;
+      }
+    };
+
+  } // namespace
+
+  FieldOutput::FieldOutput(const OutputParameters &prm,
+                           MPI_Comm                comm,
+                           const bool              background)
+    : comm(comm)
+  {
+    if (prm.format_vtu)
+      vtu = std::make_unique<VtuSeries>(prm.directory,
+                                        "solution",
+                                        comm,
+                                        background);
+    if (prm.format_hdf5)
+      xdmf = std::make_unique<XdmfSeries>(prm.directory, "solution", comm);
+  }
+
+  void
+  FieldOutput::write(const lattice::Lattice &lat,
+                     const lattice::Vector  &u,
+                     const unsigned int      step,
+                     const double            time)
+  {
+    write_step<lattice::Vector>(lat, u, nullptr, step, time);
+  }
+
+  void
+  FieldOutput::write(const lattice::Lattice           &lat,
+                     const lattice::DistributedVector &u,
+                     const lattice::DistributedVector &v,
+                     const unsigned int                step,
+                     const double                      time)
+  {
+    write_step(lat, u, &v, step, time);
+  }
+
+  void
+  FieldOutput::finish()
+  {
+    if (vtu)
+      vtu->finish();
+  }
+
+  template <class VectorType>
+  void
+  FieldOutput::write_step(const lattice::Lattice &lat,
+                          const VectorType       &u,
+                          const VectorType       *v,
+                          const unsigned int      step,
+                          const double            time)
+  {
+    std::vector<double> x;
+    lat.positions(u, x);
+    const auto fields = lattice::cell_fields(lat, x);
+
+    SnapshotDataOut data_out;
+    data_out.attach_dof_handler(lat.layout().dof_handler());
+    const std::vector<DataComponentInterpretation::DataComponentInterpretation>
+      kinds(3, DataComponentInterpretation::component_is_part_of_vector);
+    data_out.add_data_vector(u,
+                             std::vector<std::string>(3, "displacement"),
+                             DataOut<3>::type_dof_data,
+                             kinds);
+    if (v)
+      data_out.add_data_vector(*v,
+                               std::vector<std::string>(3, "velocity"),
+                               DataOut<3>::type_dof_data,
+                               kinds);
+    data_out.add_data_vector(fields.energy_density,
+                             "energy_density",
+                             DataOut<3>::type_cell_data);
+    data_out.add_data_vector(fields.max_stretch,
+                             "max_bond_stretch",
+                             DataOut<3>::type_cell_data);
+    // bonds at or past the potential's cut-off (they carry nothing)
+    data_out.add_data_vector(fields.n_broken,
+                             "broken_bonds",
+                             DataOut<3>::type_cell_data);
+    // bonds past the crack criterion's 1 + 10 eps_t (Eq. 39)
+    data_out.add_data_vector(fields.n_overstretched,
+                             "overstretched_bonds",
+                             DataOut<3>::type_cell_data);
+    data_out.add_data_vector(fields.damage,
+                             "damage",
+                             DataOut<3>::type_cell_data);
+    data_out.add_data_vector(fields.material_id,
+                             "material_id",
+                             DataOut<3>::type_cell_data);
+    data_out.add_data_vector(fields.rank,
+                             "mpi_rank",
+                             DataOut<3>::type_cell_data);
+    const MappingFE<3> mapping(FE_SimplexP<3>(1));
+    data_out.build_patches(mapping, 1);
+
+    if (xdmf)
+      {
+        // Each cell keeps its own copies of its vertices (no filtering of
+        // duplicates): deal.II writes cell data as vertex data, and merging
+        // vertices would smear it. The mesh is static (the reference
+        // configuration), so it goes to its own file once.
+        DataOutBase::DataOutFilter filter(
+          DataOutBase::DataOutFilterFlags(false, true));
+        data_out.write_filtered_data(filter);
+        const bool        write_mesh = mesh_file.empty();
+        const std::string mesh       = "hdf5/solution_mesh.h5";
+        const std::string file       = xdmf->h5_file(step);
+        std::string       error;
+        try
+          {
+            data_out.write_hdf5_parallel(filter,
+                                         write_mesh,
+                                         xdmf->path(mesh) + ".tmp",
+                                         xdmf->path(file) + ".tmp",
+                                         comm);
+          }
+        catch (const std::exception &e)
+          {
+            error = "cannot write file '" + xdmf->path(file) + "': " + e.what();
+          }
+        std::vector<std::string> written{xdmf->path(file)};
+        if (write_mesh)
+          written.push_back(xdmf->path(mesh));
+        publish_on_root(comm, written, error);
+        if (write_mesh)
+          mesh_file = mesh;
+        const auto entry =
+          data_out.create_xdmf_entry(filter, mesh_file, file, time, comm);
+        // deal.II prints the time to 6 digits: close outputs would merge
+        std::string grid =
+          entry.get_xdmf_content(3, ReferenceCells::Tetrahedron);
+        const auto begin = grid.find("<Time Value=\"");
+        const auto end   = grid.find("\"/>", begin);
+        if (begin != std::string::npos && end != std::string::npos)
+          {
+            std::ostringstream t;
+            t.precision(17);
+            t << "<Time Value=\"" << time;
+            grid.replace(begin, end - begin, t.str());
+          }
+        xdmf->add(grid);
+      }
+
+    if (vtu)
+      {
+        const auto                  s = data_out.take_snapshot();
+        const DataOutBase::VtkFlags flags; // DataOut's default
+        vtu->write(
+          step,
+          time,
+          [s, flags](std::ostream &o) {
+            DataOutBase::write_vtu(s->patches, s->names, s->ranges, flags, o);
+          },
+          [s, flags](std::ostream &o, const std::vector<std::string> &pieces) {
+            DataOutBase::write_pvtu_record(
+              o, pieces, s->names, s->ranges, flags);
+          });
+      }
+  }
+} // namespace clbc::io

@@ -42,13 +42,14 @@ namespace clbc::io
       "Reader'), in double precision. 'vtu and hdf5': both.");
     prm.declare_entry(
       "Write in background",
-      "true",
+      "false",
       Bool(),
       "Dynamic problems: each rank writes its VTU pieces on a second thread "
       "while the next time steps run; the .pvtu record and the .pvd naming "
       "them follow at the next output or at the end (a run killed in "
-      "between lists only the complete steps). The HDF5 files are written "
-      "collectively and stay on the main thread.");
+      "between lists only the complete steps). It pays where a core is idle: "
+      "with every core stepping, the thread takes its time from them. The "
+      "HDF5 files are written collectively and stay on the main thread.");
     prm.declare_entry(
       "VTU interval",
       "1",

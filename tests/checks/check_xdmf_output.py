@@ -5,7 +5,7 @@ The run: the breaking bar of check.mpi_dynamics (16 x 4 x 4 hexahedra, 1280
 cells, pulled at both ends, breaking at 21 us), 190 steps of 0.12345678 us with
 output every 50 steps and at the end: steps 0, 50, 100, 150, 190, written
 in both formats ('vtu and hdf5'), the VTU pieces on the background thread
-(the default). Each format is read by its own reader:
+('Output/Write in background'; the short runs at the end write without). Each format is read by its own reader:
   - VTU: VTK's XML readers (python3-vtk9), solution.pvd / crack_surface.pvd;
   - XDMF: the XML read here and the HDF5 datasets it names read with h5py,
     interpreted as the XDMF 2 model says (Geometry XYZ, Topology
@@ -218,7 +218,8 @@ def polygon_area(p):
 
 
 def run_case(name, ranks):
-    s = run(args, None, base + ["Output/Format=vtu and hdf5"], name, ranks=ranks)
+    s = run(args, None, base + ["Output/Format=vtu and hdf5", "Output/Write in background=true"], name,
+            ranks=ranks)
     d = os.path.join(args.work, name)
     check(s["n_ranks"] == ranks and s["end_time_reached"] and s["crack_initiated"],
           f"{name}: {ranks} rank(s), end time reached, crack initiated")

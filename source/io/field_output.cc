@@ -164,9 +164,11 @@ namespace clbc::io
           {
             error = "cannot write file '" + xdmf->path(file) + "': " + e.what();
           }
-        std::vector<std::string> written{xdmf->path(file)};
+        // the mesh first: a step is never published without its mesh
+        std::vector<std::string> written;
         if (write_mesh)
           written.push_back(xdmf->path(mesh));
+        written.push_back(xdmf->path(file));
         publish_on_root(comm, written, error);
         if (write_mesh)
           mesh_file = mesh;

@@ -20,9 +20,15 @@ namespace clbc::app
            "                             --print-parameters=json adds the valid ranges\n"
            "  --set \"Section/Entry=value\" override an entry of the input file; repeatable;\n"
            "                             nested sections as \"A/B/Entry=value\"\n"
+           "  --restart FILE             continue a dynamic run from its checkpoint FILE\n"
+           "                             (checkpoint_<step>.h5), with the input it was\n"
+           "                             written with ('Time/End time', 'Output' and\n"
+           "                             'Checkpoint' entries may change)\n"
            "\n"
            "Results go to Output/Directory: summary.json, CSV series, VTU/PVTU/PVD files.\n"
-           "Run in parallel with: mpirun -np N clbc input.prm\n";
+           "Run in parallel with: mpirun -np N clbc input.prm\n"
+           "Exit codes: 0 completed, 1 bad input or set-up failure, 2 the run stopped\n"
+           "early, 3 stopped by SIGTERM/SIGINT after writing a checkpoint.\n";
   }
 
   CommandLine
@@ -57,6 +63,21 @@ namespace clbc::app
               throw std::invalid_argument(
                 "--set \"" + v + "\": expected \"Section/Entry=value\"");
             cl.overrides.push_back(v);
+          }
+        else if (a == "--restart" || a.rfind("--restart=", 0) == 0)
+          {
+            if (a == "--restart")
+              {
+                if (i + 1 >= argc)
+                  throw std::invalid_argument(
+                    "--restart needs a checkpoint file (checkpoint_<step>.h5)");
+                cl.restart_file = argv[++i];
+              }
+            else
+              cl.restart_file = a.substr(10);
+            if (cl.restart_file.empty())
+              throw std::invalid_argument(
+                "--restart needs a checkpoint file (checkpoint_<step>.h5)");
           }
         else if (!a.empty() && a[0] == '-')
           throw std::invalid_argument("unknown option '" + a +

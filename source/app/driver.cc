@@ -1,6 +1,8 @@
 #include <clbc/app/driver.h>
+#include <clbc/io/checkpoint_parameters.h>
 #include <clbc/io/files.h>
 #include <clbc/io/summary.h>
+#include <clbc/problems/checkpoint.h>
 #include <clbc/problems/dynamic_fracture.h>
 #include <clbc/problems/simulation.h>
 #include <clbc/problems/uniaxial_test.h>
@@ -147,6 +149,32 @@ namespace clbc::app
         return 1;
       }
 
+    // A restart: the checkpoint must be readable, a clbc checkpoint and of
+    // this input; refused before anything is written.
+    problems::RestartOptions restart;
+    try
+      {
+        if (prm.problem.type == "dynamic fracture")
+          restart.parameters = io::restart_relevant_parameters(handler);
+        if (!cl.restart_file.empty())
+          {
+            if (prm.problem.type != "dynamic fracture")
+              throw problems::CheckpointError(
+                "--restart continues dynamic runs only; 'Problem/Type' is '" +
+                prm.problem.type + "'");
+            problems::check_checkpoint_file(cl.restart_file,
+                                            restart.parameters,
+                                            comm);
+            restart.restart_file = cl.restart_file;
+          }
+      }
+    catch (const std::exception &e)
+      {
+        if (root)
+          std::cerr << "clbc: error: " << message_of(e) << std::endl;
+        return 1;
+      }
+
     ConditionalOStream log(std::cout, root && prm.output.verbosity > 0);
     io::Json           summary;
     summary["program"] = "clbc";
@@ -214,7 +242,7 @@ namespace clbc::app
           }
         else
           {
-            ok = problems::run_dynamic_fracture(sim, results, regression);
+            ok = problems::run_dynamic_fracture(sim, results, regression, restart);
             why_incomplete = results.value("stop_reason", std::string("stopped early"));
           }
         if (!prm.output.regression_file.empty())
@@ -225,10 +253,11 @@ namespace clbc::app
                                           o << k << " " << v << "\n";
                                       });
           });
-        write_summary(ok ? "completed" : "incomplete"); // the last file
+        const bool interrupted = results.value("interrupted", false);
+        write_summary(ok ? "completed" : interrupted ? "interrupted" : "incomplete"); // the last file
         if (!ok)
           {
-            exit_code = 2;
+            exit_code = interrupted ? 3 : 2;
             if (root)
               std::cerr << "clbc: " << why_incomplete << std::endl;
           }
@@ -245,8 +274,13 @@ namespace clbc::app
     catch (const std::exception &e)
       {
         // No collective here: the ranks may have got here for different
-        // reasons. Rank 0 records the failure if it can.
-        if (root)
+        // reasons. Rank 0 records the failure if it can; a refused
+        // checkpoint leaves the directory (and its summary.json) alone.
+        const bool refused =
+          dynamic_cast<const problems::CheckpointError *>(&e) != nullptr;
+        if (root && refused)
+          std::cerr << "clbc: error: " << message_of(e) << std::endl;
+        else if (root)
           {
             std::cerr << "clbc: error: " << message_of(e) << std::endl;
             summary["status"] = "failed";

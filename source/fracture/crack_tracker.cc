@@ -118,4 +118,41 @@ namespace clbc::fracture
                prm.thickness;
     max_speed_ = std::max(max_speed_, speed_);
   }
+
+  TrackerState
+  CrackTracker::state() const
+  {
+    TrackerState s;
+    s.first_time          = first_time;
+    s.facets              = local_facets;
+    s.history.assign(history.begin(), history.end());
+    s.area                = area_;
+    s.speed               = speed_;
+    s.max_speed           = max_speed_;
+    s.n_overstretched     = n_over;
+    s.tip                 = tip_;
+    s.initiated           = initiated_;
+    s.initiation_time     = initiation_time_;
+    s.initiation_position = initiation_position_;
+    return s;
+  }
+
+  void
+  CrackTracker::set_state(const TrackerState &s)
+  {
+    AssertThrow(s.first_time.size() == first_time.size(),
+                ExcMessage("CrackTracker::set_state: the state is of another "
+                           "lattice"));
+    first_time = s.first_time;
+    local_facets = s.facets;
+    history.assign(s.history.begin(), s.history.end());
+    area_                = s.area;
+    speed_               = s.speed;
+    max_speed_           = s.max_speed;
+    n_over               = s.n_overstretched;
+    tip_                 = s.tip;
+    initiated_           = s.initiated;
+    initiation_time_     = s.initiation_time;
+    initiation_position_ = s.initiation_position;
+  }
 } // namespace clbc::fracture

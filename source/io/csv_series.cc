@@ -22,6 +22,15 @@ namespace clbc::io
   }
 
   void
+  CsvSeries::set_rows(const std::vector<std::vector<double>> &new_rows)
+  {
+    for (const auto &r : new_rows)
+      if (r.size() != columns.size())
+        throw std::logic_error("CsvSeries: row size differs from the columns of " + path);
+    rows = new_rows;
+  }
+
+  void
   CsvSeries::write(MPI_Comm comm) const
   {
     on_root(comm, [&]() {

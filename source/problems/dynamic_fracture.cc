@@ -1,8 +1,10 @@
 #include <clbc/fracture/crack_tracker.h>
 #include <clbc/io/crack_surface_output.h>
 #include <clbc/io/csv_series.h>
+#include <clbc/io/stop_signals.h>
 #include <clbc/io/vtu_output.h>
 #include <clbc/loads/dynamic_loads.h>
+#include <clbc/problems/checkpoint.h>
 #include <clbc/problems/dynamic_fracture.h>
 #include <clbc/solvers/explicit_solver.h>
 
@@ -15,6 +17,7 @@
 #include <iomanip>
 #include <memory>
 #include <sstream>
+#include <unistd.h>
 
 namespace clbc::problems
 {
@@ -48,9 +51,10 @@ namespace clbc::problems
   } // namespace
 
   bool
-  run_dynamic_fracture(Simulation      &sim,
-                       io::Json        &results,
-                       RegressionLines &regression)
+  run_dynamic_fracture(Simulation           &sim,
+                       io::Json             &results,
+                       RegressionLines      &regression,
+                       const RestartOptions &restart)
   {
     const auto    &prm  = sim.prm;
     const MPI_Comm comm = sim.comm;
@@ -72,14 +76,57 @@ namespace clbc::problems
           << loads.traction_area[k] << " m^2" << std::endl;
     results["traction_areas"] = loads.traction_area;
 
+    // a restart: the whole state from a checkpoint of this mesh and input
+    const DynamicCheckpoint checkpoint(sim, loads, restart.parameters);
+    const bool              restarting = !restart.restart_file.empty();
+    CheckpointData          restored;
+    const auto             &tp = prm.time;
+    if (restarting)
+      {
+        bool same_partition = false;
+        restored = checkpoint.read(restart.restart_file, same_partition);
+        log << "  restart from " << restart.restart_file << " at step "
+            << restored.solver.n_steps << ", t = " << restored.solver.t
+            << " s ("
+            << (same_partition ? "the same partition: continues bit for bit" :
+                                 "another partition: continues to round-off")
+            << ")" << std::endl;
+        if (restored.solver.t > tp.end_time * (1. + 1e-12))
+          throw CheckpointError("entry 'Time/End time' = " +
+                                fixed_format("%g", tp.end_time) +
+                                " s is before the time of checkpoint '" +
+                                restart.restart_file + "', " +
+                                fixed_format("%g", restored.solver.t) + " s");
+        results["restarted_from"]     = restart.restart_file;
+        results["restarted_at_step"]  = restored.solver.n_steps;
+      }
+    else
+      {
+        results["restarted_from"]    = nullptr;
+        results["restarted_at_step"] = nullptr;
+      }
+
     // the time step: the user's, checked against the initial state's bound
-    const auto            &tp = prm.time;
     solvers::ExplicitSolver solver(*sim.lattice,
                                    loads,
                                    tp.time_step > 0. ? tp.time_step : 1e-12);
     solver.initialize();
-    const auto initial = solver.stable_time_step();
-    double     dt      = tp.time_step;
+    solvers::StableStep initial;
+    double              dt = tp.time_step;
+    unsigned int        n_steps_total;
+    if (restarting)
+      {
+        initial.dt = restored.run.stable_dt_initial;
+        dt         = restored.run.dt;
+        solver.set_state(restored.solver);
+        n_steps_total =
+          solver.step_number() +
+          static_cast<unsigned int>(std::ceil(
+            std::max(tp.end_time - solver.time(), 0.) / dt * (1. - 1e-12)));
+      }
+    else
+      {
+    initial = solver.stable_time_step();
     if (dt == 0. || (tp.limit_to_stable && dt > tp.safety_factor * initial.dt))
       {
         if (dt > 0.)
@@ -107,11 +154,12 @@ namespace clbc::problems
         log << "  warning: " << m.str() << std::endl;
       }
     // equal steps that end exactly at the end time
-    const unsigned int n_steps_total =
+    n_steps_total =
       static_cast<unsigned int>(std::ceil(tp.end_time / dt * (1. - 1e-12)));
     dt = tp.end_time / n_steps_total;
     solver.set_time_step(dt);
     solver.initialize();
+      }
     const double n_cells = sim.mesh_info.n_cells;
     log << "  time step " << dt << " s (stable estimate " << initial.dt
         << " s), " << n_steps_total << " steps to " << tp.end_time << " s"
@@ -183,9 +231,9 @@ namespace clbc::problems
       probe_csv.add_row(row);
     };
 
-    double       output_time = 0.; // in output steps
-    unsigned int n_outputs   = 0;
-    unsigned int last_output_step = 0;
+    double       output_time      = 0.; // in output steps
+    unsigned int n_outputs        = restored.run.n_outputs;
+    unsigned int last_output_step = restored.run.last_output_step;
     auto         write_output     = [&]() {
       const auto t0    = Clock::now();
       last_output_step = solver.step_number();
@@ -206,7 +254,8 @@ namespace clbc::problems
       output_time += seconds_since(t0);
     };
 
-    const double K0 = solver.kinetic_energy(), U0 = solver.strain_energy();
+    const double K0 = restarting ? restored.run.K0 : solver.kinetic_energy();
+    const double U0 = restarting ? restored.run.U0 : solver.strain_energy();
     // A floor for the balance's scale at the round-off level of the strain
     // energy, a sum of small differences of bond energies of order a (J): a
     // body at rest has K0 = U0 = W = 0 but for that noise.
@@ -214,8 +263,10 @@ namespace clbc::problems
     for (const double a : sim.lattice->arrays().edge_a)
       bond_energy_scale += std::abs(a);
     const double energy_floor =
-      1e-12 * Utilities::MPI::sum(bond_energy_scale, comm);
-    double       max_relative_residual = 0., max_work = 0.;
+      restarting ? restored.run.energy_floor :
+                   1e-12 * Utilities::MPI::sum(bond_energy_scale, comm);
+    double max_relative_residual = restored.run.max_relative_residual;
+    double max_work              = restored.run.max_work;
     auto         energy_row = [&]() {
       const double K = solver.kinetic_energy(), U = solver.strain_energy(),
                    W = solver.external_work();
@@ -226,7 +277,7 @@ namespace clbc::problems
       max_relative_residual = std::max(max_relative_residual, std::abs(residual) / scale);
       return std::make_pair(residual, scale);
     };
-    double last_crack_row_area = -1.;
+    double last_crack_row_area = restored.run.last_crack_row_area;
     auto   crack_row           = [&]() {
       const auto &tip = tracker.tip();
       crack_csv.add_row({solver.time(),
@@ -239,30 +290,112 @@ namespace clbc::problems
       last_crack_row_area = tracker.area();
     };
 
-    tracker.observe(solver.positions(), 0., 0);
-    probe_row();
-    energy_row();
-    crack_row();
-    write_output();
+    if (!restarting)
+      {
+        tracker.observe(solver.positions(), 0., 0);
+        probe_row();
+        energy_row();
+        crack_row();
+        write_output();
+      }
+    else
+      {
+        // the series and records as they were at the checkpoint: the files
+        // are rewritten from them, later rows of the earlier run dropped
+        tracker.set_state(restored.tracker);
+        std::vector<io::CsvSeries *> series{&energy_csv, &crack_csv, &probe_csv};
+        if (restored.series.size() != series.size())
+          throw CheckpointError("checkpoint '" + restart.restart_file +
+                                "' holds " + std::to_string(restored.series.size()) +
+                                " CSV series, expected " +
+                                std::to_string(series.size()));
+        for (unsigned int k = 0; k < series.size(); ++k)
+          {
+            if (restored.series[k].columns != series[k]->column_names())
+              throw CheckpointError("checkpoint '" + restart.restart_file +
+                                    "': its CSV series " + std::to_string(k) +
+                                    " has other columns");
+            series[k]->set_rows(restored.series[k].rows);
+          }
+        if (vtu && restored.vtu.size() == 2)
+          {
+            vtu->vtu_series().set_records(restored.vtu[0]);
+            crack_vtu->vtu_series().set_records(restored.vtu[1]);
+          }
+        energy_csv.write(comm);
+        crack_csv.write(comm);
+        if (!probe_points.empty())
+          probe_csv.write(comm);
+      }
 
     const unsigned int series = prm.output.series_interval;
     const unsigned int check  = prm.fracture.check_interval;
     const unsigned int vtu_steps =
       prm.output.output_time_interval > 0. ? 0 : prm.output.vtu_interval;
-    const double       dt_nominal       = dt;
-    double             min_dt           = dt;
-    unsigned int       n_reductions     = 0;
-    double             next_output_time = prm.output.output_time_interval;
-    std::string        stop_reason;
-    unsigned int       last_series_step = 0;
-    bool               warned_dt        = false;
-    double             fracture_s       = 0.;
-    output_time                         = 0.; // of the loop only
-    const auto         loop_start       = Clock::now();
-    auto               last_progress    = loop_start;
-    double             last_progress_t  = 0.;
-    unsigned int       last_progress_step = 0;
-    const double       t_end            = tp.end_time;
+    const double dt_nominal = restarting ? restored.run.dt_nominal : dt;
+    double       min_dt     = restarting ? restored.run.min_dt : dt;
+    unsigned int n_reductions = restored.run.n_reductions;
+    double       next_output_time = restarting ?
+                                      restored.run.next_output_time :
+                                      prm.output.output_time_interval;
+    std::string  stop_reason;
+    unsigned int last_series_step = restored.run.last_series_step;
+    bool         warned_dt        = restored.run.warned_dt;
+    double       fracture_s       = 0.;
+    output_time                   = 0.; // of the loop only
+    const auto   loop_start       = Clock::now();
+    auto         last_progress    = loop_start;
+    double       last_progress_t  = solver.time();
+    const unsigned int first_step = solver.step_number();
+    unsigned int last_progress_step = first_step;
+    const double t_end              = tp.end_time;
+
+    // Checkpoints: every 'Every steps', every 'Every wall seconds' (rank 0's
+    // clock decides) and at a stop signal to any rank: one collective per
+    // step tells every rank.
+    const auto        &cp = prm.checkpoint;
+    io::StopSignals    stop_signals;
+    auto               last_checkpoint_clock = loop_start;
+    unsigned int       n_checkpoints         = 0;
+    std::string        last_checkpoint;
+    double             checkpoint_s = 0.;
+    int                stop_signal  = 0;
+    const bool         root = Utilities::MPI::this_mpi_process(comm) == 0;
+    auto write_checkpoint = [&]() {
+      const auto     t0 = Clock::now();
+      CheckpointData d;
+      d.solver  = solver.state();
+      d.tracker = tracker.state();
+      d.run     = {dt,
+                   dt_nominal,
+                   min_dt,
+                   initial.dt,
+                   K0,
+                   U0,
+                   energy_floor,
+                   max_relative_residual,
+                   max_work,
+                   last_crack_row_area,
+                   next_output_time,
+                   n_reductions,
+                   n_outputs,
+                   last_output_step,
+                   last_series_step,
+                   warned_dt};
+      for (const io::CsvSeries *c : {&energy_csv, &crack_csv, &probe_csv})
+        d.series.push_back({c->column_names(), c->all_rows()});
+      if (vtu)
+        d.vtu = {vtu->vtu_series().records(), crack_vtu->vtu_series().records()};
+      last_checkpoint = checkpoint.write(d, prm.output.directory, cp.keep);
+      ++n_checkpoints;
+      last_checkpoint_clock = Clock::now();
+      checkpoint_s += seconds_since(t0);
+      if (prm.output.verbosity >= 2 || stop_signals.received() != 0)
+        log << "  step " << solver.step_number() << ": checkpoint "
+            << last_checkpoint << " (" << seconds_since(t0) << " s)" << std::endl;
+    };
+    log << "  SIGTERM or SIGINT to a clbc process (rank 0: pid " << ::getpid()
+        << ") writes a checkpoint at the next step and stops" << std::endl;
 
     log << "  step        time (s)    steps/s   cell-steps/s   crack area (m^2)   ETA" << std::endl;
     while (solver.time() < t_end * (1. - 1e-12))
@@ -402,15 +535,37 @@ namespace clbc::problems
             last_progress_step = step;
             last_progress_t    = t;
           }
+
+        int due[3] = {cp.every_steps > 0 && step % cp.every_steps == 0,
+                      root && cp.every_wall_seconds > 0. &&
+                        seconds_since(last_checkpoint_clock) >=
+                          cp.every_wall_seconds,
+                      io::StopSignals::received()};
+        MPI_Allreduce(MPI_IN_PLACE, due, 3, MPI_INT, MPI_MAX, comm);
+        // (a signal at the last step: the run is complete anyway)
+        if (due[0] || ((due[1] || due[2]) && !last))
+          write_checkpoint();
+        if (due[2] && !last)
+          {
+            stop_signal = due[2];
+            stop_reason = std::string("stopped by ") +
+                          io::StopSignals::name(stop_signal) + " at step " +
+                          std::to_string(step) + ", t = " +
+                          fixed_format("%.6e", t) + " s; the state is in " +
+                          last_checkpoint + ": continue with clbc --restart " +
+                          last_checkpoint + " and the same input";
+            break;
+          }
       }
     const double loop_s     = seconds_since(loop_start);
-    const double stepping_s = loop_s - output_time - fracture_s;
+    const double stepping_s = loop_s - output_time - fracture_s - checkpoint_s;
     const bool   completed  = stop_reason.empty();
     if (!completed)
       log << "  stopped: " << stop_reason << std::endl;
     // the last state (when the loop ended before writing it), unless it is
-    // not finite
-    if (solver.state_is_finite() && last_output_step != solver.step_number())
+    // not finite, or the run goes on from a checkpoint of it
+    if (solver.state_is_finite() && last_output_step != solver.step_number() &&
+        stop_signal == 0)
       {
         if (solver.step_number() != last_series_step)
           {
@@ -432,6 +587,7 @@ namespace clbc::problems
 
     // results
     const unsigned int steps   = solver.step_number();
+    const unsigned int steps_here = steps - first_step;
     const double       n_ranks = Utilities::MPI::n_mpi_processes(comm);
     const auto        &tm      = solver.timings();
     results["time_step"]                 = dt_nominal;
@@ -474,9 +630,13 @@ namespace clbc::problems
     results["final_external_work"]         = solver.external_work();
     results["max_energy_residual_relative"] = max_relative_residual;
     results["ns_per_cell_step"] =
-      steps > 0 ? 1e9 * stepping_s * n_ranks / (n_cells * steps) : 0.;
+      steps_here > 0 ? 1e9 * stepping_s * n_ranks / (n_cells * steps_here) : 0.;
     results["stepping_wall_time_s"] = stepping_s;
     results["n_vtu_outputs"]        = n_outputs;
+    results["interrupted"]          = stop_signal != 0;
+    results["checkpoints_written"]  = n_checkpoints;
+    results["last_checkpoint"] =
+      last_checkpoint.empty() ? io::Json(nullptr) : io::Json(last_checkpoint);
     auto &times = results["timings_rank0"];
     times["forces_s"]        = tm.forces;
     times["communication_s"] = tm.communication;
@@ -484,11 +644,12 @@ namespace clbc::problems
     times["stability_checks_s"] = tm.stability;
     times["fracture_s"]      = fracture_s;
     times["output_s"]        = output_time;
+    times["checkpoint_s"]    = checkpoint_s;
     times["loop_s"]          = loop_s;
 
     regression.emplace_back("n_time_steps", std::to_string(steps));
     regression.emplace_back("crack_initiated", tracker.initiated() ? "yes" : "no");
-    log << "  " << steps << " steps in " << loop_s << " s ("
+    log << "  " << steps_here << " steps in " << loop_s << " s ("
         << results["ns_per_cell_step"].get<double>()
         << " ns per cell-step and core, output excluded); crack "
         << (tracker.initiated() ?

@@ -53,6 +53,7 @@ namespace clbc::problems
     fracture::FractureParameters::declare_parameters(prm);
     ProblemParameters::declare_parameters(prm);
     io::OutputParameters::declare_parameters(prm);
+    io::CheckpointParameters::declare_parameters(prm);
   }
 
   void
@@ -68,6 +69,7 @@ namespace clbc::problems
     fracture.parse_parameters(prm);
     problem.parse_parameters(prm);
     output.parse_parameters(prm);
+    checkpoint.parse_parameters(prm);
     if (problem.type != "dynamic fracture")
       {
         const double d = boundary_conditions.prescribed_displacement;

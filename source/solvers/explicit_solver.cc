@@ -146,6 +146,46 @@ namespace clbc::solvers
       vv[l] += 0.5 * dt * a[l];
   }
 
+  ExplicitState
+  ExplicitSolver::state() const
+  {
+    ExplicitState s;
+    s.u.assign(u.begin(), u.begin() + n_owned);
+    s.v.assign(v.begin(), v.begin() + n_owned);
+    s.a            = a;
+    s.work_u       = work_u;
+    s.work_force   = work_force;
+    s.work_local   = work_local;
+    s.energy_local = energy_local;
+    s.dt           = dt;
+    s.t            = t;
+    s.n_steps      = n_steps;
+    return s;
+  }
+
+  void
+  ExplicitSolver::set_state(const ExplicitState &s)
+  {
+    AssertThrow(s.u.size() == n_owned && s.v.size() == n_owned &&
+                  s.a.size() == n_owned && s.work_u.size() == work_u.size() &&
+                  s.work_force.size() == work_force.size(),
+                ExcMessage("ExplicitSolver::set_state: the state is of "
+                           "another lattice or other loads"));
+    std::copy(s.u.begin(), s.u.end(), u.begin());
+    std::copy(s.v.begin(), s.v.end(), v.begin());
+    a            = s.a;
+    work_u       = s.work_u;
+    work_force   = s.work_force;
+    work_local   = s.work_local;
+    energy_local = s.energy_local;
+    dt           = s.dt;
+    t            = s.t;
+    n_steps      = s.n_steps;
+    finite       = true;
+    u.update_ghost_values();
+    lat.positions(u, x);
+  }
+
   DistributedVector
   ExplicitSolver::ghosted_velocity() const
   {

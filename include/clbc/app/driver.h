@@ -15,6 +15,7 @@ namespace clbc::app
     std::string              print_format     = "prm"; // prm or json
     std::string              input_file; // empty: built-in defaults
     std::vector<std::string> overrides;  // "Subsection/Entry=value"
+    std::string              restart_file; // --restart: a checkpoint
   };
 
   /// Throws std::invalid_argument for unknown options or missing values.
@@ -25,7 +26,8 @@ namespace clbc::app
   usage();
 
   /// Runs the program; returns the process exit code (0 success, 1 bad input
-  /// or set-up failure, 2 the computation failed).
+  /// or set-up failure, 2 the computation failed, 3 stopped by SIGTERM or
+  /// SIGINT after writing a checkpoint).
   int
   run(int argc, char **argv);
 } // namespace clbc::app

@@ -29,6 +29,28 @@ namespace clbc::fracture
     unsigned int      cell;          // flat cell index
   };
 
+  /// One observation of the crack area, kept for the 15-step speed.
+  struct Observation
+  {
+    unsigned int step;
+    double       time, area;
+  };
+
+  /// Everything the tracker remembers, for checkpoints: set_state(state())
+  /// continues bit for bit.
+  struct TrackerState
+  {
+    std::vector<double>      first_time; // per flat cell, NaN: never
+    std::vector<Facet>       facets;     // of the last observation
+    std::vector<Observation> history;
+    double                   area = 0., speed = 0., max_speed = 0.;
+    unsigned int             n_overstretched = 0;
+    dealii::Point<3>         tip;
+    bool                     initiated       = false;
+    double                   initiation_time = 0.;
+    dealii::Point<3>         initiation_position;
+  };
+
   class CrackTracker
   {
   public:
@@ -95,17 +117,18 @@ namespace clbc::fracture
       return local_facets;
     }
 
+    TrackerState
+    state() const;
+    /// Restores a state() of a tracker on the same lattice.
+    void
+    set_state(const TrackerState &s);
+
   private:
     const lattice::Lattice        &lat;
     const FractureParameters      &prm;
     std::vector<double>            threshold, cutoff; // per material group
     std::vector<double>            first_time;        // per cell, NaN: never
     std::vector<Facet>             local_facets;
-    struct Observation
-    {
-      unsigned int step;
-      double       time, area;
-    };
     std::deque<Observation>        history;
     double                         area_ = 0., speed_ = 0., max_speed_ = 0.;
     unsigned int                   n_over = 0;

@@ -28,6 +28,13 @@ namespace clbc::io
           unsigned int                        step,
           double                              time);
 
+    /// The series' records, for checkpoints.
+    VtuSeries &
+    vtu_series()
+    {
+      return series;
+    }
+
   private:
     VtuSeries series;
   };

@@ -30,6 +30,21 @@ namespace clbc::io
       return rows.size();
     }
 
+    /// The rows so far and the columns, for checkpoints.
+    const std::vector<std::vector<double>> &
+    all_rows() const
+    {
+      return rows;
+    }
+    const std::vector<std::string> &
+    column_names() const
+    {
+      return columns;
+    }
+    /// Replaces the rows (each of the columns' size).
+    void
+    set_rows(const std::vector<std::vector<double>> &new_rows);
+
   private:
     std::string                      path;
     std::vector<std::string>         columns;

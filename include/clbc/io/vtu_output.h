@@ -32,6 +32,13 @@ namespace clbc::io
           unsigned int                        step,
           double                              time);
 
+    /// The series' records, for checkpoints.
+    VtuSeries &
+    vtu_series()
+    {
+      return series;
+    }
+
   private:
     template <class VectorType>
     void

@@ -30,6 +30,21 @@ namespace clbc::io
           const std::function<void(std::ostream &, const std::vector<std::string> &)>
             &write_record);
 
+    /// The steps listed in the .pvd so far (rank 0; empty elsewhere): time
+    /// and record file, for checkpoints.
+    using Records = std::vector<std::pair<double, std::string>>;
+    const Records &
+    records() const
+    {
+      return series;
+    }
+    /// Replaces them (the .pvd is rewritten at the next step).
+    void
+    set_records(const Records &r)
+    {
+      series = r;
+    }
+
   private:
     std::string                                 directory, name;
     MPI_Comm                                    comm;

@@ -9,14 +9,25 @@
 #include <clbc/problems/simulation.h>
 #include <clbc/problems/uniaxial_test.h>
 
+#include <string>
+
 namespace clbc::problems
 {
+  struct RestartOptions
+  {
+    std::string restart_file; // a checkpoint to continue from; empty: t = 0
+    std::string parameters;   // io::restart_relevant_parameters of the input
+  };
+
   /// Returns false when the run stopped before the end time (instability,
-  /// non-finite forces, energy growth); results["stop_reason"] says why.
+  /// non-finite forces, energy growth, or SIGTERM/SIGINT: then
+  /// results["interrupted"] is true and a checkpoint was written);
+  /// results["stop_reason"] says why. Checkpoints as 'Checkpoint' asks.
   bool
-  run_dynamic_fracture(Simulation      &sim,
-                       io::Json        &results,
-                       RegressionLines &regression);
+  run_dynamic_fracture(Simulation           &sim,
+                       io::Json             &results,
+                       RegressionLines      &regression,
+                       const RestartOptions &restart);
 } // namespace clbc::problems
 
 #endif

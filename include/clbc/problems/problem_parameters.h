@@ -4,6 +4,7 @@
 #define clbc_problems_problem_parameters_h
 
 #include <clbc/fracture/fracture_parameters.h>
+#include <clbc/io/checkpoint_parameters.h>
 #include <clbc/io/output_parameters.h>
 #include <clbc/lattice/material_parameters.h>
 #include <clbc/loads/load_parameters.h>
@@ -39,6 +40,7 @@ namespace clbc::problems
     fracture::FractureParameters        fracture;
     ProblemParameters                   problem;
     io::OutputParameters                output;
+    io::CheckpointParameters            checkpoint;
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);

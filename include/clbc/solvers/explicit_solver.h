@@ -33,6 +33,16 @@ namespace clbc::solvers
     unsigned int     worst_material = 0;
   };
 
+  /// The whole integration state, for checkpoints: set_state(state())
+  /// continues bit for bit. Owned entries in local order; the work arrays
+  /// per external-work DoF, loads.prescribed() then loads.traction_dofs().
+  struct ExplicitState
+  {
+    std::vector<double> u, v, a, work_u, work_force;
+    double              work_local = 0., energy_local = 0., dt = 0., t = 0.;
+    unsigned int        n_steps = 0;
+  };
+
   class ExplicitSolver
   {
   public:
@@ -126,6 +136,13 @@ namespace clbc::solvers
     /// with omega_max^2 <= max over cells of (stiffness bound / particle mass).
     StableStep
     stable_time_step();
+
+    ExplicitState
+    state() const;
+    /// Restores a state() (of a run on the same lattice and loads): the
+    /// ghosts and positions follow from u.
+    void
+    set_state(const ExplicitState &s);
 
     const ExplicitTimings &
     timings() const

@@ -1,0 +1,113 @@
+// The checkpoint of a dynamic fracture run: its whole state in one HDF5 file
+// (io::Hdf5File), checkpoint_<step>.h5 in the output directory.
+//
+// Values are stored raw (doubles bit for bit) and keyed by the mesh, not by
+// rank-local numbers: a DoF by its vertex (the smallest coarse cell id x 4 +
+// local vertex of the cells around it) and component, a cell by its coarse
+// cell id, an external-work DoF by its DoF and load item. A restart on the
+// same ranks (the same partition) thus continues bit for bit; one on other
+// ranks gets every value back exactly, and only the order of later sums
+// changes (round-off). The file also holds a fingerprint of the mesh and the
+// input (io::restart_relevant_parameters), refused when they differ.
+#ifndef clbc_problems_checkpoint_h
+#define clbc_problems_checkpoint_h
+
+#include <clbc/fracture/crack_tracker.h>
+#include <clbc/io/vtu_series.h>
+#include <clbc/loads/dynamic_loads.h>
+#include <clbc/problems/simulation.h>
+#include <clbc/solvers/explicit_solver.h>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace clbc::problems
+{
+  /// A checkpoint refused on reading (missing, damaged, foreign, of another
+  /// mesh or input); the message names the file.
+  struct CheckpointError : std::invalid_argument
+  {
+    using std::invalid_argument::invalid_argument;
+  };
+
+  /// The run loop's own state (dynamic_fracture.cc).
+  struct RunState
+  {
+    double       dt = 0., dt_nominal = 0., min_dt = 0., stable_dt_initial = 0.;
+    double       K0 = 0., U0 = 0., energy_floor = 0.;
+    double       max_relative_residual = 0., max_work = 0.;
+    double       last_crack_row_area = -1., next_output_time = 0.;
+    unsigned int n_reductions = 0, n_outputs = 0, last_output_step = 0,
+                 last_series_step = 0;
+    bool warned_dt                = false;
+  };
+
+  /// A CSV series' columns and rows.
+  struct SeriesRows
+  {
+    std::vector<std::string>         columns;
+    std::vector<std::vector<double>> rows;
+  };
+
+  struct CheckpointData
+  {
+    solvers::ExplicitState              solver;
+    fracture::TrackerState              tracker;
+    RunState                            run;
+    std::vector<SeriesRows>             series; // energy, crack, probes
+    std::vector<io::VtuSeries::Records> vtu;    // rank 0's; empty without VTU
+  };
+
+  class DynamicCheckpoint
+  {
+  public:
+    /// The keys of this rank's DoFs, cells and work DoFs and the mesh's
+    /// fingerprint (collective). `parameters`: the run's
+    /// io::restart_relevant_parameters.
+    DynamicCheckpoint(const Simulation          &sim,
+                      const loads::DynamicLoads &loads,
+                      const std::string         &parameters);
+
+    /// Writes `data` to `directory`/checkpoint_<step>.h5 through a temporary
+    /// file and a rename, then removes all but the newest `keep` such files
+    /// (of steps up to this one). Collective; on failure (e.g. a full disk)
+    /// throws std::runtime_error on every rank, the earlier checkpoints
+    /// untouched. Returns the file's path.
+    std::string
+    write(const CheckpointData &data,
+          const std::string    &directory,
+          unsigned int          keep) const;
+
+    /// Reads a checkpoint of this mesh and input (collective); throws
+    /// CheckpointError naming the file. `same_partition` tells whether it
+    /// was written on these ranks with this partition (bit-for-bit restart).
+    CheckpointData
+    read(const std::string &path, bool &same_partition) const;
+
+  private:
+    const Simulation          &sim;
+    const loads::DynamicLoads &loads;
+    std::string                parameters;
+    std::uint64_t              mesh_fingerprint = 0;
+    std::vector<std::uint64_t> dof_keys;  // per owned DoF, local order
+    std::vector<std::uint64_t> cell_keys; // per flat cell
+    std::vector<std::uint64_t> work_keys; // per external-work DoF
+    std::uint64_t              layout_fingerprint = 0; // of this rank's keys
+  };
+
+  /// The file name of the checkpoint of step `step` in `directory`.
+  std::string
+  checkpoint_file_name(const std::string &directory, unsigned int step);
+
+  /// Refuses (CheckpointError on every rank) a checkpoint that is missing,
+  /// not an HDF5 file, not a clbc checkpoint, of another format version or
+  /// written with other input `parameters`; cheap, before the mesh is set up.
+  void
+  check_checkpoint_file(const std::string &path,
+                        const std::string &parameters,
+                        MPI_Comm           comm);
+} // namespace clbc::problems
+
+#endif

@@ -242,7 +242,8 @@ namespace clbc::app
           }
         else
           {
-            ok = problems::run_dynamic_fracture(sim, results, regression, restart);
+            ok =
+              problems::run_dynamic_fracture(sim, results, regression, restart);
             why_incomplete = results.value("stop_reason", std::string("stopped early"));
           }
         if (!prm.output.regression_file.empty())
@@ -254,7 +255,9 @@ namespace clbc::app
                                       });
           });
         const bool interrupted = results.value("interrupted", false);
-        write_summary(ok ? "completed" : interrupted ? "interrupted" : "incomplete"); // the last file
+        write_summary(ok          ? "completed" :
+                      interrupted ? "interrupted" :
+                                    "incomplete"); // the last file
         if (!ok)
           {
             exit_code = interrupted ? 3 : 2;

@@ -123,8 +123,8 @@ namespace clbc::fracture
   CrackTracker::state() const
   {
     TrackerState s;
-    s.first_time          = first_time;
-    s.facets              = local_facets;
+    s.first_time = first_time;
+    s.facets     = local_facets;
     s.history.assign(history.begin(), history.end());
     s.area                = area_;
     s.speed               = speed_;
@@ -143,7 +143,7 @@ namespace clbc::fracture
     AssertThrow(s.first_time.size() == first_time.size(),
                 ExcMessage("CrackTracker::set_state: the state is of another "
                            "lattice"));
-    first_time = s.first_time;
+    first_time   = s.first_time;
     local_facets = s.facets;
     history.assign(s.history.begin(), s.history.end());
     area_                = s.area;

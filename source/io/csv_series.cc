@@ -26,7 +26,8 @@ namespace clbc::io
   {
     for (const auto &r : new_rows)
       if (r.size() != columns.size())
-        throw std::logic_error("CsvSeries: row size differs from the columns of " + path);
+        throw std::logic_error(
+          "CsvSeries: row size differs from the columns of " + path);
     rows = new_rows;
   }
 

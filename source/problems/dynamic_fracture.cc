@@ -13,8 +13,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <iomanip>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <unistd.h>
@@ -47,6 +47,52 @@ namespace clbc::problems
       std::ostringstream m;
       m << "(" << p[0] << ", " << p[1] << ", " << p[2] << ") m";
       return m.str();
+    }
+
+    // The time step of a run from t = 0: the user's, checked against the
+    // initial state's bound, made to end exactly at the end time.
+    double
+    start_time_step(solvers::ExplicitSolver       &solver,
+                    const solvers::TimeParameters &tp,
+                    ConditionalOStream            &log,
+                    solvers::StableStep           &initial,
+                    unsigned int                  &n_steps_total)
+    {
+      initial   = solver.stable_time_step();
+      double dt = tp.time_step;
+      if (dt == 0. ||
+          (tp.limit_to_stable && dt > tp.safety_factor * initial.dt))
+        {
+          if (dt > 0.)
+            log << "  'Time/Time step' " << dt << " s reduced to "
+                << tp.safety_factor << " x the stable estimate " << initial.dt
+                << " s ('Time/Limit to stable estimate')" << std::endl;
+          dt = tp.safety_factor * initial.dt;
+        }
+      else if (dt > tp.safety_factor * initial.dt)
+        {
+          std::ostringstream m;
+          m << "entry 'Time/Time step' = " << dt << " s is above the stable "
+            << "estimate of the initial state: " << tp.safety_factor
+            << " ('Time/Safety factor') x " << initial.dt
+            << " s = " << tp.safety_factor * initial.dt
+            << " s, set by the cell at " << describe_point(initial.worst_cell)
+            << " (material id " << initial.worst_material
+            << "); choose a step at most that, or 0 for it";
+          if (!tp.allow_unstable)
+            throw std::invalid_argument(
+              m.str() +
+              " ('Time/Limit to stable estimate' takes the estimate instead, "
+              "'Time/Allow unstable time step' runs it anyway)");
+          log << "  warning: " << m.str() << std::endl;
+        }
+      // equal steps that end exactly at the end time
+      n_steps_total =
+        static_cast<unsigned int>(std::ceil(tp.end_time / dt * (1. - 1e-12)));
+      dt = tp.end_time / n_steps_total;
+      solver.set_time_step(dt);
+      solver.initialize();
+      return dt;
     }
   } // namespace
 
@@ -92,13 +138,12 @@ namespace clbc::problems
                                  "another partition: continues to round-off")
             << ")" << std::endl;
         if (restored.solver.t > tp.end_time * (1. + 1e-12))
-          throw CheckpointError("entry 'Time/End time' = " +
-                                fixed_format("%g", tp.end_time) +
-                                " s is before the time of checkpoint '" +
-                                restart.restart_file + "', " +
-                                fixed_format("%g", restored.solver.t) + " s");
-        results["restarted_from"]     = restart.restart_file;
-        results["restarted_at_step"]  = restored.solver.n_steps;
+          throw CheckpointError(
+            "entry 'Time/End time' = " + fixed_format("%g", tp.end_time) +
+            " s is before the time of checkpoint '" + restart.restart_file +
+            "', " + fixed_format("%g", restored.solver.t) + " s");
+        results["restarted_from"]    = restart.restart_file;
+        results["restarted_at_step"] = restored.solver.n_steps;
       }
     else
       {
@@ -106,7 +151,6 @@ namespace clbc::problems
         results["restarted_at_step"] = nullptr;
       }
 
-    // the time step: the user's, checked against the initial state's bound
     solvers::ExplicitSolver solver(*sim.lattice,
                                    loads,
                                    tp.time_step > 0. ? tp.time_step : 1e-12);
@@ -125,41 +169,7 @@ namespace clbc::problems
             std::max(tp.end_time - solver.time(), 0.) / dt * (1. - 1e-12)));
       }
     else
-      {
-    initial = solver.stable_time_step();
-    if (dt == 0. || (tp.limit_to_stable && dt > tp.safety_factor * initial.dt))
-      {
-        if (dt > 0.)
-          log << "  'Time/Time step' " << dt << " s reduced to "
-              << tp.safety_factor << " x the stable estimate "
-              << initial.dt << " s ('Time/Limit to stable estimate')"
-              << std::endl;
-        dt = tp.safety_factor * initial.dt;
-      }
-    else if (dt > tp.safety_factor * initial.dt)
-      {
-        std::ostringstream m;
-        m << "entry 'Time/Time step' = " << dt << " s is above the stable "
-          << "estimate of the initial state: " << tp.safety_factor
-          << " ('Time/Safety factor') x " << initial.dt << " s = "
-          << tp.safety_factor * initial.dt << " s, set by the cell at "
-          << describe_point(initial.worst_cell) << " (material id "
-          << initial.worst_material
-          << "); choose a step at most that, or 0 for it";
-        if (!tp.allow_unstable)
-          throw std::invalid_argument(
-            m.str() +
-            " ('Time/Limit to stable estimate' takes the estimate instead, "
-            "'Time/Allow unstable time step' runs it anyway)");
-        log << "  warning: " << m.str() << std::endl;
-      }
-    // equal steps that end exactly at the end time
-    n_steps_total =
-      static_cast<unsigned int>(std::ceil(tp.end_time / dt * (1. - 1e-12)));
-    dt = tp.end_time / n_steps_total;
-    solver.set_time_step(dt);
-    solver.initialize();
-      }
+      dt = start_time_step(solver, tp, log, initial, n_steps_total);
     const double n_cells = sim.mesh_info.n_cells;
     log << "  time step " << dt << " s (stable estimate " << initial.dt
         << " s), " << n_steps_total << " steps to " << tp.end_time << " s"
@@ -265,8 +275,8 @@ namespace clbc::problems
     const double energy_floor =
       restarting ? restored.run.energy_floor :
                    1e-12 * Utilities::MPI::sum(bond_energy_scale, comm);
-    double max_relative_residual = restored.run.max_relative_residual;
-    double max_work              = restored.run.max_work;
+    double       max_relative_residual = restored.run.max_relative_residual;
+    double       max_work              = restored.run.max_work;
     auto         energy_row = [&]() {
       const double K = solver.kinetic_energy(), U = solver.strain_energy(),
                    W = solver.external_work();
@@ -303,12 +313,14 @@ namespace clbc::problems
         // the series and records as they were at the checkpoint: the files
         // are rewritten from them, later rows of the earlier run dropped
         tracker.set_state(restored.tracker);
-        std::vector<io::CsvSeries *> series{&energy_csv, &crack_csv, &probe_csv};
+        std::vector<io::CsvSeries *> series{&energy_csv,
+                                            &crack_csv,
+                                            &probe_csv};
         if (restored.series.size() != series.size())
-          throw CheckpointError("checkpoint '" + restart.restart_file +
-                                "' holds " + std::to_string(restored.series.size()) +
-                                " CSV series, expected " +
-                                std::to_string(series.size()));
+          throw CheckpointError(
+            "checkpoint '" + restart.restart_file + "' holds " +
+            std::to_string(restored.series.size()) + " CSV series, expected " +
+            std::to_string(series.size()));
         for (unsigned int k = 0; k < series.size(); ++k)
           {
             if (restored.series[k].columns != series[k]->column_names())
@@ -332,36 +344,35 @@ namespace clbc::problems
     const unsigned int check  = prm.fracture.check_interval;
     const unsigned int vtu_steps =
       prm.output.output_time_interval > 0. ? 0 : prm.output.vtu_interval;
-    const double dt_nominal = restarting ? restored.run.dt_nominal : dt;
-    double       min_dt     = restarting ? restored.run.min_dt : dt;
-    unsigned int n_reductions = restored.run.n_reductions;
-    double       next_output_time = restarting ?
-                                      restored.run.next_output_time :
-                                      prm.output.output_time_interval;
+    const double dt_nominal       = restarting ? restored.run.dt_nominal : dt;
+    double       min_dt           = restarting ? restored.run.min_dt : dt;
+    unsigned int n_reductions     = restored.run.n_reductions;
+    double       next_output_time = restarting ? restored.run.next_output_time :
+                                                 prm.output.output_time_interval;
     std::string  stop_reason;
-    unsigned int last_series_step = restored.run.last_series_step;
-    bool         warned_dt        = restored.run.warned_dt;
-    double       fracture_s       = 0.;
-    output_time                   = 0.; // of the loop only
-    const auto   loop_start       = Clock::now();
-    auto         last_progress    = loop_start;
-    double       last_progress_t  = solver.time();
-    const unsigned int first_step = solver.step_number();
-    unsigned int last_progress_step = first_step;
-    const double t_end              = tp.end_time;
+    unsigned int last_series_step         = restored.run.last_series_step;
+    bool         warned_dt                = restored.run.warned_dt;
+    double       fracture_s               = 0.;
+    output_time                           = 0.; // of the loop only
+    const auto         loop_start         = Clock::now();
+    auto               last_progress      = loop_start;
+    double             last_progress_t    = solver.time();
+    const unsigned int first_step         = solver.step_number();
+    unsigned int       last_progress_step = first_step;
+    const double       t_end              = tp.end_time;
 
     // Checkpoints: every 'Every steps', every 'Every wall seconds' (rank 0's
     // clock decides) and at a stop signal to any rank: one collective per
     // step tells every rank.
-    const auto        &cp = prm.checkpoint;
-    io::StopSignals    stop_signals;
-    auto               last_checkpoint_clock = loop_start;
-    unsigned int       n_checkpoints         = 0;
-    std::string        last_checkpoint;
-    double             checkpoint_s = 0.;
-    int                stop_signal  = 0;
-    const bool         root = Utilities::MPI::this_mpi_process(comm) == 0;
-    auto write_checkpoint = [&]() {
+    const auto     &cp = prm.checkpoint;
+    io::StopSignals stop_signals;
+    auto            last_checkpoint_clock = loop_start;
+    unsigned int    n_checkpoints         = 0;
+    std::string     last_checkpoint;
+    double          checkpoint_s = 0.;
+    int             stop_signal  = 0;
+    const bool      root         = Utilities::MPI::this_mpi_process(comm) == 0;
+    auto            write_checkpoint = [&]() {
       const auto     t0 = Clock::now();
       CheckpointData d;
       d.solver  = solver.state();
@@ -385,14 +396,16 @@ namespace clbc::problems
       for (const io::CsvSeries *c : {&energy_csv, &crack_csv, &probe_csv})
         d.series.push_back({c->column_names(), c->all_rows()});
       if (vtu)
-        d.vtu = {vtu->vtu_series().records(), crack_vtu->vtu_series().records()};
+        d.vtu = {vtu->vtu_series().records(),
+                 crack_vtu->vtu_series().records()};
       last_checkpoint = checkpoint.write(d, prm.output.directory, cp.keep);
       ++n_checkpoints;
       last_checkpoint_clock = Clock::now();
       checkpoint_s += seconds_since(t0);
       if (prm.output.verbosity >= 2 || stop_signals.received() != 0)
         log << "  step " << solver.step_number() << ": checkpoint "
-            << last_checkpoint << " (" << seconds_since(t0) << " s)" << std::endl;
+            << last_checkpoint << " (" << seconds_since(t0) << " s)"
+            << std::endl;
     };
     log << "  SIGTERM or SIGINT to a clbc process (rank 0: pid " << ::getpid()
         << ") writes a checkpoint at the next step and stops" << std::endl;
@@ -548,12 +561,12 @@ namespace clbc::problems
         if (due[2] && !last)
           {
             stop_signal = due[2];
-            stop_reason = std::string("stopped by ") +
-                          io::StopSignals::name(stop_signal) + " at step " +
-                          std::to_string(step) + ", t = " +
-                          fixed_format("%.6e", t) + " s; the state is in " +
-                          last_checkpoint + ": continue with clbc --restart " +
-                          last_checkpoint + " and the same input";
+            stop_reason =
+              std::string("stopped by ") + io::StopSignals::name(stop_signal) +
+              " at step " + std::to_string(step) +
+              ", t = " + fixed_format("%.6e", t) + " s; the state is in " +
+              last_checkpoint + ": continue with clbc --restart " +
+              last_checkpoint + " and the same input";
             break;
           }
       }
@@ -587,7 +600,7 @@ namespace clbc::problems
 
     // results
     const unsigned int steps   = solver.step_number();
-    const unsigned int steps_here = steps - first_step;
+    const unsigned int steps_here        = steps - first_step;
     const double       n_ranks = Utilities::MPI::n_mpi_processes(comm);
     const auto        &tm      = solver.timings();
     results["time_step"]                 = dt_nominal;
@@ -644,7 +657,7 @@ namespace clbc::problems
     times["stability_checks_s"] = tm.stability;
     times["fracture_s"]      = fracture_s;
     times["output_s"]        = output_time;
-    times["checkpoint_s"]    = checkpoint_s;
+    times["checkpoint_s"]       = checkpoint_s;
     times["loop_s"]          = loop_s;
 
     regression.emplace_back("n_time_steps", std::to_string(steps));
@@ -653,8 +666,9 @@ namespace clbc::problems
         << results["ns_per_cell_step"].get<double>()
         << " ns per cell-step and core, output excluded); crack "
         << (tracker.initiated() ?
-              "initiated at t = " + fixed_format("%.4e", tracker.initiation_time()) +
-                " s at " + describe_point(tracker.initiation_position()) :
+              "initiated at t = " +
+                fixed_format("%.4e", tracker.initiation_time()) + " s at " +
+                describe_point(tracker.initiation_position()) :
               std::string("not initiated"))
         << "; final crack area " << tracker.area() << " m^2, max speed "
         << tracker.max_speed() << " m/s (" << tracker.max_speed() / c_R

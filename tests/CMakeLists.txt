@@ -50,6 +50,14 @@ foreach(case ${CLBC_BAD_INPUT_CASES})
   clbc_add_python_test(bad_input.${case} bad_input/check_bad_input.py --case ${case})
 endforeach()
 
+# refused restarts and checkpoints that cannot be written (cases listed in the script)
+execute_process(COMMAND ${CLBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/check_bad_checkpoint.py --list
+  OUTPUT_VARIABLE CLBC_BAD_CHECKPOINT_CASES OUTPUT_STRIP_TRAILING_WHITESPACE)
+string(REPLACE "\n" ";" CLBC_BAD_CHECKPOINT_CASES "${CLBC_BAD_CHECKPOINT_CASES}")
+foreach(case ${CLBC_BAD_CHECKPOINT_CASES})
+  clbc_add_python_test(bad_input.${case} bad_input/check_bad_checkpoint.py --case ${case})
+endforeach()
+
 # doc/parameters.md is generated from the declarations: it must be current.
 add_test(NAME doc.parameter_reference_is_current
   COMMAND ${CLBC_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/make_parameter_reference.py

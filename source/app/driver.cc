@@ -14,6 +14,7 @@
 #include <deal.II/base/utilities.h>
 
 #include <chrono>
+#include <csignal>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -87,6 +88,9 @@ namespace clbc::app
     ParameterHandler handler;
     problems::Parameters prm;
     problems::Parameters::declare_parameters(handler);
+    // A file size limit (ulimit -f) makes writes fail with EFBIG, reported
+    // like a full disk, instead of killing the process without a word.
+    std::signal(SIGXFSZ, SIG_IGN);
 
     try
       {
@@ -164,6 +168,7 @@ namespace clbc::app
                 prm.problem.type + "'");
             problems::check_checkpoint_file(cl.restart_file,
                                             restart.parameters,
+                                            prm.time.end_time,
                                             comm);
             restart.restart_file = cl.restart_file;
           }

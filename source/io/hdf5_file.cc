@@ -104,6 +104,10 @@ namespace clbc::io
     if (file >= 0)
       {
         check(H5Fclose(file), "closing (flushing) the file failed");
+        // a close that failed (a full disk) may leave the id open
+        for (int attempt = 0; attempt < 4 && H5Iis_valid(file) > 0; ++attempt)
+          H5Fclose(file);
+        H5Eclear2(H5E_DEFAULT);
         file = -1;
       }
     return agreed_error();

@@ -333,6 +333,36 @@ namespace clbc::problems
     const std::string  path = checkpoint_file_name(directory, step);
     const std::string  tmp  = path + ".tmp";
     std::string        error;
+
+    // Room for the file first: HDF5 1.10 survives a write that fails for a
+    // full disk, but not the clean-up of that file at MPI_Finalize. The raw
+    // data (8 bytes a value) plus room for HDF5's own records.
+    std::uint64_t values = dof_keys.size() * 4 + work_keys.size() * 3 +
+                           cell_keys.size() * 2 +
+                           data.tracker.facets.size() * (facet_width + 1) + 3;
+    for (const auto &c : data.series)
+      values += c.rows.size() * c.columns.size();
+    for (const auto &records : data.vtu)
+      for (const auto &r : records)
+        values += 1 + r.second.size() / 8 + 1;
+    const std::uint64_t bytes =
+      8 * Utilities::MPI::sum(values, comm) + parameters.size() + (1 << 20);
+    io::on_root(comm, [&]() {
+      const std::string probe = tmp + ".space";
+      const int         fd    = ::open(probe.c_str(), O_CREAT | O_WRONLY, 0644);
+      const int         e = fd < 0 ? errno : ::posix_fallocate(fd, 0, bytes);
+      if (fd >= 0)
+        ::close(fd);
+      std::error_code ec;
+      std::filesystem::remove(probe, ec);
+      if (e != 0)
+        throw std::runtime_error("writing checkpoint '" + path +
+                                 "' failed: no room for its " +
+                                 std::to_string(bytes) + " bytes (" +
+                                 std::strerror(e) +
+                                 "); the earlier checkpoints are kept");
+    });
+
     {
       io::Hdf5File f(tmp, io::Hdf5File::Mode::create, comm);
       f.write("format", format_name);
@@ -690,6 +720,7 @@ namespace clbc::problems
   void
   check_checkpoint_file(const std::string &path,
                         const std::string &parameters,
+                        const double       end_time,
                         const MPI_Comm     comm)
   {
     std::string refused;
@@ -707,6 +738,19 @@ namespace clbc::problems
           {
             io::Hdf5File f(path, io::Hdf5File::Mode::read, MPI_COMM_SELF);
             refused = check_header(f, path, parameters);
+            const double t = f.read_double("time");
+            if (refused.empty() && f.error().empty() &&
+                t > end_time * (1. + 1e-12))
+              {
+                char text[128];
+                std::snprintf(text,
+                              sizeof(text),
+                              "entry 'Time/End time' = %g s is before the "
+                              "time of checkpoint '",
+                              end_time);
+                refused = text + path + "', " + std::to_string(t) +
+                          " s: a restart runs on from there";
+              }
             f.close();
           }
       }

@@ -137,11 +137,6 @@ namespace clbc::problems
             << (same_partition ? "the same partition: continues bit for bit" :
                                  "another partition: continues to round-off")
             << ")" << std::endl;
-        if (restored.solver.t > tp.end_time * (1. + 1e-12))
-          throw CheckpointError(
-            "entry 'Time/End time' = " + fixed_format("%g", tp.end_time) +
-            " s is before the time of checkpoint '" + restart.restart_file +
-            "', " + fixed_format("%g", restored.solver.t) + " s");
         results["restarted_from"]    = restart.restart_file;
         results["restarted_at_step"] = restored.solver.n_steps;
       }

@@ -102,11 +102,13 @@ namespace clbc::problems
   checkpoint_file_name(const std::string &directory, unsigned int step);
 
   /// Refuses (CheckpointError on every rank) a checkpoint that is missing,
-  /// not an HDF5 file, not a clbc checkpoint, of another format version or
-  /// written with other input `parameters`; cheap, before the mesh is set up.
+  /// not an HDF5 file, not a clbc checkpoint, of another format version,
+  /// written with other input `parameters` or at a time after `end_time`;
+  /// cheap, before the mesh is set up.
   void
   check_checkpoint_file(const std::string &path,
                         const std::string &parameters,
+                        double             end_time,
                         MPI_Comm           comm);
 } // namespace clbc::problems
 

@@ -10,7 +10,7 @@ build="${CLBC_BUILD_DIR:-$here/build}"
 mode="${1:-run}"
 
 packages=(build-essential cmake git libdeal.ii-dev gmsh numdiff openmpi-bin
-          python3 python3-vtk9 python3-numpy python3-matplotlib libgtest-dev
+          python3 python3-vtk9 python3-numpy python3-matplotlib python3-h5py libgtest-dev
           libbenchmark-dev nlohmann-json3-dev ccache)
 missing=()
 for p in "${packages[@]}"; do

@@ -356,11 +356,10 @@ namespace clbc::problems
       std::error_code ec;
       std::filesystem::remove(probe, ec);
       if (e != 0)
-        throw std::runtime_error("writing checkpoint '" + path +
-                                 "' failed: no room for its " +
-                                 std::to_string(bytes) + " bytes (" +
-                                 std::strerror(e) +
-                                 "); the earlier checkpoints are kept");
+        throw std::runtime_error(
+          "writing checkpoint '" + path + "' failed: no room for its " +
+          std::to_string(bytes) + " bytes (" + std::strerror(e) +
+          "); the earlier checkpoints are kept");
     });
 
     {
@@ -737,7 +736,7 @@ namespace clbc::problems
         else
           {
             io::Hdf5File f(path, io::Hdf5File::Mode::read, MPI_COMM_SELF);
-            refused = check_header(f, path, parameters);
+            refused        = check_header(f, path, parameters);
             const double t = f.read_double("time");
             if (refused.empty() && f.error().empty() &&
                 t > end_time * (1. + 1e-12))

@@ -6,6 +6,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <sstream>
+#include <stdexcept>
 
 
 namespace clbc::io
@@ -29,6 +30,83 @@ namespace clbc::io
       o << "          <DataItem Dimensions=\"" << dimensions
         << "\" NumberType=\"" << number_type << "\" Precision=\"" << precision
         << "\" Format=\"HDF\">" << file << ":/" << name << "</DataItem>\n";
+    }
+
+    // Rank 0's part of a step: the gathered facets `all` to the HDF5 file
+    // `tmp` (to be published as `file`), unless there are none; returns the
+    // step's <Grid>. Throws std::runtime_error.
+    std::string
+    write_facets(const std::vector<double> &all,
+                 const std::string         &file,
+                 const std::string         &tmp,
+                 const double               time,
+                 bool                      &written)
+    {
+      // XDMF Mixed topology: per cell its type (4 triangle, 5
+      // quadrilateral) and its vertices, here each facet's own
+      std::vector<double>        x, fields[3];
+      std::vector<std::uint32_t> conn;
+      for (std::size_t f = 0; f < all.size(); f += facet_size)
+        {
+          const int n = all[f];
+          conn.push_back(n == 3 ? 4 : 5);
+          for (int v = 0; v < n; ++v)
+            {
+              conn.push_back(x.size() / 3);
+              for (int c = 0; c < 3; ++c)
+                x.push_back(all[f + 1 + 3 * v + c]);
+            }
+          for (int k = 0; k < 3; ++k)
+            fields[k].push_back(all[f + 13 + k]);
+        }
+      const std::size_t  n_facets = fields[0].size();
+      std::ostringstream o;
+      o.precision(17);
+      o << "      <Grid Name=\"crack_surface\" GridType=\"Uniform\">\n"
+        << "        <Time Value=\"" << time << "\"/>\n"
+        << "        <Geometry GeometryType=\"XYZ\">\n";
+      if (n_facets == 0)
+        {
+          // ParaView's XDMF 2 reader fails on an empty geometry: one unused
+          // point, inline, and no file
+          o << "          <DataItem Dimensions=\"1 3\" NumberType=\"Float\" "
+               "Precision=\"8\" Format=\"XML\">0 0 0</DataItem>\n"
+            << "        </Geometry>\n"
+            << "        <Topology TopologyType=\"Mixed\" NumberOfElements=\"0\"/>\n"
+            << "      </Grid>\n";
+          return o.str();
+        }
+      const std::vector<std::string> names{"time_appeared", "damage", "area"};
+      {
+        Hdf5File h5(tmp, Hdf5File::Mode::create, MPI_COMM_SELF);
+        written = true; // (a temporary to remove, whatever happens)
+        h5.write_rows("nodes", x, 3);
+        h5.write_rows("cells", conn, 1);
+        for (int k = 0; k < 3; ++k)
+          h5.write_rows(names[k], fields[k], 1);
+        const std::string error = h5.close();
+        if (!error.empty())
+          throw std::runtime_error(error);
+      }
+
+      // Hdf5File's tables are two-dimensional: n x 1 for the lists
+      data_item(
+        o, std::to_string(x.size() / 3) + " 3", "Float", 8, file, "nodes");
+      o << "        </Geometry>\n"
+        << "        <Topology TopologyType=\"Mixed\" NumberOfElements=\""
+        << n_facets << "\">\n";
+      data_item(
+        o, std::to_string(conn.size()) + " 1", "UInt", 4, file, "cells");
+      o << "        </Topology>\n";
+      for (const auto &name : names)
+        {
+          o << "        <Attribute Name=\"" << name
+            << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n";
+          data_item(o, std::to_string(n_facets) + " 1", "Float", 8, file, name);
+          o << "        </Attribute>\n";
+        }
+      o << "      </Grid>\n";
+      return o.str();
     }
   } // namespace
 
@@ -164,69 +242,23 @@ namespace clbc::io
                 comm);
 
     const std::string file = xdmf->h5_file(step);
-    std::string       grid;
-    on_root(comm, [&]() {
-      // XDMF Mixed topology: per cell its type (4 triangle, 5
-      // quadrilateral) and its vertices, here each facet's own
-      H5Dataset nodes{"nodes", 3, std::vector<double>()},
-        cells{"cells", 1, std::vector<std::uint32_t>()};
-      std::vector<double> fields[3];
-      auto               &x    = std::get<0>(nodes.data);
-      auto               &conn = std::get<1>(cells.data);
-      for (std::size_t f = 0; f < all.size(); f += facet_size)
+    const std::string path = xdmf->path(file);
+    std::string       grid, error;
+    bool              written = false;
+    if (rank == 0)
+      try
         {
-          const int n = all[f];
-          conn.push_back(n == 3 ? 4 : 5);
-          for (int v = 0; v < n; ++v)
-            {
-              conn.push_back(x.size() / 3);
-              for (int c = 0; c < 3; ++c)
-                x.push_back(all[f + 1 + 3 * v + c]);
-            }
-          for (int k = 0; k < 3; ++k)
-            fields[k].push_back(all[f + 13 + k]);
+          grid = write_facets(all, file, path + ".tmp", time, written);
         }
-      const std::size_t  n_facets = fields[0].size();
-      std::ostringstream o;
-      o.precision(17);
-      o << "      <Grid Name=\"crack_surface\" GridType=\"Uniform\">\n"
-        << "        <Time Value=\"" << time << "\"/>\n"
-        << "        <Geometry GeometryType=\"XYZ\">\n";
-      if (n_facets == 0)
+      catch (const std::exception &e)
         {
-          // ParaView's XDMF 2 reader fails on an empty geometry: one unused
-          // point, inline, and no file
-          o << "          <DataItem Dimensions=\"1 3\" NumberType=\"Float\" "
-               "Precision=\"8\" Format=\"XML\">0 0 0</DataItem>\n"
-            << "        </Geometry>\n"
-            << "        <Topology TopologyType=\"Mixed\" NumberOfElements=\"0\"/>\n"
-            << "      </Grid>\n";
-          grid = o.str();
-          return;
+          error = "cannot write file '" + path + "': " + e.what();
         }
-      const std::vector<std::string> names{"time_appeared", "damage", "area"};
-      std::vector<H5Dataset>         datasets{nodes, cells};
-      for (int k = 0; k < 3; ++k)
-        datasets.push_back(H5Dataset{names[k], 1, fields[k]});
-      write_hdf5_file(xdmf->path(file), datasets);
-
-      data_item(
-        o, std::to_string(x.size() / 3) + " 3", "Float", 8, file, "nodes");
-      o << "        </Geometry>\n"
-        << "        <Topology TopologyType=\"Mixed\" NumberOfElements=\""
-        << n_facets << "\">\n";
-      data_item(o, std::to_string(conn.size()), "UInt", 4, file, "cells");
-      o << "        </Topology>\n";
-      for (const auto &name : names)
-        {
-          o << "        <Attribute Name=\"" << name
-            << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n";
-          data_item(o, std::to_string(n_facets), "Float", 8, file, name);
-          o << "        </Attribute>\n";
-        }
-      o << "      </Grid>\n";
-      grid = o.str();
-    });
+    // whole or not at all; a failure is every rank's
+    publish_on_root(comm,
+                    written ? std::vector<std::string>{path} :
+                              std::vector<std::string>(),
+                    error);
     xdmf->add(grid);
   }
 } // namespace clbc::io

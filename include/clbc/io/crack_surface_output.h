@@ -45,6 +45,13 @@ namespace clbc::io
     void
     finish();
 
+    /// The VTU series (nullptr without VTU), for checkpoints.
+    VtuSeries *
+    vtu_series()
+    {
+      return vtu.get();
+    }
+
   private:
     void
     write_vtu(const std::vector<fracture::Facet> &facets,

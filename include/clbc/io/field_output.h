@@ -47,6 +47,13 @@ namespace clbc::io
     void
     finish();
 
+    /// The VTU series (nullptr without VTU), for checkpoints.
+    VtuSeries *
+    vtu_series()
+    {
+      return vtu.get();
+    }
+
   private:
     template <class VectorType>
     void

@@ -53,6 +53,21 @@ namespace clbc::io
     void
     finish();
 
+    /// The steps listed in the .pvd so far (rank 0; empty elsewhere): time
+    /// and record file, for checkpoints.
+    using Records = std::vector<std::pair<double, std::string>>;
+    const Records &
+    records() const
+    {
+      return series;
+    }
+    /// Replaces them (the .pvd is rewritten at the next step).
+    void
+    set_records(const Records &r)
+    {
+      series = r;
+    }
+
   private:
     struct Pending
     {

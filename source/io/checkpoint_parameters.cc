@@ -18,7 +18,7 @@ namespace clbc::io
       Integer(0),
       "Dynamic problems: write the whole state of the run (displacements, "
       "velocities, accelerations, time, time step, crack bookkeeping, the CSV "
-      "rows and VTU records so far) to checkpoint_<step>.h5 in "
+      "rows and VTU and XDMF records so far) to checkpoint_<step>.h5 in "
       "'Output/Directory' every this many time steps; 0: off. 'clbc --restart "
       "FILE input.prm' continues from such a file. SIGTERM or SIGINT always "
       "write one at the next step and end the run (exit code 3).");

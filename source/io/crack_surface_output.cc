@@ -114,32 +114,18 @@ namespace clbc::io
                                          MPI_Comm                comm,
                                          const bool              background)
     : comm(comm)
-  {
-    if (prm.format_vtu)
-      vtu = std::make_unique<VtuSeries>(prm.directory,
-                                        "crack_surface",
-                                        comm,
-                                        background);
-    if (prm.format_hdf5)
-      xdmf = std::make_unique<XdmfSeries>(prm.directory, "crack_surface", comm);
-  }
+    , series(prm, "crack_surface", comm, background)
+  {}
 
   void
   CrackSurfaceOutput::write(const std::vector<fracture::Facet> &facets,
                             const unsigned int                  step,
                             const double                        time)
   {
-    if (xdmf)
+    if (series.xdmf)
       write_hdf5(facets, step, time);
-    if (vtu)
+    if (series.vtu)
       write_vtu(facets, step, time);
-  }
-
-  void
-  CrackSurfaceOutput::finish()
-  {
-    if (vtu)
-      vtu->finish();
   }
 
   void
@@ -192,7 +178,7 @@ namespace clbc::io
                  std::string,
                  DataComponentInterpretation::DataComponentInterpretation>>;
     // the writers own their data: they may run after this returns
-    vtu->write(
+    series.vtu->write(
       step,
       time,
       [patches, names, flags](std::ostream &o) {
@@ -241,8 +227,8 @@ namespace clbc::io
                 0,
                 comm);
 
-    const std::string file = xdmf->h5_file(step);
-    const std::string path = xdmf->path(file);
+    const std::string file = series.xdmf->h5_file(step);
+    const std::string path = series.xdmf->path(file);
     std::string       grid, error;
     bool              written = false;
     if (rank == 0)
@@ -259,6 +245,6 @@ namespace clbc::io
                     written ? std::vector<std::string>{path} :
                               std::vector<std::string>(),
                     error);
-    xdmf->add(grid);
+    series.xdmf->add(grid);
   }
 } // namespace clbc::io

@@ -7,6 +7,7 @@
 #include <deal.II/fe/mapping_fe.h>
 #include <deal.II/numerics/data_out.h>
 
+#include <cstdio>
 #include <sstream>
 
 
@@ -52,15 +53,8 @@ namespace clbc::io
                            MPI_Comm                comm,
                            const bool              background)
     : comm(comm)
-  {
-    if (prm.format_vtu)
-      vtu = std::make_unique<VtuSeries>(prm.directory,
-                                        "solution",
-                                        comm,
-                                        background);
-    if (prm.format_hdf5)
-      xdmf = std::make_unique<XdmfSeries>(prm.directory, "solution", comm);
-  }
+    , series(prm, "solution", comm, background)
+  {}
 
   void
   FieldOutput::write(const lattice::Lattice &lat,
@@ -81,11 +75,24 @@ namespace clbc::io
     write_step(lat, u, &v, step, time);
   }
 
-  void
-  FieldOutput::finish()
+  OutputRecords
+  FieldOutput::records()
   {
-    if (vtu)
-      vtu->finish();
+    OutputRecords r = series.records();
+    if (series.xdmf)
+      r.mesh_file = mesh_file;
+    return r;
+  }
+
+  void
+  FieldOutput::restore(const OutputRecords &r, const bool same_partition)
+  {
+    series.restore(r);
+    if (series.xdmf)
+      {
+        mesh_file     = same_partition ? r.mesh_file : std::string();
+        numbered_mesh = !same_partition && !r.mesh_file.empty();
+      }
   }
 
   template <class VectorType>
@@ -139,7 +146,7 @@ namespace clbc::io
     const MappingFE<3> mapping(FE_SimplexP<3>(1));
     data_out.build_patches(mapping, 1);
 
-    if (xdmf)
+    if (series.xdmf)
       {
         // Each cell keeps its own copies of its vertices (no filtering of
         // duplicates): deal.II writes cell data as vertex data, and merging
@@ -148,27 +155,32 @@ namespace clbc::io
         DataOutBase::DataOutFilter filter(
           DataOutBase::DataOutFilterFlags(false, true));
         data_out.write_filtered_data(filter);
-        const bool        write_mesh = mesh_file.empty();
-        const std::string mesh       = "hdf5/solution_mesh.h5";
-        const std::string file       = xdmf->h5_file(step);
+        const bool write_mesh = mesh_file.empty();
+        char       number[16] = "";
+        if (numbered_mesh)
+          std::snprintf(number, sizeof(number), "_%05u", step);
+        const std::string mesh =
+          "hdf5/solution_mesh" + std::string(number) + ".h5";
+        const std::string file = series.xdmf->h5_file(step);
         std::string       error;
         try
           {
             data_out.write_hdf5_parallel(filter,
                                          write_mesh,
-                                         xdmf->path(mesh) + ".tmp",
-                                         xdmf->path(file) + ".tmp",
+                                         series.xdmf->path(mesh) + ".tmp",
+                                         series.xdmf->path(file) + ".tmp",
                                          comm);
           }
         catch (const std::exception &e)
           {
-            error = "cannot write file '" + xdmf->path(file) + "': " + e.what();
+            error = "cannot write file '" + series.xdmf->path(file) +
+                    "': " + e.what();
           }
         // the mesh first: a step is never published without its mesh
         std::vector<std::string> written;
         if (write_mesh)
-          written.push_back(xdmf->path(mesh));
-        written.push_back(xdmf->path(file));
+          written.push_back(series.xdmf->path(mesh));
+        written.push_back(series.xdmf->path(file));
         publish_on_root(comm, written, error);
         if (write_mesh)
           mesh_file = mesh;
@@ -186,14 +198,14 @@ namespace clbc::io
             t << "<Time Value=\"" << time;
             grid.replace(begin, end - begin, t.str());
           }
-        xdmf->add(grid);
+        series.xdmf->add(grid);
       }
 
-    if (vtu)
+    if (series.vtu)
       {
         const auto                  s = data_out.take_snapshot();
         const DataOutBase::VtkFlags flags; // DataOut's default
-        vtu->write(
+        series.vtu->write(
           step,
           time,
           [s, flags](std::ostream &o) {

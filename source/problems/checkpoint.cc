@@ -342,9 +342,13 @@ namespace clbc::problems
                            data.tracker.facets.size() * (facet_width + 1) + 3;
     for (const auto &c : data.series)
       values += c.rows.size() * c.columns.size();
-    for (const auto &records : data.vtu)
-      for (const auto &r : records)
-        values += 1 + r.second.size() / 8 + 1;
+    for (const auto &records : data.outputs)
+      {
+        for (const auto &r : records.vtu)
+          values += 1 + r.second.size() / 8 + 1;
+        for (const auto &grid : records.xdmf)
+          values += grid.size() / 8 + 1;
+      }
     const std::uint64_t bytes =
       8 * Utilities::MPI::sum(values, comm) + parameters.size() + (1 << 20);
     io::on_root(comm, [&]() {
@@ -464,10 +468,11 @@ namespace clbc::problems
           f.write(g + "/columns", join(c.columns, ','));
           f.write_table(g + "/rows", rows, c.columns.size());
         }
-      f.write("n_vtu_series", std::uint64_t(data.vtu.size()));
-      for (std::size_t k = 0; k < data.vtu.size(); ++k)
+      f.write("n_output_series", std::uint64_t(data.outputs.size()));
+      for (std::size_t k = 0; k < data.outputs.size(); ++k)
         {
-          const auto records = Utilities::MPI::broadcast(comm, data.vtu[k], 0);
+          const auto &o       = data.outputs[k];
+          const auto  records = Utilities::MPI::broadcast(comm, o.vtu, 0);
           std::vector<double>      times;
           std::vector<std::string> files;
           for (const auto &[time, file] : records)
@@ -475,6 +480,12 @@ namespace clbc::problems
           const std::string g = "vtu/" + std::to_string(k);
           f.write_table(g + "/times", times, 1);
           f.write(g + "/files", join(files, '\n'));
+          // the .xdmf's <Grid> elements (XML: no NUL in them)
+          const std::string x = "xdmf/" + std::to_string(k);
+          f.write(x + "/grids",
+                  Utilities::MPI::broadcast(comm, join(o.xdmf, '\0'), 0));
+          f.write(x + "/mesh_file",
+                  Utilities::MPI::broadcast(comm, o.mesh_file, 0));
         }
       error = f.close();
     }
@@ -693,18 +704,21 @@ namespace clbc::problems
           c.rows.emplace_back(rows.begin() + i, rows.begin() + i + width);
         data.series.push_back(c);
       }
-    const std::uint64_t n_vtu = f.read_uint64("n_vtu_series");
-    for (std::uint64_t k = 0; k < n_vtu && k < 16 && f.error().empty(); ++k)
+    const std::uint64_t n_outputs = f.read_uint64("n_output_series");
+    for (std::uint64_t k = 0; k < n_outputs && k < 16 && f.error().empty(); ++k)
       {
         const std::string g     = "vtu/" + std::to_string(k);
         const auto        times = f.read_table(g + "/times", 1);
         const auto        files = split(f.read_string(g + "/files"), '\n');
         if (times.size() != files.size())
           f.fail("the VTU records of '" + g + "' are incomplete");
-        io::VtuSeries::Records records;
+        io::OutputRecords records;
         for (std::size_t i = 0; i < times.size() && i < files.size(); ++i)
-          records.emplace_back(times[i], files[i]);
-        data.vtu.push_back(records);
+          records.vtu.emplace_back(times[i], files[i]);
+        const std::string x = "xdmf/" + std::to_string(k);
+        records.xdmf        = split(f.read_string(x + "/grids"), '\0');
+        records.mesh_file   = f.read_string(x + "/mesh_file");
+        data.outputs.push_back(records);
       }
     if (s.n_steps != f.read_uint64("step") || !(s.dt > 0.))
       f.fail("its step and time step do not agree");

@@ -126,10 +126,10 @@ namespace clbc::problems
     const DynamicCheckpoint checkpoint(sim, loads, restart.parameters);
     const bool              restarting = !restart.restart_file.empty();
     CheckpointData          restored;
+    bool                    same_partition = true;
     const auto             &tp = prm.time;
     if (restarting)
       {
-        bool same_partition = false;
         restored = checkpoint.read(restart.restart_file, same_partition);
         log << "  restart from " << restart.restart_file << " at step "
             << restored.solver.n_steps << ", t = " << restored.solver.t
@@ -326,10 +326,10 @@ namespace clbc::problems
                                     " has other columns");
             series[k]->set_rows(restored.series[k].rows);
           }
-        if (vtu && vtu->vtu_series() && restored.vtu.size() == 2)
+        if (vtu && restored.outputs.size() == 2)
           {
-            vtu->vtu_series()->set_records(restored.vtu[0]);
-            crack_vtu->vtu_series()->set_records(restored.vtu[1]);
+            vtu->restore(restored.outputs[0], same_partition);
+            crack_vtu->restore(restored.outputs[1]);
           }
         energy_csv.write(comm);
         crack_csv.write(comm);
@@ -392,9 +392,8 @@ namespace clbc::problems
                    warned_dt};
       for (const io::CsvSeries *c : {&energy_csv, &crack_csv, &probe_csv})
         d.series.push_back({c->column_names(), c->all_rows()});
-      if (vtu && vtu->vtu_series())
-        d.vtu = {vtu->vtu_series()->records(),
-                 crack_vtu->vtu_series()->records()};
+      if (vtu) // (a background write finished: its step recorded)
+        d.outputs = {vtu->records(), crack_vtu->records()};
       last_checkpoint = checkpoint.write(d, prm.output.directory, cp.keep);
       ++n_checkpoints;
       last_checkpoint_clock = Clock::now();

@@ -15,6 +15,13 @@ step 177), VTU every 20 steps, a CSV row every step, two probes.
    straight run's: every dataset and attribute) byte for byte.
    The same state at step 181 of a run with a row every 10 steps, restarted from
    step 180: 181 is no crack check, so its facets are those restored.
+   The same with 'Output/Format = vtu and hdf5' and the VTU pieces written in
+   the background, on 1 rank: solution.xdmf and crack_surface.xdmf too byte
+   for byte, the HDF5 files dataset by dataset (HDF5 stores object times);
+   the checkpoint at step 95 must record step 80's VTU piece, still being
+   written in the background when it is taken. 2 ranks -> 1 rank with HDF5:
+   the .xdmf goes on from the checkpoint's grids, and the steps after the
+   restart name a mesh file of their own (the new partition's cell order).
 
 2. 2 ranks -> 1 rank: the checkpoint of the 2-rank run restarted on 1 rank.
    The state comes back exactly (the rows up to step 95 are the checkpoint's
@@ -111,6 +118,8 @@ def output_files(directory):
 
 
 def content(path):
+    if path.endswith(".h5"):
+        return repr(sorted(h5_items(path).items())).encode()
     with open(path, "rb") as f:
         return DATE_LINE.sub(b"", f.read())
 
@@ -123,7 +132,8 @@ def same_outputs(ref, new, label, only_after=None):
     if only_after is not None:
         def step(name):
             m = re.search(r"_(\d{5})\.", name)
-            return int(m.group(1)) if m else None
+            # the HDF5 output's static mesh: written with the first step
+            return int(m.group(1)) if m else 0 if name == "hdf5/solution_mesh.h5" else None
         a = [f for f in a if step(f) is None or step(f) > only_after]
     check(a == b, f"{label}: the same {len(a)} output files ({len(set(a) ^ set(b))} differ in name)")
     differ = [f for f in b if f in a and content(os.path.join(ref, f)) != content(os.path.join(new, f))]
@@ -202,6 +212,57 @@ with h5py.File(checkpoint("sparse_181", 181), "r") as f:
     n_facets = f["facets/data"].shape[0]
 check(n_facets > 0, f"step 181 holds {n_facets} crack facets")
 same_state(checkpoint("sparse_181", 181), checkpoint("sparse_restarted", 181), "restarted at step 180", 181)
+
+# 1c. the HDF5 + XDMF output and background VTU writes
+H5 = BASE + ["Output/Format=vtu and hdf5", "Output/Write in background=true"]
+plain = clbc("plain_h5", H5)
+straight = clbc("straight_h5", H5 + [f"Checkpoint/Every steps={N}", "Checkpoint/Keep=5"])
+restarted = clbc("restarted_h5", H5, restart=checkpoint("straight_h5", N))
+d = {k: os.path.join(args.work, k) for k in ("plain_h5", "straight_h5", "restarted_h5")}
+
+
+def xdmf_files(directory, name):
+    """The heavy-data files each <Grid> of an .xdmf names, in order."""
+    with open(os.path.join(directory, name + ".xdmf")) as f:
+        grids = re.findall(r'GridType="Uniform">(.*?)</Grid>', f.read(), re.S)
+    return [sorted(set(re.findall(r"(hdf5/[\w.]+\.h5):", g))) for g in grids]
+
+
+n_pvd = len(re.findall(r"<DataSet ", open(os.path.join(d["plain_h5"], "solution.pvd")).read()))
+check(n_pvd == STEPS // 20 + 2 and len(xdmf_files(d["plain_h5"], "solution")) == n_pvd,
+      f"HDF5: solution.pvd and solution.xdmf list the {n_pvd} output steps")
+same_outputs(d["plain_h5"], d["straight_h5"], "HDF5 + background VTU, writing checkpoints against none")
+same_outputs(d["straight_h5"], d["restarted_h5"],
+             f"HDF5 + background VTU, {N} + restart + {N} against {STEPS} straight", only_after=N)
+same_summary(straight, restarted, f"HDF5 + background VTU, {N} + restart + {N} against {STEPS} straight")
+clbc("straight_h5_2", H5 + [f"Checkpoint/Every steps={N}"], 2)
+clbc("restarted_h5_2_to_1", H5, 1, restart=checkpoint("straight_h5_2", N))
+before, after = xdmf_files(os.path.join(args.work, "straight_h5_2"), "solution"), \
+    xdmf_files(os.path.join(args.work, "restarted_h5_2_to_1"), "solution")
+n_before = N // 20 + 1
+check(len(after) == len(before) and after[:n_before] == before[:n_before],
+      f"HDF5, 2 -> 1 rank: solution.xdmf lists the {len(before)} steps, the first {n_before} the checkpoint's")
+new_mesh = "hdf5/solution_mesh_%05d.h5" % (20 * (n_before))
+check(all(new_mesh in g for g in after[n_before:]) and all("hdf5/solution_mesh.h5" in g for g in before),
+      f"HDF5, 2 -> 1 rank: the steps after the restart name {new_mesh}, those before solution_mesh.h5")
+
+
+def displacement_by_point(directory, mesh, step):
+    """A step's displacements sorted by the point of the mesh file that the
+    .xdmf pairs them with (each cell's own copies of its vertices)."""
+    with h5py.File(os.path.join(directory, mesh), "r") as m, \
+            h5py.File(os.path.join(directory, "hdf5/solution_%05d.h5" % step), "r") as f:
+        x, u = m["nodes"][()], f["displacement"][()]
+    order = np.lexsort(x.T[::-1])
+    return x[order], u[order]
+
+
+xa, ua = displacement_by_point(os.path.join(args.work, "straight_h5_2"), "hdf5/solution_mesh.h5", STEPS)
+xb, ub = displacement_by_point(os.path.join(args.work, "restarted_h5_2_to_1"), new_mesh, STEPS)
+ok = xa.shape == xb.shape and np.array_equal(xa, xb)
+d_u = float(np.abs(ua - ub).max() / np.abs(ua).max()) if ok else np.inf
+check(ok and d_u <= 1e-8, f"HDF5, 2 -> 1 rank: {new_mesh} and the step {STEPS} file pair every point with its "
+      f"displacement (within {d_u:.1e} <= 1e-8 of max |u| of the 2-rank run)")
 
 # 2. 2 ranks -> 1 rank
 two = runs[2]

@@ -13,11 +13,8 @@
 #define clbc_io_crack_surface_output_h
 
 #include <clbc/fracture/crack_tracker.h>
-#include <clbc/io/output_parameters.h>
-#include <clbc/io/vtu_series.h>
-#include <clbc/io/xdmf_series.h>
+#include <clbc/io/output_series.h>
 
-#include <memory>
 #include <mpi.h>
 #include <string>
 #include <utility>
@@ -43,13 +40,22 @@ namespace clbc::io
 
     /// Completes the background writing (collective).
     void
-    finish();
-
-    /// The VTU series (nullptr without VTU), for checkpoints.
-    VtuSeries *
-    vtu_series()
+    finish()
     {
-      return vtu.get();
+      series.finish();
+    }
+
+    /// The series' records for a checkpoint (see OutputSeries::records()).
+    OutputRecords
+    records()
+    {
+      return series.records();
+    }
+    /// Continues the series from a checkpoint's records.
+    void
+    restore(const OutputRecords &records)
+    {
+      series.restore(records);
     }
 
   private:
@@ -62,9 +68,8 @@ namespace clbc::io
                unsigned int                        step,
                double                              time);
 
-    MPI_Comm                    comm;
-    std::unique_ptr<VtuSeries>  vtu;
-    std::unique_ptr<XdmfSeries> xdmf;
+    MPI_Comm     comm;
+    OutputSeries series;
   };
 } // namespace clbc::io
 

@@ -6,9 +6,7 @@
 #ifndef clbc_io_field_output_h
 #define clbc_io_field_output_h
 
-#include <clbc/io/output_parameters.h>
-#include <clbc/io/vtu_series.h>
-#include <clbc/io/xdmf_series.h>
+#include <clbc/io/output_series.h>
 #include <clbc/lattice/lattice.h>
 
 #include <memory>
@@ -45,14 +43,22 @@ namespace clbc::io
 
     /// Completes the background writing (collective).
     void
-    finish();
-
-    /// The VTU series (nullptr without VTU), for checkpoints.
-    VtuSeries *
-    vtu_series()
+    finish()
     {
-      return vtu.get();
+      series.finish();
     }
+
+    /// The series' records for a checkpoint (see OutputSeries::records()),
+    /// with the mesh file.
+    OutputRecords
+    records();
+
+    /// Continues the series from a checkpoint's records (those of a format
+    /// not written now are dropped). Unless `same_partition`, the next step
+    /// writes a mesh file of its own: the cell order of the HDF5 data is the
+    /// partition's.
+    void
+    restore(const OutputRecords &records, bool same_partition);
 
   private:
     template <class VectorType>
@@ -63,10 +69,10 @@ namespace clbc::io
                unsigned int            step,
                double                  time);
 
-    MPI_Comm                    comm;
-    std::unique_ptr<VtuSeries>  vtu;
-    std::unique_ptr<XdmfSeries> xdmf;
-    std::string                 mesh_file; // written at the first step
+    MPI_Comm     comm;
+    OutputSeries series;
+    std::string  mesh_file;             // written at the first step
+    bool         numbered_mesh = false; // solution_mesh_<step>
   };
 } // namespace clbc::io
 

@@ -34,10 +34,25 @@ namespace clbc::io
     void
     add(const std::string &grid);
 
+    /// The <Grid> elements listed so far (rank 0; empty elsewhere), for
+    /// checkpoints.
+    using Records = std::vector<std::string>;
+    const Records &
+    records() const
+    {
+      return grids;
+    }
+    /// Replaces them (the .xdmf is rewritten at the next step).
+    void
+    set_records(const Records &r)
+    {
+      grids = r;
+    }
+
   private:
-    std::string              directory, name;
-    MPI_Comm                 comm;
-    std::vector<std::string> grids;
+    std::string directory, name;
+    MPI_Comm    comm;
+    Records     grids;
   };
 
   /// Completes files written collectively to temporaries <path>.tmp

@@ -13,7 +13,7 @@
 #define clbc_problems_checkpoint_h
 
 #include <clbc/fracture/crack_tracker.h>
-#include <clbc/io/vtu_series.h>
+#include <clbc/io/output_series.h>
 #include <clbc/loads/dynamic_loads.h>
 #include <clbc/problems/simulation.h>
 #include <clbc/solvers/explicit_solver.h>
@@ -53,11 +53,12 @@ namespace clbc::problems
 
   struct CheckpointData
   {
-    solvers::ExplicitState              solver;
-    fracture::TrackerState              tracker;
-    RunState                            run;
-    std::vector<SeriesRows>             series; // energy, crack, probes
-    std::vector<io::VtuSeries::Records> vtu;    // rank 0's; empty without VTU
+    solvers::ExplicitState         solver;
+    fracture::TrackerState         tracker;
+    RunState                       run;
+    std::vector<SeriesRows>        series;  // energy, crack, probes
+    std::vector<io::OutputRecords> outputs; // field, crack surface; rank
+                                            // 0's; empty without output
   };
 
   class DynamicCheckpoint

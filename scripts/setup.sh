@@ -11,7 +11,7 @@ mode="${1:-run}"
 
 packages=(build-essential cmake git libdeal.ii-dev gmsh numdiff openmpi-bin
           python3 python3-vtk9 python3-numpy python3-matplotlib python3-h5py libgtest-dev
-          libbenchmark-dev nlohmann-json3-dev ccache)
+          libbenchmark-dev nlohmann-json3-dev ccache procps)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

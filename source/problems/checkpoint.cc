@@ -23,8 +23,9 @@ namespace clbc::problems
 
   namespace
   {
-    // Version 1: the layout written below. Bump on any change of it.
-    constexpr std::uint64_t format_version = 1;
+    // The layout written below; bump on any change of it. 2: the output
+    // series' XDMF records beside the VTU ones (n_output_series, xdmf/<k>).
+    constexpr std::uint64_t format_version = 2;
     const std::string       format_name    = "clbc checkpoint";
 
     // 64-bit FNV-1a: fingerprints, not cryptography.

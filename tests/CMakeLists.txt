@@ -39,6 +39,7 @@ clbc_add_python_test(check.calibration_spec_mesh checks/check_calibration.py)
 clbc_add_python_test(check.mpi_matches_serial checks/check_mpi.py)
 clbc_add_python_test(check.newton_quadratic checks/check_newton.py)
 clbc_add_python_test(check.vtu_output checks/check_vtu.py)
+clbc_add_python_test(check.xdmf_output checks/check_xdmf_output.py)
 clbc_add_python_test(check.stress_strain_case_I checks/check_stress_strain.py)
 clbc_add_python_test(check.command_line checks/check_command_line.py)
 
@@ -48,6 +49,14 @@ execute_process(COMMAND ${CLBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/che
 string(REPLACE "\n" ";" CLBC_BAD_INPUT_CASES "${CLBC_BAD_INPUT_CASES}")
 foreach(case ${CLBC_BAD_INPUT_CASES})
   clbc_add_python_test(bad_input.${case} bad_input/check_bad_input.py --case ${case})
+endforeach()
+
+# refused restarts and checkpoints that cannot be written (cases listed in the script)
+execute_process(COMMAND ${CLBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/check_bad_checkpoint.py --list
+  OUTPUT_VARIABLE CLBC_BAD_CHECKPOINT_CASES OUTPUT_STRIP_TRAILING_WHITESPACE)
+string(REPLACE "\n" ";" CLBC_BAD_CHECKPOINT_CASES "${CLBC_BAD_CHECKPOINT_CASES}")
+foreach(case ${CLBC_BAD_CHECKPOINT_CASES})
+  clbc_add_python_test(bad_input.${case} bad_input/check_bad_checkpoint.py --case ${case})
 endforeach()
 
 # doc/parameters.md is generated from the declarations: it must be current.
@@ -66,3 +75,13 @@ clbc_add_python_test(check.energy_balance checks/check_energy_balance.py)
 clbc_add_python_test(check.mpi_dynamics checks/check_mpi_dynamics.py)
 clbc_add_python_test(check.series_precision checks/check_series_precision.py)
 clbc_add_python_test(check.stopped_run_energy checks/check_stopped_run_energy.py)
+clbc_add_python_test(check.checkpoint_restart checks/check_checkpoint_restart.py)
+
+# the LAMMPS data of the peer benchmark (benchmarks/peer; LAMMPS itself is not
+# needed)
+add_executable(clbc_peer_tests peer/test_lammps_data.cc
+  ${CMAKE_SOURCE_DIR}/benchmarks/peer/lammps_data.cc)
+target_include_directories(clbc_peer_tests PRIVATE ${CMAKE_SOURCE_DIR}/benchmarks)
+target_link_libraries(clbc_peer_tests clbc_model GTest::gtest_main)
+target_compile_options(clbc_peer_tests PRIVATE ${CLBC_PLAIN_FLAGS})
+gtest_discover_tests(clbc_peer_tests TEST_PREFIX "peer." DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,79 @@
+// The volume fields of a run for ParaView, in the formats of 'Output/Format':
+// VTU pieces (one per rank), a PVTU record per output step and solution.pvd
+// (VtuSeries), and/or one HDF5 file per step for all ranks with the static
+// mesh once and solution.xdmf (XdmfSeries). Displacement is one 3-component
+// array (Warp By Vector works).
+#ifndef clbc_io_field_output_h
+#define clbc_io_field_output_h
+
+#include <clbc/io/output_series.h>
+#include <clbc/lattice/lattice.h>
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace clbc::io
+{
+  class FieldOutput
+  {
+  public:
+    /// Files go to prm.directory (vtu/, hdf5/, solution.pvd,
+    /// solution.xdmf). With `background`, each rank's VTU pieces are
+    /// written on a second thread (see VtuSeries): call finish() at the end.
+    FieldOutput(const OutputParameters &prm,
+                MPI_Comm                comm,
+                bool                    background = false);
+
+    /// Writes step `step` at pseudo-time `time` (load value or time): the
+    /// displacement, the per-cell fields and (dynamic runs) the velocity.
+    /// Collective.
+    void
+    write(const lattice::Lattice &lattice,
+          const lattice::Vector  &u_ghosted,
+          unsigned int            step,
+          double                  time);
+    void
+    write(const lattice::Lattice           &lattice,
+          const lattice::DistributedVector &u_ghosted,
+          const lattice::DistributedVector &v_ghosted,
+          unsigned int                      step,
+          double                            time);
+
+    /// Completes the background writing (collective).
+    void
+    finish()
+    {
+      series.finish();
+    }
+
+    /// The series' records for a checkpoint (see OutputSeries::records()),
+    /// with the mesh file.
+    OutputRecords
+    records();
+
+    /// Continues the series from a checkpoint's records (those of a format
+    /// not written now are dropped). Unless `same_partition`, the next step
+    /// writes a mesh file of its own: the cell order of the HDF5 data is the
+    /// partition's.
+    void
+    restore(const OutputRecords &records, bool same_partition);
+
+  private:
+    template <class VectorType>
+    void
+    write_step(const lattice::Lattice &lattice,
+               const VectorType       &u_ghosted,
+               const VectorType       *v_ghosted,
+               unsigned int            step,
+               double                  time);
+
+    MPI_Comm     comm;
+    OutputSeries series;
+    std::string  mesh_file;             // written at the first step
+    bool         numbered_mesh = false; // solution_mesh_<step>
+  };
+} // namespace clbc::io
+
+#endif

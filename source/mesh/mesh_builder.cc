@@ -295,8 +295,8 @@ namespace clbc::mesh
     const auto         description = TriangulationDescription::Utilities::
       create_description_from_triangulation_in_groups<3, 3>(
         [&](Triangulation<3> &t) {
-          t.copy_triangulation(serial);
-          serial.clear();
+          // moved, not copied: rank 0 never holds the serial mesh twice
+          t = std::move(serial);
         },
         [&](Triangulation<3> &t, const MPI_Comm &, const unsigned int) {
           GridTools::partition_triangulation(

@@ -5,8 +5,10 @@
 // and a cell's calibration only scales its two-body term, so the two-body force
 // and the radial factors G, G' are computed once per unique edge (a tet mesh
 // has about 1.2 edges per cell against 6 cell-edges), with the edge's two-body
-// coefficient the sum of its cells' a. Only the 12 angle terms are per cell;
-// they read the edge results.
+// coefficient the sum of its cells' a (for the energy). The per-cell pass
+// reads the edge results for its 12 angle terms and adds its own share a P'
+// of its 6 bonds' two-body forces, simd::width cells at a time (see
+// internal::cosine_squared_angle_pass), so no force is scattered per edge.
 //
 // Several materials: each cell has a material group g (0..n_groups-1) with its
 // own potential (same type, its own cut-off and shape) and its own a, b. The

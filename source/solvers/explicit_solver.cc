@@ -34,8 +34,7 @@ namespace clbc::solvers
         inv_mass[l] = 1. / mass[l];
       }
     a.assign(n_owned, 0.);
-    node_local = layout.node_local_index();
-    f_node.assign(node_local.size(), 0.);
+    f_node.assign(layout.node_local_index().size(), 0.);
     for (const auto &p : loads.prescribed())
       work_dofs.push_back(p.local);
     for (const auto &d : loads.traction_dofs())
@@ -71,6 +70,12 @@ namespace clbc::solvers
     // forces on the ghost particles travel back while the last cells run.
     const auto   &node_local = lat.layout().node_local_index();
     double *const fl         = f.begin();
+    // f_node of the given particles into f's local entries (owned or ghost)
+    const auto add_to_f = [&](const std::vector<unsigned int> &particles) {
+      for (const unsigned int i : particles)
+        for (unsigned int k = 3 * i; k < 3 * i + 3; ++k)
+          fl[node_local[k]] += f_node[k];
+    };
     {
       ScopedTimer timer{time_spent.forces};
       std::fill(f_node.begin(), f_node.end(), 0.);
@@ -100,9 +105,7 @@ namespace clbc::solvers
                                               ForceStage::with_ghosts);
       f.zero_out_ghost_values();
       std::fill(f.begin(), f.end(), 0.);
-      for (const unsigned int i : lat.ghost_particles())
-        for (unsigned int k = 3 * i; k < 3 * i + 3; ++k)
-          fl[node_local[k]] += f_node[k];
+      add_to_f(lat.ghost_particles());
     }
     {
       ScopedTimer timer{time_spent.communication};
@@ -121,9 +124,7 @@ namespace clbc::solvers
     }
     {
       ScopedTimer timer{time_spent.forces};
-      for (const unsigned int i : lat.owned_particles())
-        for (unsigned int k = 3 * i; k < 3 * i + 3; ++k)
-          fl[node_local[k]] += f_node[k];
+      add_to_f(lat.owned_particles());
     }
     ScopedTimer timer{time_spent.update};
     // the external forces and their work since the last step (trapezoidal):

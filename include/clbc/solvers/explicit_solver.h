@@ -164,7 +164,6 @@ namespace clbc::solvers
     DistributedVector          u, v, f;
     std::vector<double>        inv_mass, mass, a;
     std::vector<double>        x, f_node;
-    std::vector<unsigned int>  node_local;
     // the external work: the DoFs where external forces act, their
     // displacement and force at the previous step
     std::vector<unsigned int> work_dofs;

@@ -58,7 +58,7 @@ target_compile_options(clbc_model PRIVATE -Wall -Wextra ${CLBC_PLAIN_FLAGS})
 # The deal.II layer: mesh, lattice, solvers, problems, io.
 file(GLOB CLBC_SOURCES CONFIGURE_DEPENDS
   source/mesh/*.cc source/lattice/*.cc source/loads/*.cc source/solvers/*.cc source/fracture/*.cc
-  source/problems/*.cc source/io/*.cc source/app/*.cc)
+  source/problems/*.cc source/io/*.cc source/app/*.cc source/utilities/*.cc)
 add_library(clbc_lib STATIC ${CLBC_SOURCES})
 target_include_directories(clbc_lib PUBLIC include ${CMAKE_BINARY_DIR}/include)
 find_package(nlohmann_json 3 REQUIRED)

@@ -18,8 +18,10 @@
 #include <clbc/lattice/lattice.h>
 #include <clbc/loads/dynamic_loads.h>
 #include <clbc/mesh/mesh_builder.h>
+#include <clbc/mesh/mesh_distribution.h>
 #include <clbc/problems/problem_parameters.h>
 #include <clbc/solvers/explicit_solver.h>
+#include <clbc/utilities/memory_usage.h>
 
 #include <deal.II/base/mpi.h>
 
@@ -74,19 +76,36 @@ main(int argc, char **argv)
   clbc::problems::Parameters prm;
   prm.parse_parameters(handler, "");
 
-  Triangulation<3>     serial;
-  clbc::mesh::MeshInfo info;
+  // the set-up, stage by stage: wall time and memory (collective)
+  const auto t_setup  = std::chrono::steady_clock::now();
+  const auto n_ranks_ = Utilities::MPI::n_mpi_processes(comm);
+  auto       stage    = [&](const char *what) {
+    const auto m = clbc::utilities::memory_usage(comm);
+    if (root)
+      std::cout << "set-up: " << what << " after "
+                << std::chrono::duration<double>(
+                     std::chrono::steady_clock::now() - t_setup)
+                     .count()
+                << " s, " << clbc::utilities::to_string(m, n_ranks_) << "\n"
+                << std::flush;
+  };
+  clbc::mesh::SerialMesh serial;
+  clbc::mesh::MeshInfo   info;
   if (root)
-    {
-      clbc::mesh::make_serial_mesh(prm.mesh, serial, ".");
-      info = clbc::mesh::check_cells(serial, 0., "benchmark");
-    }
+    serial = clbc::mesh::make_serial_mesh(prm.mesh, ".");
+  stage("serial mesh read");
+  if (root)
+    info = clbc::mesh::check_cells(serial, 0., "benchmark");
   info = Utilities::MPI::broadcast(comm, info, 0);
+  stage("cells checked");
   parallel::fullydistributed::Triangulation<3> tria(comm);
   clbc::mesh::distribute(serial, tria, prm.mesh.partitioner);
+  stage("distributed");
   const clbc::lattice::DofLayout layout(
     tria, clbc::lattice::node_ordering(prm.mesh.node_ordering));
-  clbc::lattice::Lattice          lat(layout, prm.material, info.material_ids);
+  stage("DoFs numbered");
+  clbc::lattice::Lattice lat(layout, prm.material, info.material_ids);
+  stage("lattice built");
   const clbc::loads::DynamicLoads loads(
     prm.loads, layout, [](const auto &, unsigned int, const std::string &) {
       return std::vector<clbc::lattice::global_dof_index>();
@@ -96,6 +115,7 @@ main(int argc, char **argv)
   const double                  dt = 0.5 * probe.stable_time_step().dt;
   clbc::solvers::ExplicitSolver solver(lat, loads, dt);
   solver.initialize();
+  stage("explicit solver ready (two: the stable-step probe and the timed one)");
   for (int s = 0; s < 5; ++s) // warm-up
     solver.step(false);
 

@@ -10,6 +10,7 @@
 // output/benchmarks/mesh_0.035/cube.msh)
 #include <clbc/lattice/lattice.h>
 #include <clbc/mesh/mesh_builder.h>
+#include <clbc/mesh/mesh_distribution.h>
 #include <clbc/problems/problem_parameters.h>
 
 #include <deal.II/base/mpi.h>
@@ -44,8 +45,8 @@ main(int argc, char **argv)
   clbc::problems::Parameters prm;
   prm.parse_parameters(handler, "");
 
-  Triangulation<3> serial;
-  clbc::mesh::make_serial_mesh(prm.mesh, serial, ".");
+  clbc::mesh::SerialMesh serial;
+  serial = clbc::mesh::make_serial_mesh(prm.mesh, ".");
   parallel::fullydistributed::Triangulation<3> tria(MPI_COMM_WORLD);
   clbc::mesh::distribute(serial, tria, prm.mesh.partitioner);
   const clbc::lattice::DofLayout layout(

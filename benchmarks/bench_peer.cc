@@ -26,6 +26,7 @@
 #include <clbc/lattice/lattice.h>
 #include <clbc/loads/dynamic_loads.h>
 #include <clbc/mesh/mesh_builder.h>
+#include <clbc/mesh/mesh_distribution.h>
 #include <clbc/problems/problem_parameters.h>
 #include <clbc/solvers/explicit_solver.h>
 
@@ -49,7 +50,7 @@ namespace
   struct Setup
   {
     clbc::problems::Parameters                                    prm;
-    Triangulation<3>                                              serial;
+    clbc::mesh::SerialMesh                                              serial;
     clbc::mesh::MeshInfo                                          info;
     std::unique_ptr<parallel::fullydistributed::Triangulation<3>> tria;
     std::unique_ptr<clbc::lattice::DofLayout>                     layout;
@@ -79,7 +80,7 @@ namespace
       prm.parse_parameters(handler, "");
 
       const MPI_Comm comm = MPI_COMM_WORLD;
-      clbc::mesh::make_serial_mesh(prm.mesh, serial, ".");
+      serial = clbc::mesh::make_serial_mesh(prm.mesh, ".");
       info = clbc::mesh::check_cells(serial, 0., "benchmark");
       tria =
         std::make_unique<parallel::fullydistributed::Triangulation<3>>(comm);

@@ -321,9 +321,10 @@ namespace clbc::mesh
     class Checker
     {
     public:
-      Checker(std::string_view text, const std::string &name)
+      Checker(std::string_view text, const std::string &name, MshEntries *e)
         : s(text, name)
         , size(text.size())
+        , entries(e)
       {}
 
       MshContents
@@ -363,6 +364,12 @@ namespace clbc::mesh
           nodes_v4();
         else
           nodes_v2();
+        if (entries)
+          {
+            entries->node_tags.reserve(nodes.size());
+            for (const auto &n : nodes)
+              entries->node_tags.push_back(n.first);
+          }
         index_nodes();
         s.need("the $Elements section");
         if (!s.is("$Elements"))
@@ -373,6 +380,13 @@ namespace clbc::mesh
           elements_v2();
         trailing_sections();
         topology();
+        if (entries)
+          for (std::size_t i = 0; i < tris.size(); ++i)
+            if (i == 0 || tris[i].n != tris[i - 1].n)
+              {
+                entries->triangles.push_back(tris[i].n);
+                entries->triangle_physical.push_back(tris[i].physical);
+              }
         return out;
       }
 
@@ -550,8 +564,11 @@ namespace clbc::mesh
       void
       node_coordinates(const std::size_t first)
       {
-        for (std::size_t k = first; k < first + 3; ++k)
-          s.real(k, "the coordinate");
+        std::array<double, 3> x;
+        for (std::size_t k = 0; k < 3; ++k)
+          x[k] = s.real(first + k, "the coordinate");
+        if (entries)
+          entries->coordinates.push_back(x);
       }
 
       void
@@ -769,6 +786,11 @@ namespace clbc::mesh
             case 4:
               tets.push_back(
                 {element_nodes<4>(first, tag), line_u32(s.line())});
+              if (entries)
+                {
+                  entries->tetrahedra.push_back(tets.back().n);
+                  entries->tetrahedron_physical.push_back(physical);
+                }
               break;
             case 3:
               tris.push_back(
@@ -1033,7 +1055,8 @@ namespace clbc::mesh
                           str(r.first->line) + " and " +
                           str((r.first + 1)->line) +
                           ": deal.II reads triangles as boundary faces only, "
-                          "so its physical tag " + str(t.physical) +
+                          "so its physical tag " +
+                          str(t.physical) +
                           " cannot be a boundary id: no load (e.g. "
                           "Loads/Traction) or condition can act on an interior "
                           "face, and it has no boundary face (define physical "
@@ -1073,33 +1096,37 @@ namespace clbc::mesh
       bool                                       sparse = false;
       std::vector<Tet>                           tets;
       std::vector<Tri>                           tris;
+      MshEntries                                *entries;
     };
   } // namespace
 
   MshContents
-  check_msh(std::string_view text, const std::string &name)
+  check_msh(std::string_view text, const std::string &name, MshEntries *entries)
   {
-    return Checker(text, name).run();
+    return Checker(text, name, entries).run();
   }
 
-  std::string
-  read_checked_msh(const std::string &file)
+  MshEntries
+  read_msh_entries(const std::string &file)
   {
-    std::ifstream in(file, std::ios::binary);
-    if (!in)
-      throw std::runtime_error("cannot open mesh file '" + file + "'");
-    in.seekg(0, std::ios::end);
-    const auto size = in.tellg();
-    in.seekg(0, std::ios::beg);
+    MshEntries  entries;
     std::string text;
-    if (size > 0)
-      {
-        text.resize(static_cast<std::size_t>(size));
-        in.read(text.data(), size);
-      }
-    if (!in && !(size == 0 && in.eof()))
-      throw std::runtime_error("cannot read mesh file '" + file + "'");
-    check_msh(text, file);
-    return text;
+    {
+      std::ifstream in(file, std::ios::binary);
+      if (!in)
+        throw std::runtime_error("cannot open mesh file '" + file + "'");
+      in.seekg(0, std::ios::end);
+      const auto size = in.tellg();
+      in.seekg(0, std::ios::beg);
+      if (size > 0)
+        {
+          text.resize(static_cast<std::size_t>(size));
+          in.read(text.data(), size);
+        }
+      if (!in && !(size == 0 && in.eof()))
+        throw std::runtime_error("cannot read mesh file '" + file + "'");
+    }
+    check_msh(text, file, &entries);
+    return entries;
   }
 } // namespace clbc::mesh

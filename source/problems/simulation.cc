@@ -1,5 +1,7 @@
 #include <clbc/io/files.h>
+#include <clbc/mesh/mesh_distribution.h>
 #include <clbc/problems/simulation.h>
+#include <clbc/utilities/memory_usage.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/timer.h>
@@ -13,17 +15,21 @@ namespace clbc::problems
 {
   using namespace dealii;
 
-  Simulation::Simulation(const Parameters    &prm,
-                         MPI_Comm              comm,
-                         ConditionalOStream   &log)
+  Simulation::Simulation(const Parameters   &prm,
+                         MPI_Comm            comm,
+                         ConditionalOStream &log)
     : prm(prm)
     , comm(comm)
     , log(log)
     , tria(comm)
   {
-    Timer timer; // progress: the set-up of a large mesh takes a while
+    Timer      timer; // progress: the set-up of a large mesh takes a while
+    const auto n_ranks = Utilities::MPI::n_mpi_processes(comm);
+    const auto memory  = [&]() {
+      return utilities::to_string(utilities::memory_usage(comm), n_ranks);
+    };
     {
-      Triangulation<3>  serial;
+      mesh::SerialMesh  serial;
       const std::string source = prm.mesh.input_file.empty() ?
                                    std::string("built-in box") :
                                    prm.mesh.input_file_resolved;
@@ -34,7 +40,7 @@ namespace clbc::problems
       log << std::endl;
       // rank 0 alone reads (or meshes) and checks the whole mesh
       io::on_root(comm, [&]() {
-        mesh::make_serial_mesh(prm.mesh, serial, prm.output.directory);
+        serial = mesh::make_serial_mesh(prm.mesh, prm.output.directory);
         mesh_info =
           mesh::check_cells(serial, prm.mesh.degenerate_tolerance, source);
       });
@@ -42,21 +48,22 @@ namespace clbc::problems
       log << "  " << mesh_info.n_cells << " tetrahedra, "
           << mesh_info.n_vertices << " vertices, volume "
           << mesh_info.total_volume << " m^3, bounding box " << mesh_info.lower
-          << " to " << mesh_info.upper << " (" << timer.wall_time() << " s)"
-          << std::endl;
+          << " to " << mesh_info.upper << " (" << timer.wall_time() << " s, "
+          << memory() << ")" << std::endl;
       mesh::distribute(serial, tria, prm.mesh.partitioner);
       log << "  partitioned over " << Utilities::MPI::n_mpi_processes(comm)
           << " rank(s) with " << prm.mesh.partitioner << " ("
-          << timer.wall_time() << " s)" << std::endl;
+          << timer.wall_time() << " s, " << memory() << ")" << std::endl;
     }
-    layout  = std::make_unique<lattice::DofLayout>(
+    layout = std::make_unique<lattice::DofLayout>(
       tria, lattice::node_ordering(prm.mesh.node_ordering));
     lattice = std::make_unique<lattice::Lattice>(*layout,
                                                  prm.material,
                                                  mesh_info.material_ids);
     log << "  lattice: " << layout->dof_handler().n_dofs()
         << " degrees of freedom, " << lattice->arrays().n_edges()
-        << " bonds on rank 0 (" << timer.wall_time() << " s)" << std::endl;
+        << " bonds on rank 0 (" << timer.wall_time() << " s, " << memory()
+        << ")" << std::endl;
   }
 
   std::vector<global_dof_index>
@@ -186,12 +193,13 @@ namespace clbc::problems
   void
   Simulation::describe(io::Json &s) const
   {
-    s["n_cells"] = mesh_info.n_cells;
-    s["n_vertices"] = mesh_info.n_vertices;
-    s["n_dofs"] = static_cast<double>(layout->dof_handler().n_dofs());
-    s["n_ranks"] = Utilities::MPI::n_mpi_processes(comm);
-    s["mesh_source"] = mesh_info.source;
-    s["mesh_volume"] = mesh_info.total_volume;
-    s["material_ids"] = std::vector<double>(mesh_info.material_ids.begin(), mesh_info.material_ids.end());
+    s["n_cells"]      = mesh_info.n_cells;
+    s["n_vertices"]   = mesh_info.n_vertices;
+    s["n_dofs"]       = static_cast<double>(layout->dof_handler().n_dofs());
+    s["n_ranks"]      = Utilities::MPI::n_mpi_processes(comm);
+    s["mesh_source"]  = mesh_info.source;
+    s["mesh_volume"]  = mesh_info.total_volume;
+    s["material_ids"] = std::vector<double>(mesh_info.material_ids.begin(),
+                                            mesh_info.material_ids.end());
   }
 } // namespace clbc::problems

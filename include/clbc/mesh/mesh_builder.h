@@ -1,12 +1,12 @@
-// The mesh of unit cells: built-in box or Gmsh file, boundary ids, cell checks,
-// and distribution over MPI ranks.
+// The mesh of unit cells: built-in box or Gmsh file, boundary ids, cell
+// checks (the distribution over the ranks: mesh_distribution.h).
 #ifndef clbc_mesh_mesh_builder_h
 #define clbc_mesh_mesh_builder_h
 
 #include <clbc/mesh/mesh_parameters.h>
+#include <clbc/mesh/serial_mesh.h>
 
-#include <deal.II/distributed/fully_distributed_tria.h>
-#include <deal.II/grid/tria.h>
+#include <deal.II/base/point.h>
 
 #include <boost/serialization/string.hpp>
 #include <boost/serialization/vector.hpp>
@@ -14,8 +14,6 @@
 
 namespace clbc::mesh
 {
-  using dealii::Triangulation;
-
   /// Statistics of a checked mesh.
   struct MeshInfo
   {
@@ -38,18 +36,13 @@ namespace clbc::mesh
     }
   };
 
-  /// Builds the whole (serial) mesh on the calling rank alone; a .geo file is
-  /// meshed through the Gmsh API into `scratch_directory`. Throws
-  /// std::runtime_error naming the file and what is wrong.
-  void
+  /// Builds the whole (serial) mesh on the calling rank alone: the built-in
+  /// box, or a Gmsh file (a .geo file is meshed through the Gmsh API into
+  /// `scratch_directory`). Throws std::runtime_error naming the file and
+  /// what is wrong.
+  SerialMesh
   make_serial_mesh(const MeshParameters &prm,
-                   Triangulation<3>         &tria,
-                   const std::string        &scratch_directory);
-
-  /// Boundary ids of the bounding-box faces: 0 x-min, 1 x-max, 2 y-min, 3
-  /// y-max, 4 z-min, 5 z-max; any other boundary face gets 6.
-  void
-  set_bounding_box_boundary_ids(Triangulation<3> &tria);
+                   const std::string    &scratch_directory);
 
   /// Refuses cells that are not tetrahedra (by name), inverted cells (volume
   /// of the other sign than the majority) and degenerate cells: shape quality
@@ -59,17 +52,10 @@ namespace clbc::mesh
   /// volume that is not finite; with their count, the worst q and the
   /// location of the first.
   MeshInfo
-  check_cells(const Triangulation<3> &tria,
-              double                  tolerance,
-              const std::string      &source);
+  check_cells(const SerialMesh  &mesh,
+              double             tolerance,
+              const std::string &source);
 
-  /// Partitions the serial mesh (METIS or Zoltan), which only rank 0 holds,
-  /// and builds the fully distributed triangulation from it: the other ranks
-  /// never hold the whole mesh. `serial` is emptied.
-  void
-  distribute(Triangulation<3>                                     &serial,
-             dealii::parallel::fullydistributed::Triangulation<3> &tria,
-             const std::string                                    &partitioner);
 } // namespace clbc::mesh
 
 #endif

@@ -4,9 +4,11 @@
 #ifndef clbc_mesh_msh_check_h
 #define clbc_mesh_msh_check_h
 
+#include <array>
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace clbc::mesh
 {
@@ -18,6 +20,23 @@ namespace clbc::mesh
     std::size_t n_tetrahedra = 0;
     std::size_t n_triangles  = 0;
     std::size_t n_other      = 0; // lines and points
+  };
+
+  /// The entries of a checked msh file as deal.II's GridIn::read_msh takes
+  /// them (filled by check_msh on request).
+  struct MshEntries
+  {
+    /// the nodes in file order: GridIn's vertex i is node i
+    std::vector<int>                   node_tags;
+    std::vector<std::array<double, 3>> coordinates;
+    /// the tetrahedra in file order, by node tag in the file's order, and
+    /// their physical tag (GridIn's material id; 0 without one)
+    std::vector<std::array<int, 4>> tetrahedra;
+    std::vector<int>                tetrahedron_physical;
+    /// the triangles (boundary faces), node tags sorted, duplicates removed,
+    /// with their physical tag (GridIn's boundary id)
+    std::vector<std::array<int, 3>> triangles;
+    std::vector<int>                triangle_physical;
   };
 
   /// Checks the text of an ASCII Gmsh file, format 2 (2.0, 2.1, 2.2) or 4
@@ -48,13 +67,16 @@ namespace clbc::mesh
   /// - at least one tetrahedron.
   /// Binary files are refused by name. Memory is proportional to the entries
   /// present, never to a count read from the file.
+  /// With `entries`, also fills it.
   MshContents
-  check_msh(std::string_view text, const std::string &name);
+  check_msh(std::string_view   text,
+            const std::string &name,
+            MshEntries        *entries = nullptr);
 
-  /// Reads the whole of `file`, checks it with check_msh and returns its text
-  /// (for the reader, so that it reads exactly what was checked).
-  std::string
-  read_checked_msh(const std::string &file);
+  /// Reads the whole of `file`, checks it with check_msh and returns its
+  /// entries; the text is freed before the return.
+  MshEntries
+  read_msh_entries(const std::string &file);
 } // namespace clbc::mesh
 
 #endif

@@ -186,23 +186,14 @@ namespace clbc::lattice
                                const bool       compute_energy,
                                const ForceStage stage)
   {
-    const model::EdgeSet edges = stage == ForceStage::without_ghosts ?
-                                   model::EdgeSet::without_ghosts :
-                                   model::EdgeSet::with_ghosts;
-    const unsigned int   part  = static_cast<unsigned int>(stage);
+    const unsigned int part = static_cast<unsigned int>(stage);
     return std::visit(
       [&](const auto &p) {
-        using P  = typename std::decay_t<decltype(p)>::value_type;
-        double e = 0.;
-        if (stage != ForceStage::after_ghosts)
-          e += compute_energy ? model::add_edge_terms<P, true>(
-                                  p.data(), lat, xs, fs, scratch, edges) :
-                                model::add_edge_terms<P, false>(
-                                  p.data(), lat, xs, fs, scratch, edges);
-        e += compute_energy ?
-               model::add_angle_terms<P, true>(lat, scratch, fs, part) :
-               model::add_angle_terms<P, false>(lat, scratch, fs, part);
-        return e;
+        using P = typename std::decay_t<decltype(p)>::value_type;
+        return compute_energy ? model::add_part_forces<P, true>(
+                                  p.data(), lat, xs, fs, scratch, part) :
+                                model::add_part_forces<P, false>(
+                                  p.data(), lat, xs, fs, scratch, part);
       },
       pots);
   }

@@ -43,7 +43,8 @@ namespace clbc::model
                     const std::vector<double>       &b,
                     const std::vector<int>          &cell_group,
                     const std::vector<std::uint8_t> &node_is_ghost,
-                    const std::vector<unsigned int> &cell_part_begin)
+                    const std::vector<unsigned int> &cell_part_begin,
+                    const unsigned int               chunk_batches)
   {
     const unsigned int n_cells = cell_nodes.size() / 4;
     if (X.size() != 3 * n_nodes || cell_nodes.size() != 4 * n_cells ||
@@ -60,6 +61,8 @@ namespace clbc::model
       throw std::invalid_argument(
         "TetLattice::build: cell parts must be increasing offsets from 0 to "
         "the number of cells");
+    if (chunk_batches == 0)
+      throw std::invalid_argument("TetLattice::build: chunks of 0 batches");
     TetLattice L;
     L.n_nodes = n_nodes;
     L.X       = X;
@@ -89,7 +92,7 @@ namespace clbc::model
     // with its group and its index within the group; then group-major.
     std::vector<int>          tmp_nodes;
     std::vector<double>       tmp_inv_l0, tmp_a;
-    std::vector<unsigned int> tmp_group, tmp_rank;
+    std::vector<unsigned int> tmp_group, tmp_rank, tmp_first_cell;
     std::vector<std::uint8_t> tmp_ghost;
     // per group and class (0: no ghost node, 1: a ghost node)
     std::vector<unsigned int> group_count(2 * n_groups, 0);
@@ -127,6 +130,7 @@ namespace clbc::model
                 tmp_group.push_back(g);
                 tmp_ghost.push_back(ghost);
                 tmp_rank.push_back(group_count[2 * g + ghost]++);
+                tmp_first_cell.push_back(c);
               }
             tmp_a[it->second] += a[c];
             L.cell_edges[6 * c + e] = it->second;
@@ -202,6 +206,46 @@ namespace clbc::model
             L.batch_a[W * k + l] = real ? L.cell_a[c] : 0.;
             L.batch_b[W * k + l] = real ? L.cell_b[c] : 0.;
           }
+
+    // the chunks: at most chunk_batches batches each, within one part
+    std::vector<unsigned int> batch_chunk(n_batches);
+    L.part_chunk_begin.assign(1, 0);
+    L.chunk_batch_begin.clear();
+    for (unsigned int p = 0; p + 1 < parts.size(); ++p)
+      {
+        for (unsigned int k = L.part_batch_begin[p];
+             k < L.part_batch_begin[p + 1];
+             ++k)
+          {
+            if ((k - L.part_batch_begin[p]) % chunk_batches == 0)
+              L.chunk_batch_begin.push_back(k);
+            batch_chunk[k] = L.chunk_batch_begin.size() - 1;
+          }
+        L.part_chunk_begin.push_back(L.chunk_batch_begin.size());
+      }
+    L.chunk_batch_begin.push_back(n_batches);
+    const unsigned int n_chunks = L.n_chunks();
+    // the records each chunk's cells reach first, per group and class: the
+    // cells run in storage order, and so do the records within a class
+    std::vector<unsigned int> cell_chunk(n_cells);
+    for (unsigned int p = 0; p + 1 < parts.size(); ++p)
+      for (unsigned int c = parts[p]; c < parts[p + 1]; ++c)
+        cell_chunk[c] = batch_chunk[L.part_batch_begin[p] + (c - parts[p]) / W];
+    L.chunk_edge_end.assign(2 * n_groups * n_chunks, 0);
+    for (unsigned int e = 0; e < n_edges; ++e)
+      ++L.chunk_edge_end[2 * n_groups * cell_chunk[tmp_first_cell[e]] +
+                         2 * tmp_group[e] + tmp_ghost[e]];
+    for (unsigned int g = 0; g < n_groups; ++g)
+      for (unsigned int k = 0; k < 2; ++k)
+        {
+          unsigned int end =
+            k == 0 ? L.group_edge_begin[g] : L.group_edge_split[g];
+          for (unsigned int i = 0; i < n_chunks; ++i)
+            {
+              end += L.chunk_edge_end[2 * n_groups * i + 2 * g + k];
+              L.chunk_edge_end[2 * n_groups * i + 2 * g + k] = end;
+            }
+        }
     return L;
   }
 } // namespace clbc::model

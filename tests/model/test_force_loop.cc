@@ -449,7 +449,7 @@ TEST(ForceLoop, StagedEvaluationMatchesOneStage)
 {
   const std::vector<NonlinearSW> pots{NonlinearSW({12., 6., 1.0114, 0.8}),
                                       NonlinearSW({12., 6., 1.0144, 0.8})};
-  const Case     s = make_case(pots, {1., 2.5}, {0.1, 0.3}, 1.5);
+  const Case     s       = make_case(pots, {1., 2.5}, {0.1, 0.3}, 1.5);
   const unsigned n_nodes = s.X.size() / 3;
   // ghosts: the nodes with x above 2.2, as if another rank owned them
   std::vector<std::uint8_t> ghost(n_nodes, 0);
@@ -481,56 +481,72 @@ TEST(ForceLoop, StagedEvaluationMatchesOneStage)
       a.push_back(s.a[c]);
       b.push_back(s.b[c]);
     }
-  const unsigned   n1 = interior.size() / 2, n2 = n1 + with_ghost.size();
-  const TetLattice staged = TetLattice::build(
-    n_nodes, s.X, cells, a, b, group, ghost, {0, n1, n2, s.n_cells()});
-  ASSERT_EQ(staged.n_parts(), 3u);
-  for (unsigned g = 0; g < 2; ++g)
+  const unsigned n1 = interior.size() / 2, n2 = n1 + with_ghost.size();
+  // chunks of 1 and 3 batches and the default
+  for (const unsigned chunk_batches :
+       {1u, 3u, TetLattice::default_chunk_batches})
     {
-      // group 0 (x < 1.5) has no ghost node, group 1 has both kinds
-      EXPECT_LT(staged.group_edge_begin[g], staged.group_edge_split[g]);
-      if (g == 1)
-        EXPECT_LT(staged.group_edge_split[g], staged.group_edge_begin[g + 1]);
-      for (unsigned e = staged.group_edge_begin[g];
-           e < staged.group_edge_begin[g + 1];
-           ++e)
-        EXPECT_EQ(e >= staged.group_edge_split[g],
-                  ghost[staged.edge_nodes[2 * e]] ||
-                    ghost[staged.edge_nodes[2 * e + 1]]);
+      SCOPED_TRACE("chunks of " + std::to_string(chunk_batches) + " batches");
+      const TetLattice staged = TetLattice::build(n_nodes,
+                                                  s.X,
+                                                  cells,
+                                                  a,
+                                                  b,
+                                                  group,
+                                                  ghost,
+                                                  {0, n1, n2, s.n_cells()},
+                                                  chunk_batches);
+      // several chunks per part (chunk boundaries inside each part)
+      ASSERT_GE(staged.part_chunk_begin[2] - staged.part_chunk_begin[1],
+                chunk_batches < 8 ? 2u : 1u);
+      ASSERT_EQ(staged.n_parts(), 3u);
+      for (unsigned g = 0; g < 2; ++g)
+        {
+          // group 0 (x < 1.5) has no ghost node, group 1 has both kinds
+          EXPECT_LT(staged.group_edge_begin[g], staged.group_edge_split[g]);
+          if (g == 1)
+            EXPECT_LT(staged.group_edge_split[g],
+                      staged.group_edge_begin[g + 1]);
+          for (unsigned e = staged.group_edge_begin[g];
+               e < staged.group_edge_begin[g + 1];
+               ++e)
+            EXPECT_EQ(e >= staged.group_edge_split[g],
+                      ghost[staged.edge_nodes[2 * e]] ||
+                        ghost[staged.edge_nodes[2 * e + 1]]);
+        }
+
+      const auto          x = deformed(s.X, 0.003, -0.0005, 0.001);
+      std::vector<double> f_ref(x.size(), 0.), f(x.size(), 0.);
+      EdgeScratch         scratch_ref, scratch;
+      const double        W_ref = add_internal_forces<NonlinearSW, true>(
+        pots.data(), s.lat, x.data(), f_ref.data(), scratch_ref);
+
+      std::vector<double> xs = x;
+      for (unsigned i = 0; i < n_nodes; ++i)
+        if (ghost[i])
+          for (int k = 0; k < 3; ++k)
+            xs[3 * i + k] = std::numeric_limits<double>::quiet_NaN();
+      double W = add_part_forces<NonlinearSW, true>(
+        pots.data(), staged, xs.data(), f.data(), scratch, 0);
+      for (unsigned i = 0; i < f.size(); ++i)
+        ASSERT_TRUE(std::isfinite(f[i])) << "stage 1 read a ghost position";
+      xs = x;
+      W += add_part_forces<NonlinearSW, true>(
+        pots.data(), staged, xs.data(), f.data(), scratch, 1);
+      // after stage 2 the forces on the ghost nodes are complete
+      std::vector<double> f_after_2 = f;
+      W += add_part_forces<NonlinearSW, true>(
+        pots.data(), staged, xs.data(), f.data(), scratch, 2);
+
+      double f_max = 0.;
+      for (const double v : f_ref)
+        f_max = std::max(f_max, std::abs(v));
+      for (unsigned i = 0; i < f.size(); ++i)
+        {
+          EXPECT_NEAR(f[i], f_ref[i], 1e-13 * f_max) << i;
+          if (ghost[i / 3])
+            EXPECT_EQ(f_after_2[i], f[i]) << i;
+        }
+      EXPECT_NEAR(W, W_ref, 1e-12 * std::abs(W_ref));
     }
-
-  const auto          x = deformed(s.X, 0.003, -0.0005, 0.001);
-  std::vector<double> f_ref(x.size(), 0.), f(x.size(), 0.);
-  EdgeScratch         scratch_ref, scratch;
-  const double        W_ref = add_internal_forces<NonlinearSW, true>(
-    pots.data(), s.lat, x.data(), f_ref.data(), scratch_ref);
-
-  std::vector<double> xs = x;
-  for (unsigned i = 0; i < n_nodes; ++i)
-    if (ghost[i])
-      for (int k = 0; k < 3; ++k)
-        xs[3 * i + k] = std::numeric_limits<double>::quiet_NaN();
-  double W = add_edge_terms<NonlinearSW, true>(
-    pots.data(), staged, xs.data(), f.data(), scratch, EdgeSet::without_ghosts);
-  W += add_angle_terms<NonlinearSW, true>(staged, scratch, f.data(), 0);
-  for (unsigned i = 0; i < f.size(); ++i)
-    ASSERT_TRUE(std::isfinite(f[i])) << "stage 1 read a ghost position";
-  xs = x;
-  W += add_edge_terms<NonlinearSW, true>(
-    pots.data(), staged, xs.data(), f.data(), scratch, EdgeSet::with_ghosts);
-  W += add_angle_terms<NonlinearSW, true>(staged, scratch, f.data(), 1);
-  // after stage 2 the forces on the ghost nodes are complete
-  std::vector<double> f_after_2 = f;
-  W += add_angle_terms<NonlinearSW, true>(staged, scratch, f.data(), 2);
-
-  double f_max = 0.;
-  for (const double v : f_ref)
-    f_max = std::max(f_max, std::abs(v));
-  for (unsigned i = 0; i < f.size(); ++i)
-    {
-      EXPECT_NEAR(f[i], f_ref[i], 1e-13 * f_max) << i;
-      if (ghost[i / 3])
-        EXPECT_EQ(f_after_2[i], f[i]) << i;
-    }
-  EXPECT_NEAR(W, W_ref, 1e-12 * std::abs(W_ref));
 }

@@ -84,6 +84,23 @@ namespace clbc::model
     /// [part_batch_begin[p], part_batch_begin[p + 1]) (each part padded).
     std::vector<unsigned int> part_cell_begin, part_batch_begin;
 
+    /// The force loop runs chunk by chunk: chunk i is the batches
+    /// [chunk_batch_begin[i], chunk_batch_begin[i + 1]) of one part (part p's
+    /// chunks [part_chunk_begin[p], part_chunk_begin[p + 1])); its edge passes
+    /// compute the records its cells reach first, those of group g and class
+    /// k (0: no ghost node, 1: a ghost node) up to
+    /// chunk_edge_end[2 n_groups() i + 2 g + k], from where chunk i - 1's
+    /// ended (from the class's first record for i = 0). The records are then
+    /// still in the L1/L2 cache when the chunk's angle pass gathers them.
+    static constexpr unsigned int default_chunk_batches = 32;
+    std::vector<unsigned int>     part_chunk_begin, chunk_batch_begin;
+    std::vector<unsigned int>     chunk_edge_end;
+    unsigned int
+    n_chunks() const
+    {
+      return chunk_batch_begin.empty() ? 0 : chunk_batch_begin.size() - 1;
+    }
+
     unsigned int
     n_batches() const
     {
@@ -156,8 +173,10 @@ namespace clbc::model
     /// `node_is_ghost` marks the nodes whose positions come last (their
     /// edges are stored after the others of their group) and
     /// `cell_part_begin` splits the cells, in the given order, into parts
-    /// (empty: one part). Throws std::invalid_argument for inconsistent
-    /// sizes or a group outside [0, max_groups).
+    /// (empty: one part); `chunk_batches` sets the chunks' size (the
+    /// forces do not depend on it beyond round-off). Throws
+    /// std::invalid_argument for inconsistent sizes or a group outside
+    /// [0, max_groups).
     static TetLattice
     build(unsigned int                     n_nodes,
           const std::vector<double>       &X,
@@ -166,15 +185,8 @@ namespace clbc::model
           const std::vector<double>       &b,
           const std::vector<int>          &cell_group      = {},
           const std::vector<std::uint8_t> &node_is_ghost   = {},
-          const std::vector<unsigned int> &cell_part_begin = {});
-  };
-
-  /// Which edges an edge pass covers.
-  enum class EdgeSet
-  {
-    all,
-    without_ghosts, ///< edges between non-ghost nodes only
-    with_ghosts     ///< edges with a ghost node
+          const std::vector<unsigned int> &cell_part_begin = {},
+          unsigned int chunk_batches = default_chunk_batches);
   };
 
   /// Per-edge scratch of one force evaluation: sized once, reused every step.
@@ -192,6 +204,16 @@ namespace clbc::model
     };
     std::vector<Edge>   edges;
     std::vector<double> rt, dP, G, dG; // SoA for the vectorised potential pass
+
+    void
+    resize(const unsigned int n_edges)
+    {
+      edges.resize(n_edges);
+      rt.resize(n_edges);
+      dP.resize(n_edges);
+      G.resize(n_edges);
+      dG.resize(n_edges);
+    }
   };
 
   namespace internal
@@ -304,7 +326,9 @@ namespace clbc::model
     cosine_squared_angle_pass(const TetLattice  &lat,
                               const EdgeScratch &scratch,
                               double            *force,
-                              const unsigned int part)
+                              const unsigned int part,
+                              const unsigned int k_begin,
+                              const unsigned int k_end)
     {
       // The 12 angle terms, simd::width cells at a time: each batch gathers its
       // cells' 6 edge records field by field, evaluates the angles of each
@@ -323,10 +347,9 @@ namespace clbc::model
       const unsigned int     c_first = lat.part_cell_begin[part];
       const unsigned int     c_end   = lat.part_cell_begin[part + 1];
       const unsigned int     k_first = lat.part_batch_begin[part];
-      const unsigned int     k_end   = lat.part_batch_begin[part + 1];
       vdouble                en{};
       constexpr unsigned int prefetch_distance = 4;
-      for (unsigned int k = k_first; k < k_end; ++k)
+      for (unsigned int k = k_begin; k < k_end; ++k)
         {
           const int *const eo = &lat.batch_edge_offset[6 * W * k];
           // the gathers wait on the slowest of their W records: ask for the
@@ -410,254 +433,292 @@ namespace clbc::model
                          hess);
   }
 
-  /// The edge passes of add_internal_forces() over the edges of `set`:
-  /// bond geometry, the potential's radial factors into `scratch` and, for a
-  /// generic angular(), the two-body forces. Returns the bonds' strain
-  /// energy when compute_energy, else 0.
-  template <class Potential, bool compute_energy = false>
-  double
-  add_edge_terms(const Potential  *potentials,
-                 const TetLattice &lat,
-                 const double     *x,
-                 double           *force,
-                 EdgeScratch      &scratch,
-                 const EdgeSet     set = EdgeSet::all)
+  namespace internal
   {
-    double             energy  = 0.;
-    const unsigned int n_edges = lat.n_edges();
-    scratch.edges.resize(n_edges);
-    scratch.rt.resize(n_edges);
-    scratch.dP.resize(n_edges);
-    scratch.G.resize(n_edges);
-    scratch.dG.resize(n_edges);
-    EdgeScratch::Edge *const  es    = scratch.edges.data();
-    const int *const          en    = lat.edge_nodes.data();
-    const unsigned int *const gb    = lat.group_edge_begin.data();
-    const unsigned int *const gs    = lat.group_edge_split.data();
-    const auto                range = [&](const unsigned int g) {
-      return std::pair<unsigned int, unsigned int>(
-        set == EdgeSet::with_ghosts ? gs[g] : gb[g],
-        set == EdgeSet::without_ghosts ? gs[g] : gb[g + 1]);
-    };
-    // Edge pass 1: geometry, simd::width edges at a time (positions
-    // gathered, one vector square root and division), the rest one by one.
-    const auto geometry = [&](const unsigned int e) {
-      const int          n0 = en[2 * e], n1 = en[2 * e + 1];
-      const double       d0 = x[3 * n1] - x[3 * n0];
-      const double       d1 = x[3 * n1 + 1] - x[3 * n0 + 1];
-      const double       d2 = x[3 * n1 + 2] - x[3 * n0 + 2];
-      const double       L  = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
-      const double       iL = 1. / L;
-      EdgeScratch::Edge &E  = es[e];
-      E.u[0]                = d0 * iL;
-      E.u[1]                = d1 * iL;
-      E.u[2]                = d2 * iL;
-      E.inv_L               = iL;
-      scratch.rt[e]         = L * lat.edge_inv_l0[e];
-    };
-    constexpr unsigned int W  = simd::width;
-    const int *const       o0 = lat.edge_offset[0].data();
-    const int *const       o1 = lat.edge_offset[1].data();
-    for (unsigned int g = 0; g < lat.n_groups(); ++g)
-      {
-        const auto [e_begin, e_end] = range(g);
-        unsigned int e              = e_begin;
-        for (; e + W <= e_end; e += W)
-          {
-            using simd::vdouble;
-            const vdouble d0 =
-              simd::gather(x, o1 + e) - simd::gather(x, o0 + e);
-            const vdouble d1 =
-              simd::gather(x + 1, o1 + e) - simd::gather(x + 1, o0 + e);
-            const vdouble d2 =
-              simd::gather(x + 2, o1 + e) - simd::gather(x + 2, o0 + e);
-            const vdouble L  = simd::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
-            const vdouble iL = 1. / L;
-            const vdouble u0 = d0 * iL, u1 = d1 * iL, u2 = d2 * iL;
-            simd::store(&scratch.rt[e], L * simd::load(&lat.edge_inv_l0[e]));
-            for (unsigned int l = 0; l < W; ++l)
-              {
-                EdgeScratch::Edge &E = es[e + l];
-                E.u[0]               = u0[l];
-                E.u[1]               = u1[l];
-                E.u[2]               = u2[l];
-                E.inv_L              = iL[l];
-              }
-          }
-        for (; e < e_end; ++e)
-          geometry(e);
-      }
-    // Edge passes 2 and 3, per group over its contiguous edge range.
-    for (unsigned int g = 0; g < lat.n_groups(); ++g)
-      {
-        const Potential &potential  = potentials[g];
-        const auto [e_begin, e_end] = range(g);
-        // Pass 2: the potential's exponentials, vectorised.
-        potential.edge_terms_batch(scratch.rt.data() + e_begin,
-                                   e_end - e_begin,
-                                   scratch.dP.data() + e_begin,
-                                   scratch.G.data() + e_begin,
-                                   scratch.dG.data() + e_begin);
-        // the energy is the strain energy, W - W(rest): each bond's term
-        // taken relative to its (cohesive, negative) value at rest, where it
-        // is small
-        const double P_rest = compute_energy ? potential.pair(1.).v : 0.;
-        // Pass 3: the radial factors into the records; the two-body forces
-        // here only for a generic angular(), the closed-form angle pass adds
-        // each cell's share a_c dP/dL itself (no scatter per edge)
-        for (unsigned int e = e_begin; e < e_end; ++e)
-          {
-            EdgeScratch::Edge &E = es[e];
-            E.G                  = scratch.G[e];
-            E.dG                 = scratch.dG[e] * lat.edge_inv_l0[e];
-            E.dPl                = scratch.dP[e] * lat.edge_inv_l0[e];
-            if constexpr (compute_energy)
-              energy +=
-                lat.edge_a[e] * (potential.pair(scratch.rt[e]).v - P_rest);
-            if constexpr (!Potential::cosine_squared_angles)
-              {
-                const int    n0 = en[2 * e], n1 = en[2 * e + 1];
-                const double f = lat.edge_a[e] * E.dPl;
-                for (int k = 0; k < 3; ++k)
-                  {
-                    force[3 * n0 + k] += f * E.u[k];
-                    force[3 * n1 + k] -= f * E.u[k];
-                  }
-              }
-          }
-      }
+    /// The edge passes over the records [e_begin, e_end) of one group, with
+    /// its potential: bond geometry, the potential's radial factors into
+    /// `scratch` and, for a generic angular(), the two-body forces. Returns
+    /// the bonds' strain energy when compute_energy, else 0.
+    template <class Potential, bool compute_energy>
+    double
+    edge_range_terms(const Potential   &potential,
+                     const TetLattice  &lat,
+                     const double      *x,
+                     double            *force,
+                     EdgeScratch       &scratch,
+                     const unsigned int e_begin,
+                     const unsigned int e_end)
+    {
+      EdgeScratch::Edge *const es = scratch.edges.data();
+      const int *const         en = lat.edge_nodes.data();
+      // Pass 1: geometry, simd::width edges at a time (positions gathered,
+      // one vector square root and division), the rest one by one.
+      constexpr unsigned int W  = simd::width;
+      const int *const       o0 = lat.edge_offset[0].data();
+      const int *const       o1 = lat.edge_offset[1].data();
+      unsigned int           e  = e_begin;
+      for (; e + W <= e_end; e += W)
+        {
+          using simd::vdouble;
+          const vdouble d0 = simd::gather(x, o1 + e) - simd::gather(x, o0 + e);
+          const vdouble d1 =
+            simd::gather(x + 1, o1 + e) - simd::gather(x + 1, o0 + e);
+          const vdouble d2 =
+            simd::gather(x + 2, o1 + e) - simd::gather(x + 2, o0 + e);
+          const vdouble L  = simd::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+          const vdouble iL = 1. / L;
+          const vdouble u0 = d0 * iL, u1 = d1 * iL, u2 = d2 * iL;
+          simd::store(&scratch.rt[e], L * simd::load(&lat.edge_inv_l0[e]));
+          for (unsigned int l = 0; l < W; ++l)
+            {
+              EdgeScratch::Edge &E = es[e + l];
+              E.u[0]               = u0[l];
+              E.u[1]               = u1[l];
+              E.u[2]               = u2[l];
+              E.inv_L              = iL[l];
+            }
+        }
+      for (; e < e_end; ++e)
+        {
+          const int          n0 = en[2 * e], n1 = en[2 * e + 1];
+          const double       d0 = x[3 * n1] - x[3 * n0];
+          const double       d1 = x[3 * n1 + 1] - x[3 * n0 + 1];
+          const double       d2 = x[3 * n1 + 2] - x[3 * n0 + 2];
+          const double       L  = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+          const double       iL = 1. / L;
+          EdgeScratch::Edge &E  = es[e];
+          E.u[0]                = d0 * iL;
+          E.u[1]                = d1 * iL;
+          E.u[2]                = d2 * iL;
+          E.inv_L               = iL;
+          scratch.rt[e]         = L * lat.edge_inv_l0[e];
+        }
+      // Pass 2: the potential's exponentials, vectorised.
+      potential.edge_terms_batch(scratch.rt.data() + e_begin,
+                                 e_end - e_begin,
+                                 scratch.dP.data() + e_begin,
+                                 scratch.G.data() + e_begin,
+                                 scratch.dG.data() + e_begin);
+      // the energy is the strain energy, W - W(rest): each bond's term
+      // taken relative to its (cohesive, negative) value at rest, where it
+      // is small
+      const double P_rest = compute_energy ? potential.pair(1.).v : 0.;
+      double       energy = 0.;
+      // Pass 3: the radial factors into the records; the two-body forces
+      // here only for a generic angular(), the closed-form angle pass adds
+      // each cell's share a_c dP/dL itself (no scatter per edge)
+      for (e = e_begin; e < e_end; ++e)
+        {
+          EdgeScratch::Edge &E = es[e];
+          E.G                  = scratch.G[e];
+          E.dG                 = scratch.dG[e] * lat.edge_inv_l0[e];
+          E.dPl                = scratch.dP[e] * lat.edge_inv_l0[e];
+          if constexpr (compute_energy)
+            energy +=
+              lat.edge_a[e] * (potential.pair(scratch.rt[e]).v - P_rest);
+          if constexpr (!Potential::cosine_squared_angles)
+            {
+              const int    n0 = en[2 * e], n1 = en[2 * e + 1];
+              const double f = lat.edge_a[e] * E.dPl;
+              for (int k = 0; k < 3; ++k)
+                {
+                  force[3 * n0 + k] += f * E.u[k];
+                  force[3 * n1 + k] -= f * E.u[k];
+                }
+            }
+        }
+      return energy;
+    }
+  } // namespace internal
 
-    return energy;
-  }
+  namespace internal
+  {
+    /// The angle pass over the batches [k_begin, k_end) of part `part` (and,
+    /// for F(c) = (c - c0)^2, their two-body terms), from the records the edge
+    /// passes left in `scratch` for all their edges. Returns the angle (and
+    /// two-body) terms' energy when compute_energy, else 0.
+    template <class Potential, bool compute_energy>
+    double
+    angle_terms(const TetLattice  &lat,
+                const EdgeScratch &scratch,
+                double            *force,
+                const unsigned int part,
+                const unsigned int k_begin,
+                const unsigned int k_end)
+    {
+      // The angle pass serves the cells of all groups with one angular(): it
+      // must not depend on the potential's constants.
+      static_assert(std::is_same_v<decltype(&Potential::angular),
+                                   Derivs2 (*)(double, double)>,
+                    "Potential::angular must be a static function");
+      using namespace internal;
+      if constexpr (Potential::cosine_squared_angles)
+        {
+          const double e = cosine_squared_angle_pass<Potential>(
+            lat, scratch, force, part, k_begin, k_end);
+          return compute_energy ? e : 0.;
+        }
+      else
+        {
+          double                         energy = 0.;
+          const EdgeScratch::Edge *const es     = scratch.edges.data();
+          // the batches' cells
+          const unsigned int c_part = lat.part_cell_begin[part];
+          const unsigned int k_part = lat.part_batch_begin[part];
+          const unsigned int c_first =
+            c_part + lat.batch_width * (k_begin - k_part);
+          const unsigned int n_cells =
+            std::min(lat.part_cell_begin[part + 1],
+                     c_part + lat.batch_width * (k_end - k_part));
+          // The 12 angle terms, cells in batches of `lanes`: gathered into
+          // small lane-major arrays so the arithmetic vectorises (AVX2: 4 cells
+          // at once); the scatter to the nodes stays scalar (cells share
+          // nodes).
+          constexpr int       lanes = 4;
+          const int *const    cn    = lat.cell_nodes.data();
+          const int *const    ce    = lat.cell_edges.data();
+          const double *const c0s   = lat.cell_c0.data();
+          for (unsigned int c_begin = c_first; c_begin < n_cells;
+               c_begin += lanes)
+            {
+              const unsigned int n_lanes =
+                std::min<unsigned int>(lanes, n_cells - c_begin);
+              alignas(64) double v[6][3][lanes], iL[6][lanes], G[6][lanes],
+                dG[6][lanes];
+              alignas(64) double b[lanes], c0[12][lanes], g[4][3][lanes] = {};
+              alignas(64) double en[lanes] = {};
+              for (int l = 0; l < lanes; ++l)
+                {
+                  // padding lanes repeat the last cell with b = 0: they add
+                  // nothing
+                  const unsigned int c =
+                    c_begin + std::min<int>(l, n_lanes - 1);
+                  for (int k = 0; k < 6; ++k)
+                    {
+                      const EdgeScratch::Edge &E = es[ce[6 * c + k]];
+                      v[k][0][l]                 = E.u[0];
+                      v[k][1][l]                 = E.u[1];
+                      v[k][2][l]                 = E.u[2];
+                      iL[k][l]                   = E.inv_L;
+                      G[k][l]                    = E.G;
+                      dG[k][l]                   = E.dG;
+                    }
+                  for (int t = 0; t < 12; ++t)
+                    c0[t][l] = c0s[12 * c + t];
+                  b[l] = l < static_cast<int>(n_lanes) ? lat.cell_b[c] : 0.;
+                }
+              for (int i = 0; i < 4; ++i)
+                {
+                  constexpr int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+                  for (int t = 0; t < 3; ++t)
+                    {
+                      const int p = pairs[t][0], q = pairs[t][1];
+                      const int ep    = tet_vertex_edge[i][p],
+                                eq    = tet_vertex_edge[i][q];
+                      const double sp = tet_vertex_out[i][p] ? 1. : -1.;
+                      const double sq = tet_vertex_out[i][q] ? 1. : -1.;
+                      const int    jp = tet_vertex_other[i][p],
+                                jq    = tet_vertex_other[i][q];
+#pragma omp simd
+                      for (int l = 0; l < lanes; ++l)
+                        {
+                          const double wp[3] = {sp * v[ep][0][l],
+                                                sp * v[ep][1][l],
+                                                sp * v[ep][2][l]};
+                          const double wq[3] = {sq * v[eq][0][l],
+                                                sq * v[eq][1][l],
+                                                sq * v[eq][2][l]};
+                          const double cs =
+                            wp[0] * wq[0] + wp[1] * wq[1] + wp[2] * wq[2];
+                          const double Gpq = G[ep][l] * G[eq][l];
+                          // a broken bond has G = dG = 0: the term vanishes, no
+                          // branch
+                          const Derivs2 F =
+                            Potential::angular(cs, c0[3 * i + t][l]);
+                          if constexpr (compute_energy)
+                            en[l] += b[l] * F.v * Gpq;
+                          const double Wc = b[l] * F.d1 * Gpq;
+                          const double Wp = b[l] * F.v * dG[ep][l] * G[eq][l];
+                          const double Wq = b[l] * F.v * G[ep][l] * dG[eq][l];
+                          for (int k = 0; k < 3; ++k)
+                            {
+                              const double gp =
+                                Wc * (wq[k] - cs * wp[k]) * iL[ep][l] +
+                                Wp * wp[k];
+                              const double gq =
+                                Wc * (wp[k] - cs * wq[k]) * iL[eq][l] +
+                                Wq * wq[k];
+                              g[jp][k][l] += gp;
+                              g[jq][k][l] += gq;
+                              g[i][k][l] -= gp + gq;
+                            }
+                        }
+                    }
+                }
+              for (unsigned int l = 0; l < n_lanes; ++l)
+                {
+                  const unsigned int c = c_begin + l;
+                  for (int a = 0; a < 4; ++a)
+                    {
+                      double *f = force + 3 * cn[4 * c + a];
+                      f[0] -= g[a][0][l];
+                      f[1] -= g[a][1][l];
+                      f[2] -= g[a][2][l];
+                    }
+                  if constexpr (compute_energy)
+                    energy += en[l];
+                }
+            }
+          return energy;
+        }
+    }
+  } // namespace internal
 
-  /// The angle pass of add_internal_forces() over the cells of part `part`
-  /// (and, for F(c) = (c - c0)^2, their two-body terms), from the records
-  /// the edge passes left in `scratch` for all their edges. Returns the
-  /// angle (and two-body) terms' energy when compute_energy, else 0.
+  /// The forces of the cells of part `part` (all their terms) added to
+  /// `force`, chunk by chunk: the edge passes for the records the chunk's
+  /// cells reach first, then the chunk's angle pass. The parts must be
+  /// evaluated in order, each once (a part computes the records the later
+  /// ones share). Part p reads the positions of ghost nodes only if its
+  /// cells have one (TetLattice::build: the staged evaluation). Returns the
+  /// part's strain energy when compute_energy, else 0.
   template <class Potential, bool compute_energy = false>
   double
-  add_angle_terms(const TetLattice  &lat,
-                  const EdgeScratch &scratch,
+  add_part_forces(const Potential   *potentials,
+                  const TetLattice  &lat,
+                  const double      *x,
                   double            *force,
+                  EdgeScratch       &scratch,
                   const unsigned int part)
   {
-    // The angle pass serves the cells of all groups with one angular(): it
-    // must not depend on the potential's constants.
-    static_assert(std::is_same_v<decltype(&Potential::angular),
-                                 Derivs2 (*)(double, double)>,
-                  "Potential::angular must be a static function");
-    using namespace internal;
-    if constexpr (Potential::cosine_squared_angles)
+    scratch.resize(lat.n_edges());
+    const unsigned int        n_classes = 2 * lat.n_groups();
+    const unsigned int *const ends      = lat.chunk_edge_end.data();
+    double                    energy    = 0.;
+    for (unsigned int i = lat.part_chunk_begin[part];
+         i < lat.part_chunk_begin[part + 1];
+         ++i)
       {
-        const double e =
-          cosine_squared_angle_pass<Potential>(lat, scratch, force, part);
-        return compute_energy ? e : 0.;
+        for (unsigned int g = 0; g < lat.n_groups(); ++g)
+          for (unsigned int k = 0; k < 2; ++k)
+            {
+              const unsigned int begin =
+                i > 0  ? ends[n_classes * (i - 1) + 2 * g + k] :
+                k == 0 ? lat.group_edge_begin[g] :
+                         lat.group_edge_split[g];
+              const unsigned int end = ends[n_classes * i + 2 * g + k];
+              if (begin < end)
+                energy += internal::edge_range_terms<Potential, compute_energy>(
+                  potentials[g], lat, x, force, scratch, begin, end);
+            }
+        energy += internal::angle_terms<Potential, compute_energy>(
+          lat,
+          scratch,
+          force,
+          part,
+          lat.chunk_batch_begin[i],
+          lat.chunk_batch_begin[i + 1]);
       }
-    else
-      {
-        double                         energy  = 0.;
-        const EdgeScratch::Edge *const es      = scratch.edges.data();
-        const unsigned int             c_first = lat.part_cell_begin[part];
-        // The 12 angle terms, cells in batches of `lanes`: gathered into small
-        // lane-major arrays so the arithmetic vectorises (AVX2: 4 cells at
-        // once); the scatter to the nodes stays scalar (cells share nodes).
-        constexpr int       lanes   = 4;
-        const int *const    cn      = lat.cell_nodes.data();
-        const int *const    ce      = lat.cell_edges.data();
-        const double *const c0s     = lat.cell_c0.data();
-        const unsigned int  n_cells = lat.part_cell_begin[part + 1];
-        for (unsigned int c_begin = c_first; c_begin < n_cells;
-             c_begin += lanes)
-          {
-            const unsigned int n_lanes =
-              std::min<unsigned int>(lanes, n_cells - c_begin);
-            alignas(64) double v[6][3][lanes], iL[6][lanes], G[6][lanes],
-              dG[6][lanes];
-            alignas(64) double b[lanes], c0[12][lanes], g[4][3][lanes] = {};
-            alignas(64) double en[lanes] = {};
-            for (int l = 0; l < lanes; ++l)
-              {
-                // padding lanes repeat the last cell with b = 0: they add
-                // nothing
-                const unsigned int c = c_begin + std::min<int>(l, n_lanes - 1);
-                for (int k = 0; k < 6; ++k)
-                  {
-                    const EdgeScratch::Edge &E = es[ce[6 * c + k]];
-                    v[k][0][l]                 = E.u[0];
-                    v[k][1][l]                 = E.u[1];
-                    v[k][2][l]                 = E.u[2];
-                    iL[k][l]                   = E.inv_L;
-                    G[k][l]                    = E.G;
-                    dG[k][l]                   = E.dG;
-                  }
-                for (int t = 0; t < 12; ++t)
-                  c0[t][l] = c0s[12 * c + t];
-                b[l] = l < static_cast<int>(n_lanes) ? lat.cell_b[c] : 0.;
-              }
-            for (int i = 0; i < 4; ++i)
-              {
-                constexpr int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
-                for (int t = 0; t < 3; ++t)
-                  {
-                    const int p = pairs[t][0], q = pairs[t][1];
-                    const int ep    = tet_vertex_edge[i][p],
-                              eq    = tet_vertex_edge[i][q];
-                    const double sp = tet_vertex_out[i][p] ? 1. : -1.;
-                    const double sq = tet_vertex_out[i][q] ? 1. : -1.;
-                    const int    jp = tet_vertex_other[i][p],
-                              jq    = tet_vertex_other[i][q];
-#pragma omp simd
-                    for (int l = 0; l < lanes; ++l)
-                      {
-                        const double wp[3] = {sp * v[ep][0][l],
-                                              sp * v[ep][1][l],
-                                              sp * v[ep][2][l]};
-                        const double wq[3] = {sq * v[eq][0][l],
-                                              sq * v[eq][1][l],
-                                              sq * v[eq][2][l]};
-                        const double cs =
-                          wp[0] * wq[0] + wp[1] * wq[1] + wp[2] * wq[2];
-                        const double Gpq = G[ep][l] * G[eq][l];
-                        // a broken bond has G = dG = 0: the term vanishes, no
-                        // branch
-                        const Derivs2 F =
-                          Potential::angular(cs, c0[3 * i + t][l]);
-                        if constexpr (compute_energy)
-                          en[l] += b[l] * F.v * Gpq;
-                        const double Wc = b[l] * F.d1 * Gpq;
-                        const double Wp = b[l] * F.v * dG[ep][l] * G[eq][l];
-                        const double Wq = b[l] * F.v * G[ep][l] * dG[eq][l];
-                        for (int k = 0; k < 3; ++k)
-                          {
-                            const double gp =
-                              Wc * (wq[k] - cs * wp[k]) * iL[ep][l] +
-                              Wp * wp[k];
-                            const double gq =
-                              Wc * (wp[k] - cs * wq[k]) * iL[eq][l] +
-                              Wq * wq[k];
-                            g[jp][k][l] += gp;
-                            g[jq][k][l] += gq;
-                            g[i][k][l] -= gp + gq;
-                          }
-                      }
-                  }
-              }
-            for (unsigned int l = 0; l < n_lanes; ++l)
-              {
-                const unsigned int c = c_begin + l;
-                for (int a = 0; a < 4; ++a)
-                  {
-                    double *f = force + 3 * cn[4 * c + a];
-                    f[0] -= g[a][0][l];
-                    f[1] -= g[a][1][l];
-                    f[2] -= g[a][2][l];
-                  }
-                if constexpr (compute_energy)
-                  energy += en[l];
-              }
-          }
-        return energy;
-      }
+    return energy;
   }
 
   /// Adds the internal forces f = -dW/dx of all cells to `force` (3 per node)
@@ -672,11 +733,10 @@ namespace clbc::model
                       double           *force,
                       EdgeScratch      &scratch)
   {
-    double energy = add_edge_terms<Potential, compute_energy>(
-      potentials, lat, x, force, scratch, EdgeSet::all);
+    double energy = 0.;
     for (unsigned int p = 0; p < lat.n_parts(); ++p)
-      energy +=
-        add_angle_terms<Potential, compute_energy>(lat, scratch, force, p);
+      energy += add_part_forces<Potential, compute_energy>(
+        potentials, lat, x, force, scratch, p);
     return energy;
   }
 

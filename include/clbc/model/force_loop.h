@@ -365,16 +365,17 @@ namespace clbc::model
           vdouble       g[4][3]{};
           for (int e = 0; e < 6; ++e)
             {
-              const int *idx = eo + W * e;
-              v[e][0]        = simd::gather(rec, idx);
-              v[e][1]        = simd::gather(rec + 1, idx);
-              v[e][2]        = simd::gather(rec + 2, idx);
-              iL[e]          = simd::gather(rec + 3, idx);
-              G[e]           = simd::gather(rec + 4, idx);
-              dG[e]          = simd::gather(rec + 5, idx);
+              vdouble r[7];
+              simd::load_records(rec, eo + W * e, r);
+              v[e][0] = r[0];
+              v[e][1] = r[1];
+              v[e][2] = r[2];
+              iL[e]   = r[3];
+              G[e]    = r[4];
+              dG[e]   = r[5];
               // the cell's two-body term a P(L / l0) on edge e: gradient
               // a dP/dL v at the edge's higher vertex, minus that at the lower
-              const vdouble f = a * simd::gather(rec + 6, idx);
+              const vdouble f = a * r[6];
               for (int d = 0; d < 3; ++d)
                 {
                   g[tet_edge_ends[e][1]][d] += f * v[e][d];

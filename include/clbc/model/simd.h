@@ -16,12 +16,13 @@
 namespace clbc::model::simd
 {
 #if defined(CLBC_SIMD_WIDTH)
-  constexpr int width = CLBC_SIMD_WIDTH;
+#  define CLBC_SIMD_WIDTH_CHOSEN CLBC_SIMD_WIDTH
 #elif defined(__AVX512F__)
-  constexpr int width = 8;
+#  define CLBC_SIMD_WIDTH_CHOSEN 8
 #else
-  constexpr int width = 4;
+#  define CLBC_SIMD_WIDTH_CHOSEN 4
 #endif
+  constexpr int width = CLBC_SIMD_WIDTH_CHOSEN;
   static_assert(width == 4 || width == 8, "CLBC_SIMD_WIDTH must be 4 or 8");
 
   typedef double vdouble __attribute__((vector_size(width * sizeof(double))));
@@ -67,6 +68,73 @@ namespace clbc::model::simd
     for (int l = 0; l < width; ++l)
       v[l] = base[idx[l]];
     return v;
+#endif
+  }
+
+  /// The first 7 fields of `width` records of 8 doubles, the record of lane
+  /// l at rec + idx[l]: field f of every lane in out[f]. One load per record
+  /// and a transposition in registers, instead of 7 gathers (on AMD Zen 4 a
+  /// gather of 8 doubles costs about as much as 8 loads plus 3 shuffles).
+  inline void
+  load_records(const double *rec, const int *idx, vdouble (&out)[7])
+  {
+    using V    = vdouble;
+    V *const o = out;
+#if CLBC_SIMD_WIDTH_CHOSEN == 8
+    {
+      V r[8];
+      for (int l = 0; l < 8; ++l)
+        std::memcpy(&r[l], rec + idx[l], sizeof(V));
+      V t[8], u[8];
+      for (int l = 0; l < 8; l += 2)
+        {
+          // fields 0 2 4 6 and 1 3 5 7 of records l, l + 1, interleaved
+          t[l] =
+            __builtin_shufflevector(r[l], r[l + 1], 0, 8, 2, 10, 4, 12, 6, 14);
+          t[l + 1] =
+            __builtin_shufflevector(r[l], r[l + 1], 1, 9, 3, 11, 5, 13, 7, 15);
+        }
+      for (int h = 0; h < 8; h += 4)
+        {
+          // fields (0, 4), (2, 6), (1, 5), (3, 7) of records h .. h + 3
+          u[h] =
+            __builtin_shufflevector(t[h], t[h + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+          u[h + 1] =
+            __builtin_shufflevector(t[h], t[h + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+          u[h + 2] = __builtin_shufflevector(
+            t[h + 1], t[h + 3], 0, 1, 8, 9, 4, 5, 12, 13);
+          u[h + 3] = __builtin_shufflevector(
+            t[h + 1], t[h + 3], 2, 3, 10, 11, 6, 7, 14, 15);
+        }
+      constexpr int lo[4] = {0, 2, 1, 3}; // field of u[k]'s low half
+      for (int k = 0; k < 4; ++k)
+        {
+          o[lo[k]] =
+            __builtin_shufflevector(u[k], u[k + 4], 0, 1, 2, 3, 8, 9, 10, 11);
+          if (lo[k] + 4 < 7)
+            o[lo[k] + 4] = __builtin_shufflevector(
+              u[k], u[k + 4], 4, 5, 6, 7, 12, 13, 14, 15);
+        }
+    }
+#else
+    {
+      // each record two vectors: fields 0-3 and 4-7, transposed 4 x 4
+      for (int half = 0; half < 2; ++half)
+        {
+          V r[4];
+          for (int l = 0; l < 4; ++l)
+            std::memcpy(&r[l], rec + idx[l] + 4 * half, sizeof(V));
+          const V t0      = __builtin_shufflevector(r[0], r[1], 0, 4, 2, 6);
+          const V t1      = __builtin_shufflevector(r[0], r[1], 1, 5, 3, 7);
+          const V t2      = __builtin_shufflevector(r[2], r[3], 0, 4, 2, 6);
+          const V t3      = __builtin_shufflevector(r[2], r[3], 1, 5, 3, 7);
+          o[4 * half]     = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+          o[4 * half + 1] = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+          o[4 * half + 2] = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+          if (half == 0)
+            o[3] = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+        }
+    }
 #endif
   }
 

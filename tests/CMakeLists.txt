@@ -88,6 +88,7 @@ clbc_add_python_test(check.mpi_dynamics checks/check_mpi_dynamics.py)
 clbc_add_python_test(check.series_precision checks/check_series_precision.py)
 clbc_add_python_test(check.stopped_run_energy checks/check_stopped_run_energy.py)
 clbc_add_python_test(check.checkpoint_restart checks/check_checkpoint_restart.py)
+clbc_add_python_test(check.study_driver checks/check_study.py)
 
 # the LAMMPS data of the peer benchmark (benchmarks/peer; LAMMPS itself is not
 # needed)

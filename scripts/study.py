@@ -222,8 +222,13 @@ def main(argv):
         print("note: no run's summary.json has the key(s) " + ", ".join(unknown), file=sys.stderr)
     if a.plot:
         png = os.path.join(a.out, "study.png")
-        plot(a, entries, grid, results, png)
-        print(f"wrote {png}")
+        try:
+            plot(a, entries, grid, results, png)
+            print(f"wrote {png}")
+        except ImportError:
+            print("error: --plot needs matplotlib (Debian: python3-matplotlib); study.csv is written",
+                  file=sys.stderr)
+            return 1
     failed = [i for i in codes if codes[i] != 0]
     if failed:
         print(f"error: {len(failed)} of {len(grid)} run(s) failed: "

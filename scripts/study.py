@@ -15,10 +15,11 @@ Every --vary adds an axis of the grid (its entry, then its values); --set
 entries apply to every run. Run i writes to OUT/run_<i>/ (its summary.json,
 series and log.txt); OUT/study.csv has one row per run: the run, its
 directory, exit code and status, the varied entries' values, then the keys
-(nested keys as "a.b"; lists as JSON). A run that fails keeps its row
-(status "failed", the exit code, its log) and makes the script exit with 2
-after the others have run. --resume reuses runs whose summary.json says
-"completed" with the same entries.
+(nested keys as "a.b"; lists as JSON). A run that does not complete keeps its
+row (clbc's status, or "failed", the exit code, its log) and makes the script
+exit with 2 after the others have run. --resume reuses runs whose
+summary.json says "completed" with the same input file and entries (an
+edited input file is not noticed: use a new --out).
 
 Each run is `clbc INPUT --set ...` (under `mpirun -np R` with --ranks R);
 --jobs runs that many at once (default: the cores divided by the ranks).
@@ -29,6 +30,7 @@ import csv
 import itertools
 import json
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -85,6 +87,8 @@ def parse_args(argv):
         p.error(f"clbc executable {a.clbc!r} not found (build it, or give --clbc)")
     if a.ranks < 1 or a.jobs < 0:
         p.error("--ranks must be at least 1 and --jobs at least 0")
+    if a.ranks > 1 and shutil.which(a.mpiexec) is None:
+        p.error(f"--ranks {a.ranks}: MPI launcher {a.mpiexec!r} not found (give --mpiexec)")
     return a
 
 
@@ -106,8 +110,8 @@ def run_one(a, index, combo, entries):
         try:
             with open(summary_file) as f:
                 s = json.load(f)
-            if s.get("status") == "completed" and sorted(s.get("overrides", [])) == sorted(
-                    sets + ["Output/Directory=" + os.path.abspath(out)]):
+            if s.get("status") == "completed" and s.get("input_file") == os.path.abspath(a.input) and sorted(
+                    s.get("overrides", [])) == sorted(sets + ["Output/Directory=" + os.path.abspath(out)]):
                 return index, 0, s, "reused"
         except (OSError, ValueError):
             pass
@@ -123,7 +127,11 @@ def run_one(a, index, combo, entries):
     with open(os.path.join(out, "log.txt"), "w") as log:
         log.write(" ".join(f"'{c}'" if " " in c else c for c in cmd) + "\n")
         log.flush()
-        rc = subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT).returncode
+        try:
+            rc = subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT).returncode
+        except OSError as e:  # the program could not be started
+            log.write(f"cannot run {cmd[0]}: {e}\n")
+            rc = 127
     s = {}
     if os.path.isfile(summary_file):
         try:
@@ -146,6 +154,8 @@ def write_csv(path, header, rows):
 def cell(v):
     if v is None:
         return ""
+    if isinstance(v, bool):
+        return json.dumps(v)
     if isinstance(v, (list, dict)):
         return json.dumps(v)
     return v
@@ -202,7 +212,7 @@ def main(argv):
         for done, fut in enumerate(concurrent.futures.as_completed(futures), 1):
             index, rc, s, h = fut.result()
             results[index], codes[index], how[index] = s, rc, h
-            status = s.get("status", "no summary") if rc == 0 else f"failed (exit {rc})"
+            status = s.get("status", "no summary.json") + (f" (exit {rc})" if rc else "")
             print(f"  [{done}/{len(grid)}] run_{index:03d} "
                   + ", ".join(f"{e} = {v}" for e, v in zip(entries, grid[index]))
                   + f": {status}{' (reused)' if h == 'reused' else ''}  [{time.time() - t0:.0f} s]", flush=True)
@@ -211,7 +221,9 @@ def main(argv):
     for index, combo in enumerate(grid):
         s, rc = results[index], codes[index]
         flat = flatten(s)
-        status = s.get("status", "no summary") if rc == 0 else "failed"
+        # clbc's own status where it wrote one (completed, incomplete,
+        # interrupted, failed), else failed
+        status = s.get("status", "failed")
         rows.append([index, os.path.join(a.out, f"run_{index:03d}"), rc, status] + list(combo)
                     + [cell(flat.get(k)) for k in keys])
     csv_path = os.path.join(a.out, "study.csv")
@@ -220,6 +232,14 @@ def main(argv):
     unknown = [k for k in keys if not any(k in flatten(s) for s in results.values())]
     if unknown:
         print("note: no run's summary.json has the key(s) " + ", ".join(unknown), file=sys.stderr)
+    code = 0
+    failed = [i for i in codes if codes[i] != 0 or results[i].get("status") != "completed"]
+    if failed:
+        print(f"error: {len(failed)} of {len(grid)} run(s) did not complete: "
+              + ", ".join(f"run_{i:03d} (exit {codes[i]}, {results[i].get('status', 'no summary.json')}, see "
+                          f"{os.path.join(a.out, f'run_{i:03d}', 'log.txt')})" for i in sorted(failed)),
+              file=sys.stderr)
+        code = 2
     if a.plot:
         png = os.path.join(a.out, "study.png")
         try:
@@ -228,14 +248,8 @@ def main(argv):
         except ImportError:
             print("error: --plot needs matplotlib (Debian: python3-matplotlib); study.csv is written",
                   file=sys.stderr)
-            return 1
-    failed = [i for i in codes if codes[i] != 0]
-    if failed:
-        print(f"error: {len(failed)} of {len(grid)} run(s) failed: "
-              + ", ".join(f"run_{i:03d} (exit {codes[i]}, see {os.path.join(a.out, f'run_{i:03d}', 'log.txt')})"
-                          for i in sorted(failed)), file=sys.stderr)
-        return 2
-    return 0
+            code = code or 1
+    return code
 
 
 if __name__ == "__main__":

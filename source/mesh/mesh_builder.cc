@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 namespace clbc::mesh
 {
@@ -207,11 +208,7 @@ namespace clbc::mesh
       *std::max_element(volume.begin(), volume.end(), [](double a, double b) {
         return std::abs(a) < std::abs(b);
       }));
-    info.lower = info.upper = mesh.vertices.at(0);
-    for (const auto &p : mesh.vertices)
-      for (unsigned int d = 0; d < 3; ++d)
-        info.lower[d] = std::min(info.lower[d], p[d]),
-        info.upper[d] = std::max(info.upper[d], p[d]);
+    std::tie(info.lower, info.upper) = mesh.bounding_box();
     return info;
   }
 

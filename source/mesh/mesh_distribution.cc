@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <iostream>
+#include <new>
 #include <stdexcept>
 #include <type_traits>
 
@@ -181,12 +183,19 @@ namespace clbc::mesh
                  comm);
     }
 
+    // the header rank 0 sends instead of a part it could not make
+    constexpr std::uint64_t no_part = ~std::uint64_t(0);
+
     template <typename T>
     void
     receive_vector(std::vector<T> &v, const MPI_Comm comm)
     {
       std::uint64_t n = 0;
       MPI_Recv(&n, 1, MPI_UINT64_T, 0, part_tag, comm, MPI_STATUS_IGNORE);
+      if (n == no_part)
+        throw std::runtime_error(
+          "rank 0 could not make this rank's part of the mesh (see its "
+          "message)");
       v.resize(n);
       char             *p     = reinterpret_cast<char *>(v.data());
       const std::size_t bytes = n * sizeof(T), chunk = std::size_t(1) << 30;
@@ -243,7 +252,20 @@ namespace clbc::mesh
           throw std::runtime_error("partitioning the mesh: " + error);
         for (unsigned int r = n_ranks; r-- > 0;)
           {
-            MeshPart part = extract_part(serial, owner, cells[r]);
+            // a part that cannot be made (out of memory): its rank and
+            // those not yet served get the no-part header instead of
+            // waiting forever
+            MeshPart part;
+            try
+              {
+                part = extract_part(serial, owner, cells[r]);
+              }
+            catch (...)
+              {
+                for (unsigned int q = r; q > 0; --q)
+                  MPI_Send(&no_part, 1, MPI_UINT64_T, q, part_tag, comm);
+                throw;
+              }
             std::vector<unsigned int>().swap(cells[r]);
             if (r == 0)
               mine = std::move(part);
@@ -258,7 +280,17 @@ namespace clbc::mesh
           Utilities::MPI::broadcast(comm, std::string(), 0);
         if (!error.empty())
           throw std::runtime_error("partitioning the mesh: " + error);
-        for_each_array(mine, [&](auto &v) { receive_vector(v, comm); });
+        try
+          {
+            for_each_array(mine, [&](auto &v) { receive_vector(v, comm); });
+          }
+        catch (const std::bad_alloc &)
+          {
+            // rank 0 goes on sending: no way back but to end every rank
+            std::cerr << "clbc: rank " << rank
+                      << " has no memory for its part of the mesh" << std::endl;
+            MPI_Abort(comm, 1);
+          }
       }
     auto description = make_description(mine, comm);
     mine             = MeshPart();

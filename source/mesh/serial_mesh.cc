@@ -24,6 +24,18 @@ namespace clbc::mesh
     std::vector<std::array<types::boundary_id, 4>>().swap(face_boundary_ids);
   }
 
+  std::pair<Point<3>, Point<3>>
+  SerialMesh::bounding_box() const
+  {
+    Point<3> lo = vertices.at(cells.at(0)[0]), hi = lo;
+    for (const auto &cell : cells)
+      for (const unsigned int v : cell)
+        for (unsigned int d = 0; d < 3; ++d)
+          lo[d] = std::min(lo[d], vertices[v][d]),
+          hi[d] = std::max(hi[d], vertices[v][d]);
+    return {lo, hi};
+  }
+
   std::array<unsigned int, 3>
   face_vertices(const std::array<unsigned int, 4> &cell, const unsigned int f)
   {
@@ -187,11 +199,8 @@ namespace clbc::mesh
   void
   set_bounding_box_boundary_ids(SerialMesh &mesh)
   {
-    Point<3> lo = mesh.vertices.at(0), hi = lo;
-    for (const auto &p : mesh.vertices)
-      for (unsigned int d = 0; d < 3; ++d)
-        lo[d] = std::min(lo[d], p[d]), hi[d] = std::max(hi[d], p[d]);
-    const double tol = 1e-8 * lo.distance(hi);
+    const auto [lo, hi] = mesh.bounding_box();
+    const double tol    = 1e-8 * lo.distance(hi);
     for (std::size_t c = 0; c < mesh.n_cells(); ++c)
       for (unsigned int f = 0; f < 4; ++f)
         {

@@ -17,6 +17,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -69,6 +70,64 @@ namespace
         ".msh"))
         .string();
     std::ofstream(file) << out.str();
+    return file;
+  }
+
+  // A copy of the v2 test mesh with every other triangle left out (their
+  // faces get deal.II's default boundary id 0) and a node that no element
+  // uses, far outside the mesh.
+  std::string
+  untagged_and_orphan_copy()
+  {
+    std::ifstream            in(mesh_file("block_physical.msh"));
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);)
+      lines.push_back(line);
+    std::vector<std::string> out;
+    int                      n_triangles = 0;
+    for (std::size_t i = 0; i < lines.size(); ++i)
+      {
+        if (lines[i] == "$Nodes")
+          {
+            const int n = std::stoi(lines[i + 1]);
+            out.push_back(lines[i]);
+            out.push_back(std::to_string(n + 1));
+            for (int k = 0; k < n; ++k)
+              out.push_back(lines[i + 2 + k]);
+            out.push_back(std::to_string(n + 1000) + " 100 -50 70");
+            i += 1 + n;
+            continue;
+          }
+        if (lines[i] == "$Elements")
+          {
+            const int                n = std::stoi(lines[i + 1]);
+            std::vector<std::string> kept;
+            for (int k = 0; k < n; ++k)
+              {
+                std::istringstream t(lines[i + 2 + k]);
+                int                tag, type;
+                t >> tag >> type;
+                if (type == 2 && n_triangles++ % 2 == 0)
+                  continue;
+                kept.push_back(lines[i + 2 + k]);
+              }
+            out.push_back(lines[i]);
+            out.push_back(std::to_string(kept.size()));
+            out.insert(out.end(), kept.begin(), kept.end());
+            i += 1 + n;
+            continue;
+          }
+        out.push_back(lines[i]);
+      }
+    const std::string file =
+      (std::filesystem::temp_directory_path() /
+       ("clbc_untagged_" +
+        std::to_string(Utilities::MPI::this_mpi_process(MPI_COMM_WORLD)) +
+        ".msh"))
+        .string();
+    std::ofstream f(file);
+    for (const auto &l : out)
+      f << l << "\n";
     return file;
   }
 
@@ -251,6 +310,33 @@ TEST(SerialMesh, NegativeCellsTurnedAsGridInDoes)
     n_swapped += swapped.tetrahedra[c] != in_file.tetrahedra[c];
   EXPECT_EQ(n_swapped, (in_file.tetrahedra.size() + 2) / 3);
   check_against_dealii(tria, mesh);
+}
+
+TEST(SerialMesh, UntaggedFacesAndUnusedNode)
+{
+  const std::string file = untagged_and_orphan_copy();
+  Triangulation<3>  tria;
+  read_with_grid_in(file, tria);
+  auto mesh = clbc::mesh::read_msh(file);
+  std::filesystem::remove(file);
+  // the copy has boundary faces with id 0 and a vertex no cell uses
+  unsigned int n_zero = 0;
+  for (const auto &ids : mesh.face_boundary_ids)
+    n_zero += std::count(ids.begin(), ids.end(), 0u);
+  EXPECT_GT(n_zero, 0u);
+  EXPECT_EQ(tria.n_vertices(), mesh.vertices.size());
+  check_against_dealii(tria, mesh);
+  // the unused node counts neither for the bounding box nor for the ids
+  const auto box = GridTools::compute_bounding_box(tria);
+  EXPECT_EQ(mesh.bounding_box().first, box.get_boundary_points().first);
+  EXPECT_EQ(mesh.bounding_box().second, box.get_boundary_points().second);
+  EXPECT_LT(mesh.bounding_box().second[0], 100.);
+  auto plain = clbc::mesh::read_msh(mesh_file("block_physical.msh"));
+  clbc::mesh::set_bounding_box_boundary_ids(mesh);
+  clbc::mesh::set_bounding_box_boundary_ids(plain);
+  EXPECT_EQ(mesh.face_boundary_ids, plain.face_boundary_ids);
+  const auto info = clbc::mesh::check_cells(mesh, 1e-3, file);
+  EXPECT_EQ(info.upper, box.get_boundary_points().second);
 }
 
 TEST(SerialMesh, BoxMatchesGridGenerator)

@@ -2,7 +2,8 @@
 // cells are partitioned (METIS or Zoltan, on the graph of face neighbours, as
 // GridTools::partition_triangulation does), each rank is sent its share as
 // flat arrays and builds its own TriangulationDescription. No rank, rank 0
-// included, ever builds a deal.II Triangulation of the whole mesh.
+// included, builds a deal.II Triangulation of a whole Gmsh mesh (the built-in
+// box alone is made by deal.II's GridGenerator on rank 0, then flattened).
 #ifndef clbc_mesh_mesh_distribution_h
 #define clbc_mesh_mesh_distribution_h
 
@@ -50,7 +51,8 @@ namespace clbc::mesh
                const std::vector<unsigned int> &cells);
 
   /// The description deal.II's create_description_from_triangulation would
-  /// give for the part's rank (tested against it).
+  /// give for the part's rank (tested against it), but for the level
+  /// subdomain ids: artificial (there are no multigrid levels).
   dealii::TriangulationDescription::Description<3, 3>
   make_description(const MeshPart &part, MPI_Comm comm);
 

@@ -33,8 +33,8 @@ namespace clbc::mesh
     double                                      degenerate_tolerance;
     std::string                                 partitioner;
     /// "space-filling curve", "Cuthill-McKee" or "none"
-    std::string                                 node_ordering;
-    std::vector<NodeSetBox>                     node_sets;
+    std::string             node_ordering;
+    std::vector<NodeSetBox> node_sets;
 
     /// The node set called `name`, or nullptr.
     const NodeSetBox *

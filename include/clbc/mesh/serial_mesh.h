@@ -10,6 +10,7 @@
 
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace clbc::mesh
@@ -36,6 +37,11 @@ namespace clbc::mesh
     /// Frees everything.
     void
     clear();
+
+    /// The bounding box {lower, upper} of the cells' vertices (a node no cell
+    /// uses does not count, as in GridTools::compute_bounding_box).
+    std::pair<dealii::Point<3>, dealii::Point<3>>
+    bounding_box() const;
   };
 
   /// The vertices of face f of a tetrahedron in deal.II's numbering.

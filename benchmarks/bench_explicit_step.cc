@@ -14,6 +14,7 @@
 //   mpirun -np R build/benchmarks/bench_explicit_step <hexes per side |
 //   mesh.msh> [steps] [rounds] [node ordering]
 // (node ordering: a Mesh/Node ordering value, default space-filling curve)
+#include <clbc/io/files.h>
 #include <clbc/lattice/dof_layout.h>
 #include <clbc/lattice/lattice.h>
 #include <clbc/loads/dynamic_loads.h>
@@ -91,11 +92,14 @@ main(int argc, char **argv)
   };
   clbc::mesh::SerialMesh serial;
   clbc::mesh::MeshInfo   info;
-  if (root)
+  // on_root: a mesh that cannot be read ends every rank, not rank 0 alone
+  clbc::io::on_root(comm, [&]() {
     serial = clbc::mesh::make_serial_mesh(prm.mesh, ".");
+  });
   stage("serial mesh read");
-  if (root)
+  clbc::io::on_root(comm, [&]() {
     info = clbc::mesh::check_cells(serial, 0., "benchmark");
+  });
   info = Utilities::MPI::broadcast(comm, info, 0);
   stage("cells checked");
   parallel::fullydistributed::Triangulation<3> tria(comm);

@@ -8,6 +8,7 @@
 //   mpirun -np 1 build/benchmarks/bench_lattice mesh.msh [repetitions]
 // (mesh.msh e.g. from benchmarks/calibration_check.sh:
 // output/benchmarks/mesh_0.035/cube.msh)
+#include <clbc/io/files.h>
 #include <clbc/lattice/lattice.h>
 #include <clbc/mesh/mesh_builder.h>
 #include <clbc/mesh/mesh_distribution.h>
@@ -45,13 +46,15 @@ main(int argc, char **argv)
   clbc::problems::Parameters prm;
   prm.parse_parameters(handler, "");
 
-  clbc::mesh::SerialMesh serial;
-  serial = clbc::mesh::make_serial_mesh(prm.mesh, ".");
+  clbc::mesh::SerialMesh serial; // rank 0's alone counts
+  clbc::io::on_root(MPI_COMM_WORLD, [&]() {
+    serial = clbc::mesh::make_serial_mesh(prm.mesh, ".");
+  });
   parallel::fullydistributed::Triangulation<3> tria(MPI_COMM_WORLD);
   clbc::mesh::distribute(serial, tria, prm.mesh.partitioner);
   const clbc::lattice::DofLayout layout(
     tria, clbc::lattice::node_ordering(prm.mesh.node_ordering));
-  clbc::lattice::Lattice         lat(layout, prm.material, {0});
+  clbc::lattice::Lattice lat(layout, prm.material, {0});
 
   // a small uniform stretch: every bond in the cut-off's range, none broken
   auto u = layout.make_vector();

@@ -50,7 +50,7 @@ namespace
   struct Setup
   {
     clbc::problems::Parameters                                    prm;
-    clbc::mesh::SerialMesh                                              serial;
+    clbc::mesh::SerialMesh                                        serial;
     clbc::mesh::MeshInfo                                          info;
     std::unique_ptr<parallel::fullydistributed::Triangulation<3>> tria;
     std::unique_ptr<clbc::lattice::DofLayout>                     layout;
@@ -80,8 +80,8 @@ namespace
       prm.parse_parameters(handler, "");
 
       const MPI_Comm comm = MPI_COMM_WORLD;
-      serial = clbc::mesh::make_serial_mesh(prm.mesh, ".");
-      info = clbc::mesh::check_cells(serial, 0., "benchmark");
+      serial              = clbc::mesh::make_serial_mesh(prm.mesh, ".");
+      info                = clbc::mesh::check_cells(serial, 0., "benchmark");
       tria =
         std::make_unique<parallel::fullydistributed::Triangulation<3>>(comm);
       clbc::mesh::distribute(serial, *tria, prm.mesh.partitioner);

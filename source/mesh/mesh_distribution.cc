@@ -231,55 +231,40 @@ namespace clbc::mesh
     const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
     const unsigned int rank    = Utilities::MPI::this_mpi_process(comm);
     MeshPart           mine;
+    std::string        error; // why this rank has no part
     if (rank == 0)
       {
-        // rank 0 fails alone here, or not at all: the others learn of it
-        // before they wait for a part
-        std::vector<unsigned int>              owner;
-        std::vector<std::vector<unsigned int>> cells;
-        std::string                            error;
+        // ranks 1 .. unserved still wait for their part: if rank 0 fails
+        // (a bad partition, out of memory), they get the no-part header
+        unsigned int unserved = n_ranks - 1;
         try
           {
-            owner = partition_cells(serial, n_ranks, partitioner);
-            cells = cells_of_parts(serial, owner, n_ranks);
+            const auto owner = partition_cells(serial, n_ranks, partitioner);
+            auto       cells = cells_of_parts(serial, owner, n_ranks);
+            for (unsigned int r = n_ranks; r-- > 0;)
+              {
+                MeshPart part = extract_part(serial, owner, cells[r]);
+                std::vector<unsigned int>().swap(cells[r]);
+                if (r == 0)
+                  mine = std::move(part);
+                else
+                  {
+                    for_each_array(part,
+                                   [&](auto &v) { send_vector(v, r, comm); });
+                    unserved = r - 1;
+                  }
+              }
           }
         catch (const std::exception &e)
           {
             error = e.what();
-          }
-        Utilities::MPI::broadcast(comm, error, 0);
-        if (!error.empty())
-          throw std::runtime_error("partitioning the mesh: " + error);
-        for (unsigned int r = n_ranks; r-- > 0;)
-          {
-            // a part that cannot be made (out of memory): its rank and
-            // those not yet served get the no-part header instead of
-            // waiting forever
-            MeshPart part;
-            try
-              {
-                part = extract_part(serial, owner, cells[r]);
-              }
-            catch (...)
-              {
-                for (unsigned int q = r; q > 0; --q)
-                  MPI_Send(&no_part, 1, MPI_UINT64_T, q, part_tag, comm);
-                throw;
-              }
-            std::vector<unsigned int>().swap(cells[r]);
-            if (r == 0)
-              mine = std::move(part);
-            else
-              for_each_array(part, [&](auto &v) { send_vector(v, r, comm); });
+            for (unsigned int q = 1; q <= unserved; ++q)
+              MPI_Send(&no_part, 1, MPI_UINT64_T, q, part_tag, comm);
           }
         serial.clear();
       }
     else
       {
-        const std::string error =
-          Utilities::MPI::broadcast(comm, std::string(), 0);
-        if (!error.empty())
-          throw std::runtime_error("partitioning the mesh: " + error);
         try
           {
             for_each_array(mine, [&](auto &v) { receive_vector(v, comm); });
@@ -291,7 +276,18 @@ namespace clbc::mesh
                       << " has no memory for its part of the mesh" << std::endl;
             MPI_Abort(comm, 1);
           }
+        catch (const std::runtime_error &e) // the no-part header
+          {
+            error = e.what();
+          }
       }
+    // every rank, served or not, learns of a failure before the collective
+    // create_triangulation
+    if (Utilities::MPI::max(error.empty() ? 0 : 1, comm) != 0)
+      throw std::runtime_error(
+        "distributing the mesh over the ranks: " +
+        (error.empty() ? std::string("another rank failed (see rank 0)") :
+                         error));
     auto description = make_description(mine, comm);
     mine             = MeshPart();
     tria.create_triangulation(description);

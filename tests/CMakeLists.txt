@@ -15,18 +15,6 @@ include(GoogleTest)
 gtest_discover_tests(clbc_model_tests TEST_PREFIX "model." DISCOVERY_TIMEOUT 60)
 
 # Debian's python3 carries VTK (python3-vtk9); a pyenv python3 on PATH does not.
-# the flat serial mesh and its distribution against deal.II's own path, on 1
-# and on 2 ranks
-add_executable(clbc_mesh_tests mesh/test_mesh_distribution.cc)
-target_link_libraries(clbc_mesh_tests clbc_lib GTest::gtest)
-target_compile_definitions(clbc_mesh_tests PRIVATE CLBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-deal_ii_setup_target(clbc_mesh_tests)
-add_test(NAME mesh.distribution COMMAND clbc_mesh_tests)
-add_test(NAME mesh.distribution.mpirun=2
-  COMMAND ${DEAL_II_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:clbc_mesh_tests>)
-set_tests_properties(mesh.distribution mesh.distribution.mpirun=2 PROPERTIES TIMEOUT 120
-  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
-
 find_program(CLBC_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT CLBC_PYTHON)
   find_program(CLBC_PYTHON NAMES python3 REQUIRED)
@@ -35,6 +23,18 @@ endif()
 # mpirun as root (CI) needs these.
 set(CLBC_MPIEXEC "${DEAL_II_MPIEXEC}")
 set(CLBC_MPI_FLAGS --allow-run-as-root --oversubscribe)
+
+# the flat serial mesh and its distribution against deal.II's own path, on 1
+# and on 2 ranks
+add_executable(clbc_mesh_tests mesh/test_mesh_distribution.cc)
+target_link_libraries(clbc_mesh_tests clbc_lib GTest::gtest)
+target_compile_definitions(clbc_mesh_tests PRIVATE CLBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+deal_ii_setup_target(clbc_mesh_tests)
+add_test(NAME mesh.distribution COMMAND clbc_mesh_tests)
+add_test(NAME mesh.distribution.mpirun=2
+  COMMAND ${CLBC_MPIEXEC} ${CLBC_MPI_FLAGS} -np 2 $<TARGET_FILE:clbc_mesh_tests>)
+set_tests_properties(mesh.distribution mesh.distribution.mpirun=2 PROPERTIES TIMEOUT 120
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 
 function(clbc_add_python_test name script)
   add_test(NAME ${name}

@@ -37,6 +37,20 @@ namespace
     return source_dir + "/tests/app/meshes/" + name;
   }
 
+  // Writes `text` to a mesh file of this rank in the temporary directory.
+  std::string
+  write_temp_mesh(const std::string &name, const std::string &text)
+  {
+    const std::string file =
+      (std::filesystem::temp_directory_path() /
+       ("clbc_" + name + "_" +
+        std::to_string(Utilities::MPI::this_mpi_process(MPI_COMM_WORLD)) +
+        ".msh"))
+        .string();
+    std::ofstream(file) << text;
+    return file;
+  }
+
   // A copy of the v2 test mesh with every third tetrahedron's last two
   // nodes swapped (negative volume: GridIn turns such cells).
   std::string
@@ -63,14 +77,7 @@ namespace
           out << (k ? " " : "") << t[k];
         out << "\n";
       }
-    const std::string file =
-      (std::filesystem::temp_directory_path() /
-       ("clbc_inverted_" +
-        std::to_string(Utilities::MPI::this_mpi_process(MPI_COMM_WORLD)) +
-        ".msh"))
-        .string();
-    std::ofstream(file) << out.str();
-    return file;
+    return write_temp_mesh("inverted", out.str());
   }
 
   // A copy of the v2 test mesh with every other triangle left out (their
@@ -119,16 +126,10 @@ namespace
           }
         out.push_back(lines[i]);
       }
-    const std::string file =
-      (std::filesystem::temp_directory_path() /
-       ("clbc_untagged_" +
-        std::to_string(Utilities::MPI::this_mpi_process(MPI_COMM_WORLD)) +
-        ".msh"))
-        .string();
-    std::ofstream f(file);
+    std::string text;
     for (const auto &l : out)
-      f << l << "\n";
-    return file;
+      text += l + "\n";
+    return write_temp_mesh("untagged", text);
   }
 
   void

@@ -24,8 +24,9 @@ namespace clbc::utilities
   MemoryUsage
   memory_usage(MPI_Comm comm);
 
-  /// e.g. "memory now 512 MiB on rank 0, 480 max over ranks; peak 1020 on
-  /// rank 0, 700 max over the others"
+  /// e.g. "memory 512 MiB on rank 0, 530 max over ranks; peak 1020 MiB on
+  /// rank 0, 1020 max, 1720 all ranks" (on one rank: "memory 512 MiB; peak
+  /// 1020 MiB")
   std::string
   to_string(const MemoryUsage &m, unsigned int n_ranks);
 } // namespace clbc::utilities

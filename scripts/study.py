@@ -33,6 +33,7 @@ import os
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -127,8 +128,12 @@ def run_one(a, index, combo, entries):
     with open(os.path.join(out, "log.txt"), "w") as log:
         log.write(" ".join(f"'{c}'" if " " in c else c for c in cmd) + "\n")
         log.flush()
+        # a TMPDIR per run: Open MPI's session directory lives there, and runs
+        # side by side that share one race in MPI_Init (open-mpi/ompi#8510)
         try:
-            rc = subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT).returncode
+            with tempfile.TemporaryDirectory(prefix="clbc-study-") as tmp:
+                rc = subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT,
+                                    env=dict(os.environ, TMPDIR=tmp)).returncode
         except OSError as e:  # the program could not be started
             log.write(f"cannot run {cmd[0]}: {e}\n")
             rc = 127

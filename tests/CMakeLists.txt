@@ -20,6 +20,19 @@ if(NOT CLBC_PYTHON)
   find_program(CLBC_PYTHON NAMES python3 REQUIRED)
 endif()
 
+# Each test gets a TMPDIR of its own: Open MPI makes its session directory
+# (ompi.<host>.<uid>) there, and two tests that share it race when ctest runs
+# them side by side (one job removes the directory while the other's
+# singleton creates its tree: "orte_init failed", open-mpi/ompi#8510).
+set(CLBC_TEST_TMP "${CMAKE_BINARY_DIR}/tests-tmp")
+function(clbc_private_tmpdir)
+  foreach(test ${ARGN})
+    string(MAKE_C_IDENTIFIER "${test}" dir)
+    file(MAKE_DIRECTORY "${CLBC_TEST_TMP}/${dir}")
+    set_property(TEST ${test} APPEND PROPERTY ENVIRONMENT "TMPDIR=${CLBC_TEST_TMP}/${dir}")
+  endforeach()
+endfunction()
+
 # mpirun as root (CI) needs these.
 set(CLBC_MPIEXEC "${DEAL_II_MPIEXEC}")
 set(CLBC_MPI_FLAGS --allow-run-as-root --oversubscribe)
@@ -35,6 +48,7 @@ add_test(NAME mesh.distribution.mpirun=2
   COMMAND ${CLBC_MPIEXEC} ${CLBC_MPI_FLAGS} -np 2 $<TARGET_FILE:clbc_mesh_tests>)
 set_tests_properties(mesh.distribution mesh.distribution.mpirun=2 PROPERTIES TIMEOUT 120
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+clbc_private_tmpdir(mesh.distribution mesh.distribution.mpirun=2)
 
 function(clbc_add_python_test name script)
   add_test(NAME ${name}
@@ -43,6 +57,7 @@ function(clbc_add_python_test name script)
             --source ${CMAKE_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/${name} ${ARGN})
   set_tests_properties(${name} PROPERTIES TIMEOUT 600
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  clbc_private_tmpdir(${name})
 endfunction()
 
 add_subdirectory(app)

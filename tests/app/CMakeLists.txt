@@ -9,3 +9,5 @@
 set(TEST_TARGET clbc)
 set(DEAL_II_MPIEXEC_PREFLAGS --allow-run-as-root --oversubscribe)
 deal_ii_pickup_tests()
+get_directory_property(CLBC_APP_TESTS TESTS)
+clbc_private_tmpdir(${CLBC_APP_TESTS})

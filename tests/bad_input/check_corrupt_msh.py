@@ -272,8 +272,13 @@ def run_case(clbc, work, case):
            "--set", "Output/Write VTU=false", "--set", "Output/Verbosity=0"]
     t0 = time.time()
     # a singleton MPI process without Open MPI's helper daemon (orted) starts
-    # faster; it changes nothing of what clbc reads or reports
-    env = dict(os.environ, OMPI_MCA_ess_singleton_isolated="1")
+    # faster; it changes nothing of what clbc reads or reports. The cases run
+    # side by side, so each gets its own TMPDIR for Open MPI's session
+    # directory: shared, one run's clean-up can remove it while another's
+    # MPI_Init creates its tree ("orte_init failed", open-mpi/ompi#8510).
+    tmp = os.path.join(work, "tmp", name)
+    os.makedirs(tmp)
+    env = dict(os.environ, OMPI_MCA_ess_singleton_isolated="1", TMPDIR=tmp)
     p = subprocess.Popen(cmd, cwd=d, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          preexec_fn=limit_resources, env=env)
     timed_out = threading.Event()
@@ -367,6 +372,8 @@ def main():
         print(f"{verdict} {r['name']:45s} exit {r['code']:3d} {r['seconds']:5.1f} s {r['rss_mb']:5.0f} MB  {first[:160]}")
         for prob in r["problems"]:
             print(f"       FAIL {prob}")
+        if r["problems"]:
+            print("       stderr:\n" + "\n".join("         " + l for l in r["stderr"].splitlines()[:40]))
     accepted = [r for r in results if r["code"] == 0]
     print(f"\n{len(results)} cases in {wall:.1f} s on {a.jobs} workers; "
           f"{len(results) - len(accepted)} refused, {len(accepted)} accepted")

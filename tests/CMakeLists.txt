@@ -50,6 +50,18 @@ set_tests_properties(mesh.distribution mesh.distribution.mpirun=2 PROPERTIES TIM
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 clbc_private_tmpdir(mesh.distribution mesh.distribution.mpirun=2)
 
+# the crack front, branches and roughness on surfaces laid in by hand, on 1
+# and on 2 ranks
+add_executable(clbc_fracture_tests fracture/test_crack_front.cc)
+target_link_libraries(clbc_fracture_tests clbc_lib GTest::gtest)
+deal_ii_setup_target(clbc_fracture_tests)
+add_test(NAME fracture.crack_front COMMAND clbc_fracture_tests)
+add_test(NAME fracture.crack_front.mpirun=2
+  COMMAND ${CLBC_MPIEXEC} ${CLBC_MPI_FLAGS} -np 2 $<TARGET_FILE:clbc_fracture_tests>)
+set_tests_properties(fracture.crack_front fracture.crack_front.mpirun=2 PROPERTIES TIMEOUT 300
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+clbc_private_tmpdir(fracture.crack_front fracture.crack_front.mpirun=2)
+
 function(clbc_add_python_test name script)
   add_test(NAME ${name}
     COMMAND ${CLBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${script}

@@ -2,6 +2,7 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -13,6 +14,8 @@ namespace clbc::fracture
                              const FractureParameters &prm)
     : lat(lattice)
     , prm(prm)
+    , cracked(lattice.arrays().n_cells(), 0)
+    , front_(lattice, prm)
   {
     for (const auto &m : lat.materials())
       {
@@ -35,6 +38,7 @@ namespace clbc::fracture
   {
     const auto &A = lat.arrays();
     local_facets.clear();
+    std::fill(cracked.begin(), cracked.end(), 0);
     double local_area = 0.;
     double best_reach = -std::numeric_limits<double>::infinity();
     Point<3> best_tip;
@@ -72,6 +76,7 @@ namespace clbc::fracture
         if (reach > best_reach)
           best_reach = reach, best_tip = centroid;
         local_facets.push_back(f);
+        cracked[c] = 1;
       }
 
     // one collective: area, count, the farthest facet and the weighted
@@ -106,9 +111,11 @@ namespace clbc::fracture
         initiation_position_ = centroid_sum / area_;
       }
 
+    front_.observe(local_facets, cracked, t);
+
     // speed over the last 15 steps (their actual duration: the time step
     // may have been reduced)
-    history.push_back({step, t, area_});
+    history.push_back({step, t, area_, front_.position()});
     while (history.size() > 1 && history.front().step + 15 < step)
       history.pop_front();
     // between windows (an observation off the check interval) the last
@@ -117,6 +124,12 @@ namespace clbc::fracture
       speed_ = (area_ - history.front().area) / (t - history.front().time) /
                prm.thickness;
     max_speed_ = std::max(max_speed_, speed_);
+    if (history.front().step + 15 == step && t > history.front().time &&
+        !std::isnan(history.front().front_position) &&
+        !std::isnan(front_.position()))
+      front_speed_ = (front_.position() - history.front().front_position) /
+                     (t - history.front().time);
+    max_front_speed_ = std::max(max_front_speed_, front_speed_);
   }
 
   TrackerState
@@ -134,6 +147,9 @@ namespace clbc::fracture
     s.initiated           = initiated_;
     s.initiation_time     = initiation_time_;
     s.initiation_position = initiation_position_;
+    s.front               = front_.state();
+    s.front_speed         = front_speed_;
+    s.max_front_speed     = max_front_speed_;
     return s;
   }
 
@@ -154,5 +170,12 @@ namespace clbc::fracture
     initiated_           = s.initiated;
     initiation_time_     = s.initiation_time;
     initiation_position_ = s.initiation_position;
+    front_.set_state(s.front);
+    front_speed_     = s.front_speed;
+    max_front_speed_ = s.max_front_speed;
+    // the flags of the facets' cells, as observe() left them
+    std::fill(cracked.begin(), cracked.end(), 0);
+    for (const auto &f : local_facets)
+      cracked[f.cell] = 1;
   }
 } // namespace clbc::fracture

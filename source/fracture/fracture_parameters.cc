@@ -1,6 +1,9 @@
 #include <clbc/fracture/fracture_parameters.h>
 #include <clbc/io/parameter_parsing.h>
 
+#include <cmath>
+#include <string>
+
 namespace clbc::fracture
 {
   using namespace dealii::Patterns;
@@ -33,6 +36,35 @@ namespace clbc::fracture
       Selection("1|3|5|15"),
       "Time steps between crack checks (a divisor of 15, the crack-speed "
       "window).");
+    prm.declare_entry(
+      "Branch section width",
+      "0",
+      Double(0.),
+      "Width (m) of the band, normal to the tip direction, that cuts the "
+      "crack surface to count its branches (crack.csv n_branches); 0: 3 h, "
+      "with h the edge of a regular tetrahedron of the mean cell volume.");
+    prm.declare_entry(
+      "Branch section lag",
+      "0",
+      Double(0.),
+      "How far (m) behind the crack front position the band is centred; 0: "
+      "6 h. A branch is counted once its crack has run this far past the "
+      "branch point.");
+    prm.declare_entry(
+      "Minimum branch width",
+      "0",
+      Double(0.),
+      "A connected piece of the crack surface in the band counts as a "
+      "branch when it is at least this wide (m) in the band's plane; "
+      "smaller pieces are over-stretched cells of the process zone. 0: the "
+      "larger of 2 h and half the Thickness.");
+    prm.declare_entry(
+      "Roughness window",
+      "0",
+      Double(0.),
+      "Length (m) along the tip direction of the windows of roughness.csv: "
+      "in each, the RMS deviation of the facet centroids from a "
+      "least-squares line of the crack path; 0: 5 h.");
     prm.leave_subsection();
   }
 
@@ -52,6 +84,18 @@ namespace clbc::fracture
                  "must be a nonzero vector");
     tip_direction  = d / d.norm();
     check_interval = std::stoi(prm.get("Check interval"));
+    branch_section_width = prm.get_double("Branch section width");
+    branch_section_lag   = prm.get_double("Branch section lag");
+    min_branch_width     = prm.get_double("Minimum branch width");
+    roughness_window     = prm.get_double("Roughness window");
+    for (const char *entry : {"Branch section width",
+                              "Branch section lag",
+                              "Minimum branch width",
+                              "Roughness window"})
+      if (!std::isfinite(prm.get_double(entry)))
+        io::reject(std::string("Fracture/") + entry,
+                   prm.get(entry),
+                   "must be a finite length >= 0 (m), or 0 for the default");
     prm.leave_subsection();
   }
 } // namespace clbc::fracture

@@ -89,9 +89,12 @@ namespace clbc::model
         cycle[3]   = edge_index(in[0], out[1]);
       }
     for (int k = 0; k < f.n_points; ++k)
-      for (int d = 0; d < 3; ++d)
-        f.points[k][d] = 0.5 * (xc[3 * edge_vertices[cycle[k]][0] + d] +
-                                xc[3 * edge_vertices[cycle[k]][1] + d]);
+      {
+        f.point_edges[k] = cycle[k];
+        for (int d = 0; d < 3; ++d)
+          f.points[k][d] = 0.5 * (xc[3 * edge_vertices[cycle[k]][0] + d] +
+                                  xc[3 * edge_vertices[cycle[k]][1] + d]);
+      }
 
     // Fan from point 0: one triangle, or two.
     const int n_tri  = f.n_points - 2;
@@ -142,12 +145,42 @@ namespace clbc::model
     for (int d = 0; d < 3; ++d)
       f.normal[d] = sign * vec[d] / vn;
     if (sign < 0.)
-      for (int d = 0; d < 3; ++d)
-        {
-          const double p1             = f.points[1][d];
-          f.points[1][d]              = f.points[f.n_points - 1][d];
-          f.points[f.n_points - 1][d] = p1;
-        }
+      {
+        for (int d = 0; d < 3; ++d)
+          {
+            const double p1             = f.points[1][d];
+            f.points[1][d]              = f.points[f.n_points - 1][d];
+            f.points[f.n_points - 1][d] = p1;
+          }
+        const std::uint8_t e1          = f.point_edges[1];
+        f.point_edges[1]               = f.point_edges[f.n_points - 1];
+        f.point_edges[f.n_points - 1] = e1;
+      }
+  }
+
+  int
+  facet_side_opposite_vertex(const CrackFacet &f, const int k)
+  {
+    if (f.n_points < 3 || k < 0 || k >= f.n_points)
+      throw std::invalid_argument(
+        "facet_side_opposite_vertex: no such side of the facet");
+    const int a = f.point_edges[k], b = f.point_edges[(k + 1) % f.n_points];
+    // the face's 3 vertices are those of the two edges; 0+1+2+3 = 6
+    int in_face = 0;
+    for (const int e : {a, b})
+      for (const int v : edge_vertices[e])
+        in_face |= 1 << v;
+    int opposite = -1, n_in = 0;
+    for (int v = 0; v < 4; ++v)
+      if ((in_face >> v) & 1)
+        ++n_in;
+      else
+        opposite = v;
+    if (n_in != 3)
+      throw std::logic_error(
+        "facet_side_opposite_vertex: consecutive points of a facet are not on "
+        "one face");
+    return opposite;
   }
 
   bool

@@ -25,7 +25,7 @@ namespace clbc::problems
   {
     // The layout written below; bump on any change of it. 2: the output
     // series' XDMF records beside the VTU ones (n_output_series, xdmf/<k>).
-    constexpr std::uint64_t format_version = 2;
+    constexpr std::uint64_t format_version = 3;
     const std::string       format_name    = "clbc checkpoint";
 
     // 64-bit FNV-1a: fingerprints, not cryptography.
@@ -52,7 +52,7 @@ namespace clbc::problems
     };
 
     // the order of the values in a facet row
-    constexpr unsigned int facet_width = 24;
+    constexpr unsigned int facet_width = 28;
 
     void
     pack(const fracture::Facet &f, double *row)
@@ -71,6 +71,8 @@ namespace clbc::problems
       row[21] = g.vertices;
       row[22] = f.time_appeared;
       row[23] = f.damage;
+      for (unsigned int k = 0; k < 4; ++k)
+        row[24 + k] = g.point_edges[k];
     }
 
     fracture::Facet
@@ -91,7 +93,9 @@ namespace clbc::problems
       g.vertices      = static_cast<std::uint8_t>(row[21]);
       f.time_appeared = row[22];
       f.damage        = row[23];
-      f.cell          = cell;
+      for (unsigned int k = 0; k < 4; ++k)
+        g.point_edges[k] = static_cast<std::uint8_t>(row[24 + k]);
+      f.cell = cell;
       return f;
     }
 
@@ -417,8 +421,9 @@ namespace clbc::problems
       f.write_rows("facets/data", facets, facet_width);
       std::vector<double> history;
       for (const auto &o : t.history)
-        history.insert(history.end(), {double(o.step), o.time, o.area});
-      f.write_table("tracker/history", history, 3);
+        history.insert(history.end(),
+                       {double(o.step), o.time, o.area, o.front_position});
+      f.write_table("tracker/history", history, 4);
       f.write_table("tracker/tip", {t.tip[0], t.tip[1], t.tip[2]}, 3);
       f.write_table("tracker/initiation_position",
                     {t.initiation_position[0],
@@ -431,6 +436,17 @@ namespace clbc::problems
       f.write("tracker.n_overstretched", std::uint64_t(t.n_overstretched));
       f.write("tracker.initiated", std::uint64_t(t.initiated));
       f.write("tracker.initiation_time", t.initiation_time);
+      f.write("tracker.front_speed", t.front_speed);
+      f.write("tracker.max_front_speed", t.max_front_speed);
+      f.write("front.position", t.front.position);
+      f.write("front.n_branches", std::uint64_t(t.front.n_branches));
+      f.write("front.max_branches", std::uint64_t(t.front.max_branches));
+      f.write("front.first_branch_time", t.front.first_branch_time);
+      f.write_table("front/first_branch_position",
+                    {t.front.first_branch_position[0],
+                     t.front.first_branch_position[1],
+                     t.front.first_branch_position[2]},
+                    3);
 
       // the run loop
       const auto &r = data.run;
@@ -654,11 +670,12 @@ namespace clbc::problems
                   return a.cell < b.cell;
                 });
     }
-    const auto history = f.read_table("tracker/history", 3);
-    for (std::size_t k = 0; k + 2 < history.size(); k += 3)
+    const auto history = f.read_table("tracker/history", 4);
+    for (std::size_t k = 0; k + 3 < history.size(); k += 4)
       t.history.push_back({static_cast<unsigned int>(history[k]),
                            history[k + 1],
-                           history[k + 2]});
+                           history[k + 2],
+                           history[k + 3]});
     const auto tip      = f.read_table("tracker/tip", 3);
     const auto position = f.read_table("tracker/initiation_position", 3);
     if (tip.size() == 3 && position.size() == 3)
@@ -674,6 +691,17 @@ namespace clbc::problems
     t.n_overstretched = f.read_uint64("tracker.n_overstretched");
     t.initiated       = f.read_uint64("tracker.initiated") != 0;
     t.initiation_time = f.read_double("tracker.initiation_time");
+    t.front_speed       = f.read_double("tracker.front_speed");
+    t.max_front_speed   = f.read_double("tracker.max_front_speed");
+    t.front.position    = f.read_double("front.position");
+    t.front.n_branches  = f.read_uint64("front.n_branches");
+    t.front.max_branches = f.read_uint64("front.max_branches");
+    t.front.first_branch_time = f.read_double("front.first_branch_time");
+    const auto branch = f.read_table("front/first_branch_position", 3);
+    if (branch.size() == 3)
+      t.front.first_branch_position = Point<3>(branch[0], branch[1], branch[2]);
+    else
+      f.fail("the first branch position is missing");
 
     auto &r                 = data.run;
     r.dt                    = f.read_double("run.dt");

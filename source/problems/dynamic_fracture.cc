@@ -195,7 +195,10 @@ namespace clbc::problems
                              "crack_speed",
                              "tip_x",
                              "tip_y",
-                             "tip_z"});
+                             "tip_z",
+                             "front_position",
+                             "front_speed",
+                             "n_branches"});
 
     // probes: the owner of the nearest vertex records it
     const auto            &probe_points = prm.output.probe_points;
@@ -293,7 +296,10 @@ namespace clbc::problems
                          tracker.speed(),
                          tip[0],
                          tip[1],
-                         tip[2]});
+                         tip[2],
+                         tracker.front().position(),
+                         tracker.front_speed(),
+                         double(tracker.front().n_branches())});
       last_crack_row_area = tracker.area();
     };
 
@@ -601,6 +607,23 @@ namespace clbc::problems
         output_time += seconds_since(t0);
       }
 
+    // the crack face's roughness, from the facets of the last observation
+    double rms_roughness = 0.;
+    {
+      const auto windows = tracker.front().roughness(tracker.facets(), rms_roughness);
+      io::CsvSeries roughness_csv(prm.output.directory + "/roughness.csv",
+                                  {"window_start",
+                                   "window_end",
+                                   "n_facets",
+                                   "facet_area",
+                                   "rms_roughness",
+                                   "mean_time_appeared"});
+      for (const auto &w : windows)
+        roughness_csv.add_row(
+          {w.start, w.end, double(w.n_facets), w.area, w.rms, w.mean_time});
+      roughness_csv.write(comm);
+    }
+
     // results
     const unsigned int steps   = solver.step_number();
     const unsigned int steps_here        = steps - first_step;
@@ -639,6 +662,27 @@ namespace clbc::problems
         tracker.area() / (solver.time() - tracker.initiation_time()) /
           prm.fracture.thickness :
         0.;
+    const auto &front = tracker.front().state();
+    results["max_front_speed"]               = tracker.max_front_speed();
+    results["max_front_speed_over_rayleigh"] = tracker.max_front_speed() / c_R;
+    results["max_branches"]                  = front.max_branches;
+    if (!std::isnan(front.first_branch_time))
+      {
+        const auto &p = front.first_branch_position;
+        results["first_branch_time"]     = front.first_branch_time;
+        results["first_branch_position"] = std::vector<double>{p[0], p[1], p[2]};
+      }
+    else
+      {
+        results["first_branch_time"]     = nullptr;
+        results["first_branch_position"] = nullptr;
+      }
+    results["rms_roughness"] =
+      std::isnan(rms_roughness) ? io::Json(nullptr) : io::Json(rms_roughness);
+    results["branch_section_width"] = tracker.front().section_width();
+    results["branch_section_lag"]   = tracker.front().section_lag();
+    results["min_branch_width"]     = tracker.front().min_branch_width();
+    results["roughness_window"]     = tracker.front().roughness_window();
     results["mean_crack_speed"]              = mean_speed;
     results["mean_crack_speed_over_rayleigh"] = mean_speed / c_R;
     results["final_kinetic_energy"]        = solver.kinetic_energy();
@@ -675,7 +719,15 @@ namespace clbc::problems
               std::string("not initiated"))
         << "; final crack area " << tracker.area() << " m^2, max speed "
         << tracker.max_speed() << " m/s (" << tracker.max_speed() / c_R
-        << " c_R)" << std::endl;
+        << " c_R); front speed up to " << tracker.max_front_speed() / c_R
+        << " c_R; "
+        << (std::isnan(front.first_branch_time) ?
+              std::string("no branch") :
+              "first branch at t = " +
+                fixed_format("%.4e", front.first_branch_time) + " s at " +
+                describe_point(front.first_branch_position) + ", up to " +
+                std::to_string(front.max_branches) + " branches")
+        << std::endl;
     return completed;
   }
 } // namespace clbc::problems

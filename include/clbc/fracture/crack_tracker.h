@@ -4,10 +4,12 @@
 // crack facets (model::crack_facet, in the reference configuration, so the
 // area is a material measure), the crack area A(t), the apparent crack speed
 // dA/dt over 15 steps divided by the thickness, the crack tip and the
-// initiation time and place.
+// initiation time and place; the crack front, its speed and branches
+// (CrackFront).
 #ifndef clbc_fracture_crack_tracker_h
 #define clbc_fracture_crack_tracker_h
 
+#include <clbc/fracture/crack_front.h>
 #include <clbc/fracture/fracture_parameters.h>
 #include <clbc/lattice/lattice.h>
 #include <clbc/model/crack_facet.h>
@@ -34,6 +36,7 @@ namespace clbc::fracture
   {
     unsigned int step;
     double       time, area;
+    double       front_position; // NaN: no front yet
   };
 
   /// Everything the tracker remembers, for checkpoints: set_state(state())
@@ -49,6 +52,8 @@ namespace clbc::fracture
     bool                     initiated       = false;
     double                   initiation_time = 0.;
     dealii::Point<3>         initiation_position;
+    FrontState               front;
+    double                   front_speed = 0., max_front_speed = 0.;
   };
 
   class CrackTracker
@@ -110,6 +115,23 @@ namespace clbc::fracture
     {
       return initiation_position_;
     }
+    /// The front's rate of advance (m/s) over the same 15 steps as speed().
+    double
+    front_speed() const
+    {
+      return front_speed_;
+    }
+    double
+    max_front_speed() const
+    {
+      return max_front_speed_;
+    }
+    const CrackFront &
+    front() const
+    {
+      return front_;
+    }
+
     /// The local cells' facets at the last observation.
     const std::vector<Facet> &
     facets() const
@@ -129,6 +151,9 @@ namespace clbc::fracture
     std::vector<double>            threshold, cutoff; // per material group
     std::vector<double>            first_time;        // per cell, NaN: never
     std::vector<Facet>             local_facets;
+    std::vector<std::uint8_t>      cracked; // per cell, at the last observation
+    CrackFront                     front_;
+    double                         front_speed_ = 0., max_front_speed_ = 0.;
     std::deque<Observation>        history;
     double                         area_ = 0., speed_ = 0., max_speed_ = 0.;
     unsigned int                   n_over = 0;

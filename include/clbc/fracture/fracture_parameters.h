@@ -14,6 +14,12 @@ namespace clbc::fracture
     dealii::Point<3>  notch_tip;      // m
     dealii::Tensor<1, 3> tip_direction; // unit vector
     unsigned int      check_interval; // steps between crack checks, divides 15
+    // the crack front's branches and the roughness (m; 0: from the mean
+    // cell size, see the declarations)
+    double branch_section_width;
+    double branch_section_lag;
+    double min_branch_width;
+    double roughness_window;
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);

@@ -44,7 +44,16 @@ namespace clbc::model
     /// Bit v: vertex v is on the side `normal` points away from: the lone
     /// vertex of a 1|3 split, the pair holding vertex 0 of a 2|2 split.
     std::uint8_t vertices = 0;
+    /// points[k] is the midpoint of edge point_edges[k] (CellTopology order).
+    std::uint8_t point_edges[4] = {};
   };
+
+  /// The tet face that side k of the facet (from points[k] to
+  /// points[(k + 1) % n_points]) lies in, as the vertex opposite it: the
+  /// side joins the midpoints of two edges of that face. Two cells sharing a
+  /// face both reach the side when both cut that face.
+  int
+  facet_side_opposite_vertex(const CrackFacet &f, int k);
 
   /// The facet of a tet with vertex positions xc[12] (any configuration:
   /// reference or current) whose bonds have normalised stretches rt[6]

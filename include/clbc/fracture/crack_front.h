@@ -1,0 +1,164 @@
+// The crack front and its branches, from the crack facets of one
+// observation (post-processing only).
+//
+// Front: the sides of crack facets that border an uncracked cell, i.e. a side
+// in a face whose other cell holds no facet; sides on the domain boundary
+// are the surface's outer edge, not front. Its position is the farthest
+// reach of a front side's midpoint from the notch tip along the tip
+// direction.
+//
+// Branches: the crack surface is cut by a section normal to the tip
+// direction, a band of width w centred `lag` behind the front position.
+// Facets in the band that share a cut bond (a facet vertex) are connected;
+// each connected piece at least `min_width` wide in the section plane (so
+// that scattered over-stretched cells of the process zone do not count) is
+// one branch. When two or more are first seen, the surface behind is cut
+// into bands of width w and the branch point is where the count first
+// exceeds one.
+//
+// Roughness: the facet centroids' deviation, along the mean crack normal,
+// from a least-squares line of the path in each window of crack length.
+#ifndef clbc_fracture_crack_front_h
+#define clbc_fracture_crack_front_h
+
+#include <clbc/fracture/cell_neighbours.h>
+#include <clbc/fracture/fracture_parameters.h>
+#include <clbc/lattice/lattice.h>
+#include <clbc/model/crack_facet.h>
+
+#include <deal.II/base/point.h>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace clbc::fracture
+{
+  struct Facet;
+
+  /// What the front remembers between observations, for checkpoints.
+  struct FrontState
+  {
+    double           position        = 0.; // m along the tip direction; NaN: none yet
+    unsigned int     n_branches      = 0;
+    unsigned int     max_branches    = 0;
+    double           first_branch_time = 0.; // NaN: no branch yet
+    dealii::Point<3> first_branch_position;
+  };
+
+  /// One window of roughness.csv.
+  struct RoughnessWindow
+  {
+    double       start, end; // m along the tip direction from the notch tip
+    unsigned int n_facets;
+    double       area;      // m^2
+    double       rms;       // m
+    double       mean_time; // s, area-weighted time the facets appeared
+  };
+
+  class CrackFront
+  {
+  public:
+    CrackFront(const lattice::Lattice &lattice, const FractureParameters &prm);
+
+    /// The front and branches of the local facets `facets` (of cells with
+    /// flag `cracked`) at time t; collective.
+    void
+    observe(const std::vector<Facet>        &facets,
+            const std::vector<std::uint8_t> &cracked,
+            double                           t);
+
+    /// Front position (m along the tip direction from the notch tip); NaN
+    /// before the first front side (then the last one seen).
+    double
+    position() const
+    {
+      return s.position;
+    }
+    /// Front sides over all ranks at the last observation.
+    unsigned long
+    n_front_sides() const
+    {
+      return n_sides;
+    }
+    unsigned int
+    n_branches() const
+    {
+      return s.n_branches;
+    }
+    const FrontState &
+    state() const
+    {
+      return s;
+    }
+    void
+    set_state(const FrontState &state)
+    {
+      s = state;
+    }
+    /// Band width, lag and minimum branch width in use (m).
+    double
+    section_width() const
+    {
+      return width;
+    }
+    double
+    section_lag() const
+    {
+      return lag;
+    }
+    double
+    min_branch_width() const
+    {
+      return min_width;
+    }
+    double
+    roughness_window() const
+    {
+      return window;
+    }
+    /// The sides of the local facets that are front, as point pairs.
+    const std::vector<std::array<dealii::Point<3>, 2>> &
+    local_sides() const
+    {
+      return sides;
+    }
+
+    /// Roughness per window of crack length for facets `facets`, on rank 0
+    /// (empty elsewhere), and in `rms_before_branch` the area-weighted RMS
+    /// over the windows ahead of the notch tip and behind the first branch
+    /// point (all of them without a branch; NaN without facets);
+    /// collective.
+    std::vector<RoughnessWindow>
+    roughness(const std::vector<Facet> &facets, double &rms_before_branch) const;
+
+    /// The global key of the bond between local nodes i and j.
+    std::uint64_t
+    bond_key(int i, int j) const;
+
+  private:
+    /// Branches among the facets whose reach lies in [lo, hi): the pieces
+    /// gathered on rank 0, the count broadcast; `centroid` (if given)
+    /// receives the area-weighted centroid of those facets.
+    unsigned int
+    count_branches(const std::vector<Facet> &facets,
+                   double                    lo,
+                   double                    hi,
+                   dealii::Point<3>         *centroid) const;
+    double
+    reach(const double *p) const;
+
+    const lattice::Lattice              &lat;
+    const FractureParameters            &prm;
+    CellNeighbours                       neighbours;
+    std::vector<std::uint32_t>           node_id; // global, per local node
+    double                               width = 0., lag = 0., min_width = 0.,
+                                         window = 0.;
+    FrontState                           s;
+    unsigned long                        n_sides = 0;
+    std::vector<std::array<dealii::Point<3>, 2>> sides;
+  };
+} // namespace clbc::fracture
+
+#endif

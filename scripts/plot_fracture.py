@@ -3,13 +3,15 @@
 python3-matplotlib, which the tests do not).
 
     scripts/plot_fracture.py OUTPUT_DIR
-        writes OUTPUT_DIR/crack_area.png, crack_speed.png and energy.png from
-        OUTPUT_DIR/crack.csv, energy.csv and (optional) summary.json
+        writes OUTPUT_DIR/crack_area.png, crack_speed.png, energy.png and (with
+        the front columns in crack.csv) crack_front.png from OUTPUT_DIR/crack.csv,
+        energy.csv and (optional) summary.json
 
     scripts/plot_fracture.py --compare DIR[=label] [DIR[=label] ...] --out FILE.png
         overlays the crack area of several runs (e.g. Cases I-III)
 
 crack.csv:   time, crack_area, n_overstretched_cells, crack_speed, tip_x, tip_y, tip_z
+             (and front_position, n_branches: used when present)
 energy.csv:  time, kinetic, strain, external_work, residual
 (SI units). summary.json keys used when present: rayleigh_wave_speed (m/s),
 crack_initiation_time (s). A CSV with a header and no rows (no crack yet) gives
@@ -37,6 +39,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 CRACK_COLUMNS = ["time", "crack_area", "n_overstretched_cells", "crack_speed",
                  "tip_x", "tip_y", "tip_z"]
 ENERGY_COLUMNS = ["time", "kinetic", "strain", "external_work", "residual"]
+FRONT_COLUMNS = ["time", "front_position", "n_branches"]
 
 
 class InputError(Exception):
@@ -191,6 +194,34 @@ def plot_run(directory):
     ax.legend(fontsize=8, loc="upper left")
     fig.tight_layout()
     save_atomically(fig, os.path.join(directory, "crack_speed.png"))
+
+    # Crack front and branches (crack.csv of clbc with crack-front tracking)
+    try:
+        front = read_series(os.path.join(directory, "crack.csv"), FRONT_COLUMNS)
+    except InputError:
+        front = None
+    if front is not None:
+        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+        tf = [t * 1e6 for t in front["time"]]
+        ax.plot(tf, [p * 1e3 for p in front["front_position"]], "-", color="C0",
+                label="front position", **style(len(tf)))
+        ax.set_xlabel("time (us)")
+        ax.set_ylabel("front position from the notch tip (mm)")
+        right = ax.twinx()
+        right.step(tf, front["n_branches"], where="post", color="C3", lw=1, label="branches")
+        right.set_ylabel("branches cut by the section", color="C3")
+        right.set_ylim(0, max([2] + front["n_branches"]) + 1)
+        fb = number(summary, "first_branch_time")
+        if fb is not None:
+            ax.axvline(fb * 1e6, color="C3", ls=":", lw=1, label=f"first branch seen, {fb * 1e6:.1f} us")
+        mark_initiation(ax, summary)
+        if not tf:
+            mark_no_data(ax, "no crack data yet")
+        ax.set_title(f"{name}: crack front and branches", fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="upper left")
+        fig.tight_layout()
+        save_atomically(fig, os.path.join(directory, "crack_front.png"))
 
     # Energies
     fig, ax = plt.subplots(figsize=(6.4, 4.2))

@@ -62,6 +62,17 @@ set_tests_properties(fracture.crack_front fracture.crack_front.mpirun=2 PROPERTI
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 clbc_private_tmpdir(fracture.crack_front fracture.crack_front.mpirun=2)
 
+# the spreading of tractions over cell layers, on 1 and on 2 ranks
+add_executable(clbc_load_tests loads/test_traction_layers.cc)
+target_link_libraries(clbc_load_tests clbc_lib GTest::gtest)
+deal_ii_setup_target(clbc_load_tests)
+add_test(NAME loads.traction_layers COMMAND clbc_load_tests)
+add_test(NAME loads.traction_layers.mpirun=2
+  COMMAND ${CLBC_MPIEXEC} ${CLBC_MPI_FLAGS} -np 2 $<TARGET_FILE:clbc_load_tests>)
+set_tests_properties(loads.traction_layers loads.traction_layers.mpirun=2 PROPERTIES TIMEOUT 300
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+clbc_private_tmpdir(loads.traction_layers loads.traction_layers.mpirun=2)
+
 function(clbc_add_python_test name script)
   add_test(NAME ${name}
     COMMAND ${CLBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${script}
@@ -116,6 +127,7 @@ clbc_add_python_test(check.series_precision checks/check_series_precision.py)
 clbc_add_python_test(check.stopped_run_energy checks/check_stopped_run_energy.py)
 clbc_add_python_test(check.checkpoint_restart checks/check_checkpoint_restart.py)
 clbc_add_python_test(check.study_driver checks/check_study.py)
+clbc_add_python_test(check.slab_branching checks/check_slab_branching.py)
 
 # the LAMMPS data of the peer benchmark (benchmarks/peer; LAMMPS itself is not
 # needed)

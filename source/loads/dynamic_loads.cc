@@ -115,6 +115,7 @@ namespace clbc::loads
                       area(cell->face(f)->vertex_dof_index(v, c)) += a;
                 }
         area.compress(VectorOperation::add);
+        spread_over_layers(area, prm.traction_layers);
         if (!(area.l1_norm() > 0.))
           throw std::invalid_argument(
             "entry 'Loads/Traction' item '" + item.text +
@@ -136,6 +137,52 @@ namespace clbc::loads
     n_traction_global = Utilities::MPI::sum(
       static_cast<unsigned int>(tractions.size()), comm);
     v0 = make_function(prm.initial_velocity, 3);
+  }
+
+  void
+  DynamicLoads::spread_over_layers(DistributedVector &a,
+                                   const unsigned int n_layers) const
+  {
+    if (n_layers == 0)
+      return;
+    // the volume of the cells at each node, per DoF
+    const auto       &dofs = layout.dof_handler();
+    DistributedVector volume_at = layout.make_distributed_vector();
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const auto v : cell->vertex_indices())
+          for (unsigned int c = 0; c < 3; ++c)
+            volume_at(cell->vertex_dof_index(v, c)) += cell->measure();
+    volume_at.compress(VectorOperation::add);
+    volume_at.update_ghost_values();
+    DistributedVector next = layout.make_distributed_vector();
+    for (unsigned int pass = 0; pass < n_layers; ++pass)
+      {
+        a.update_ghost_values();
+        next = 0.;
+        for (const auto &cell : dofs.active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              const double V = cell->measure();
+              for (unsigned int c = 0; c < 3; ++c)
+                {
+                  // each vertex's share through this cell, V / 4 of its
+                  // cells' volume to each of the cell's 4 vertices
+                  double share = 0.;
+                  for (const auto v : cell->vertex_indices())
+                    {
+                      const auto d = cell->vertex_dof_index(v, c);
+                      share += a(d) * V / (4. * volume_at(d));
+                    }
+                  if (share != 0.)
+                    for (const auto v : cell->vertex_indices())
+                      next(cell->vertex_dof_index(v, c)) += share;
+                }
+            }
+        next.compress(VectorOperation::add);
+        a.zero_out_ghost_values();
+        a = next;
+      }
   }
 
   double

@@ -223,6 +223,18 @@ namespace clbc::loads
       "nodal forces (one third of each triangle's area to each vertex), e.g. "
       "the ramp of Eq. 40: '3: y: 2.9e6 * min(t / 50e-6, 1)'.");
     prm.declare_entry(
+      "Traction layers",
+      "0",
+      Integer(0, 20),
+      "Dynamic problems: 0 applies each traction as consistent nodal forces "
+      "on the loaded face's vertices; n > 0 spreads those forces n times over "
+      "the cells at each node (each node's force to the vertices of its "
+      "cells, in proportion to their volumes), into a layer about n cells "
+      "deep. The total force is kept; the traction expression is evaluated "
+      "where each force lands. A lattice's surface cells under nodal forces "
+      "carry them through few bonds and can over-stretch at loads the bulk "
+      "bears (doc/validation/branching.md).");
+    prm.declare_entry(
       "Initial velocity",
       "0; 0; 0",
       Anything(),
@@ -247,6 +259,7 @@ namespace clbc::loads
                           "Loads/Traction",
                           "3: y: 2.9e6 * min(t / 50e-6, 1)",
                           true);
+    traction_layers         = prm.get_integer("Traction layers");
     initial_velocity        = prm.get("Initial velocity");
     prm.leave_subsection();
     check_expression(initial_velocity, 3, "Loads/Initial velocity", initial_velocity);

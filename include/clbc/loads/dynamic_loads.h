@@ -103,6 +103,10 @@ namespace clbc::loads
   private:
     double
     value(unsigned int item, const dealii::Point<3> &p, double t) const;
+    /// 'Loads/Traction layers': n passes of nodal shares to the vertices of
+    /// each node's cells, by cell volume; the sum is kept.
+    void
+    spread_over_layers(DistributedVector &a, unsigned int n_layers) const;
 
     const lattice::DofLayout                               &layout;
     std::vector<std::unique_ptr<dealii::FunctionParser<3>>> functions;

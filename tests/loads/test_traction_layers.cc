@@ -1,0 +1,108 @@
+// 'Loads/Traction layers': a uniform traction sigma on the face x = L of a
+// box, spread over 0 to 3 cell layers. Independent of the spreading: the
+// nodal forces sum to sigma times the face's area (the spreading only moves
+// force between nodes); with n layers no force lands deeper than n cells
+// (n times the longest bond from the face), and the face's own nodes keep
+// less of it as n grows. Run on 1 and on 2 ranks.
+#include <clbc/loads/dynamic_loads.h>
+#include <clbc/problems/simulation.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <memory>
+#include <sstream>
+
+using namespace dealii;
+using namespace clbc;
+
+namespace
+{
+  constexpr double L = 0.04, W = 0.01, sigma = 2.9e6;
+
+  struct Loaded
+  {
+    double total = 0., on_face = 0., deepest = 0., max_bond = 0.;
+  };
+
+  Loaded
+  run(const unsigned int layers)
+  {
+    ParameterHandler handler;
+    problems::Parameters::declare_parameters(handler);
+    std::ostringstream in;
+    in << "subsection Mesh\n  set Box upper corner = " << L << ", " << W << ", "
+       << W << "\n  set Box subdivisions = 16, 4, 4\n"
+       << "  set Boundary ids = bounding box\nend\n"
+       << "subsection Problem\n  set Type = dynamic fracture\nend\n"
+       << "subsection Loads\n  set Prescribed displacement =\n"
+       << "  set Prescribed velocity =\n  set Traction = 1: x: " << sigma
+       << "\n  set Traction layers = " << layers << "\nend\n"
+       << "subsection Output\n  set Directory = "
+       << std::filesystem::temp_directory_path().string() << "\nend\n";
+    handler.parse_input_from_string(in.str());
+    problems::Parameters prm;
+    prm.parse_parameters(handler, ".");
+    std::ostringstream  sink;
+    ConditionalOStream  log(sink, false);
+    problems::Simulation sim(prm, MPI_COMM_WORLD, log);
+    const loads::DynamicLoads loads(
+      prm.loads,
+      *sim.layout,
+      [&](const loads::Target &t, unsigned int c, const std::string &e) {
+        return sim.boundary_dofs(t.boundary_id, c, e);
+      });
+    Loaded r;
+    for (const auto &d : loads.traction_dofs())
+      {
+        const double f = loads.traction_force(d, 0.);
+        r.total += f;
+        if (std::abs(d.position[0] - L) < 1e-12)
+          r.on_face += f;
+        if (f != 0.)
+          r.deepest = std::max(r.deepest, L - d.position[0]);
+      }
+    for (const double il : sim.lattice->arrays().edge_inv_l0)
+      r.max_bond = std::max(r.max_bond, 1. / il);
+    const MPI_Comm comm = MPI_COMM_WORLD;
+    r.total    = Utilities::MPI::sum(r.total, comm);
+    r.on_face  = Utilities::MPI::sum(r.on_face, comm);
+    r.deepest  = Utilities::MPI::max(r.deepest, comm);
+    r.max_bond = Utilities::MPI::max(r.max_bond, comm);
+    return r;
+  }
+} // namespace
+
+TEST(TractionLayers, ForceKeptAndSpreadNoDeeperThanTheLayers)
+{
+  const double F        = sigma * W * W;
+  double       face_was = 0.;
+  for (unsigned int n = 0; n <= 3; ++n)
+    {
+      const Loaded r = run(n);
+      EXPECT_NEAR(r.total, F, 1e-12 * F) << n << " layers";
+      EXPECT_LE(r.deepest, n * r.max_bond + 1e-12) << n << " layers";
+      if (n == 0)
+        {
+          EXPECT_NEAR(r.on_face, F, 1e-12 * F);
+          EXPECT_EQ(r.deepest, 0.);
+        }
+      else
+        {
+          EXPECT_LT(r.on_face, 0.9 * face_was) << n << " layers";
+          EXPECT_GT(r.deepest, 0.) << n << " layers";
+        }
+      face_was = r.on_face;
+    }
+}
+
+int
+main(int argc, char **argv)
+{
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  ::testing::InitGoogleTest(&argc, argv);
+  const int failed = RUN_ALL_TESTS();
+  return Utilities::MPI::max(failed, MPI_COMM_WORLD);
+}

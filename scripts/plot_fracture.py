@@ -4,8 +4,9 @@ python3-matplotlib, which the tests do not).
 
     scripts/plot_fracture.py OUTPUT_DIR
         writes OUTPUT_DIR/crack_area.png, crack_speed.png, energy.png and (with
-        the front columns in crack.csv) crack_front.png from OUTPUT_DIR/crack.csv,
-        energy.csv and (optional) summary.json
+        the front columns in crack.csv) crack_front.png, (with roughness.csv)
+        roughness.png from OUTPUT_DIR/crack.csv, energy.csv, roughness.csv and
+        (optional) summary.json
 
     scripts/plot_fracture.py --compare DIR[=label] [DIR[=label] ...] --out FILE.png
         overlays the crack area of several runs (e.g. Cases I-III)
@@ -40,6 +41,8 @@ CRACK_COLUMNS = ["time", "crack_area", "n_overstretched_cells", "crack_speed",
                  "tip_x", "tip_y", "tip_z"]
 ENERGY_COLUMNS = ["time", "kinetic", "strain", "external_work", "residual"]
 FRONT_COLUMNS = ["time", "front_position", "n_branches"]
+ROUGHNESS_COLUMNS = ["window_start", "window_end", "n_facets", "facet_area", "rms_roughness",
+                     "mean_time_appeared"]
 
 
 class InputError(Exception):
@@ -222,6 +225,24 @@ def plot_run(directory):
         ax.legend(fontsize=8, loc="upper left")
         fig.tight_layout()
         save_atomically(fig, os.path.join(directory, "crack_front.png"))
+
+    # Roughness against crack length (the crack speed is in crack_front.png)
+    rough_csv = os.path.join(directory, "roughness.csv")
+    if os.path.isfile(rough_csv):
+        r = read_series(rough_csv, ROUGHNESS_COLUMNS)
+        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+        mid = [0.5 * (a + b) * 1e3 for a, b in zip(r["window_start"], r["window_end"])]
+        ax.plot(mid, [v * 1e3 for v in r["rms_roughness"]], "o-", color="C0", ms=3,
+                label="RMS roughness")
+        ax.set_xlabel("crack length from the notch tip (mm)")
+        ax.set_ylabel("RMS roughness (mm)")
+        if not mid:
+            mark_no_data(ax, "no facets")
+        ax.set_title(f"{name}: crack-face roughness per window", fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="upper left")
+        fig.tight_layout()
+        save_atomically(fig, os.path.join(directory, "roughness.png"))
 
     # Energies
     fig, ax = plt.subplots(figsize=(6.4, 4.2))

@@ -17,11 +17,12 @@ namespace clbc::fracture
     if (tria == nullptr)
       throw std::logic_error("CellNeighbours: the triangulation is not a "
                              "parallel one");
-    const auto partitioner = tria->global_active_cell_index_partitioner().lock();
+    const auto partitioner =
+      tria->global_active_cell_index_partitioner().lock();
     values.reinit(partitioner);
     n_owned = partitioner->locally_owned_size();
 
-    const auto        &active = lattice.cell_active_index();
+    const auto        &active  = lattice.cell_active_index();
     const unsigned int n_cells = active.size();
     std::vector<int>   flat_of_active(tria->n_active_cells(), -1);
     for (unsigned int c = 0; c < n_cells; ++c)
@@ -44,19 +45,22 @@ namespace clbc::fracture
               {
                 bool on_face = false;
                 for (const unsigned int w : cell->face(f)->vertex_indices())
-                  on_face |= cell->face(f)->vertex_index(w) == cell->vertex_index(v);
+                  on_face |=
+                    cell->face(f)->vertex_index(w) == cell->vertex_index(v);
                 if (!on_face)
                   opposite = v;
               }
             if (opposite == 4)
-              throw std::logic_error("CellNeighbours: a face holds every vertex");
+              throw std::logic_error(
+                "CellNeighbours: a face holds every vertex");
             // the lattice sorts each cell's nodes: its slot of that vertex
-            const int node = lattice.layout().node_of_dof(
-              cell->vertex_dof_index(opposite, 0));
+            const int node =
+              lattice.layout().node_of_dof(cell->vertex_dof_index(opposite, 0));
             const int *nodes = &lattice.arrays().cell_nodes[4 * c];
             const int  slot  = std::find(nodes, nodes + 4, node) - nodes;
             if (slot == 4)
-              throw std::logic_error("CellNeighbours: a vertex not in the lattice cell");
+              throw std::logic_error(
+                "CellNeighbours: a vertex not in the lattice cell");
             int &n = neighbour[4 * c + slot];
             if (cell->at_boundary(f))
               n = boundary;

@@ -56,18 +56,18 @@ namespace clbc::fracture
     // h: the edge of a regular tet of the mean cell volume, V = h^3 / 6 sqrt 2
     const MPI_Comm comm = layout.communicator();
     const auto    &vol  = lat.cell_volume();
-    const double   V    = Utilities::MPI::sum(
-      std::accumulate(vol.begin(), vol.end(), 0.), comm);
+    const double   V =
+      Utilities::MPI::sum(std::accumulate(vol.begin(), vol.end(), 0.), comm);
     const double n = Utilities::MPI::sum(double(vol.size()), comm);
     const double h = n > 0. ? std::cbrt(6. * std::sqrt(2.) * V / n) : 0.;
     width = prm.branch_section_width > 0. ? prm.branch_section_width : 3. * h;
     lag   = prm.branch_section_lag > 0. ? prm.branch_section_lag : 6. * h;
-    min_width = prm.min_branch_width > 0. ?
-                  prm.min_branch_width :
-                  std::max(2. * h, 0.5 * prm.thickness);
-    window = prm.roughness_window > 0. ? prm.roughness_window : 5. * h;
-    s.position          = nan();
-    s.first_branch_time = nan();
+    min_width  = prm.min_branch_width > 0. ?
+                   prm.min_branch_width :
+                   std::max(2. * h, 0.5 * prm.thickness);
+    window     = prm.roughness_window > 0. ? prm.roughness_window : 5. * h;
+    s.position = nan();
+    s.first_branch_time     = nan();
     s.first_branch_position = Point<3>(nan(), nan(), nan());
   }
 
@@ -98,19 +98,20 @@ namespace clbc::fracture
         for (int k = 0; k < g.n_points; ++k)
           {
             const int nb =
-              neighbours.across(f.cell, model::facet_side_opposite_vertex(g, k));
-            const bool front =
-              nb >= 0 ? cracked[nb] == 0 :
-                        nb != CellNeighbours::boundary &&
-                          neighbours.ghost_flag(-2 - nb) == 0;
+              neighbours.across(f.cell,
+                                model::facet_side_opposite_vertex(g, k));
+            const bool front = nb >= 0 ? cracked[nb] == 0 :
+                                         nb != CellNeighbours::boundary &&
+                                           neighbours.ghost_flag(-2 - nb) == 0;
             if (!front)
               continue;
             const double *p = g.points[k], *q = g.points[(k + 1) % g.n_points];
-            sides.push_back({Point<3>(p[0], p[1], p[2]), Point<3>(q[0], q[1], q[2])});
+            sides.push_back(
+              {Point<3>(p[0], p[1], p[2]), Point<3>(q[0], q[1], q[2])});
             const double mid[3] = {0.5 * (p[0] + q[0]),
                                    0.5 * (p[1] + q[1]),
                                    0.5 * (p[2] + q[2])};
-            farthest = std::max(farthest, reach(mid));
+            farthest            = std::max(farthest, reach(mid));
           }
       }
     const MPI_Comm comm = lat.layout().communicator();
@@ -123,8 +124,10 @@ namespace clbc::fracture
     if (!std::isnan(s.position))
       {
         const double section = s.position - lag;
-        s.n_branches = count_branches(
-          facets, section - 0.5 * width, section + 0.5 * width, nullptr);
+        s.n_branches         = count_branches(facets,
+                                      section - 0.5 * width,
+                                      section + 0.5 * width,
+                                      nullptr);
       }
     s.max_branches = std::max(s.max_branches, s.n_branches);
     if (s.n_branches >= 2 && std::isnan(s.first_branch_time))
@@ -157,7 +160,7 @@ namespace clbc::fracture
                              const double              hi,
                              Point<3>                 *centroid) const
   {
-    const auto               &A = lat.arrays();
+    const auto                &A = lat.arrays();
     std::vector<double>        geometry; // centroid, area per facet
     std::vector<std::uint64_t> keys;     // 4 per facet
     for (const auto &f : facets)
@@ -209,7 +212,7 @@ namespace clbc::fracture
             parent[find(parent, by_key[j].second)] =
               find(parent, by_key[j - 1].second);
         // each piece's extent in the section plane: its bounding box there
-        const Tensor<1, 3> &d = prm.tip_direction;
+        const Tensor<1, 3>   &d = prm.tip_direction;
         std::vector<Point<3>> box_lo(n), box_hi(n);
         std::vector<char>     seen(n, 0);
         for (unsigned int i = 0; i < n; ++i)
@@ -236,9 +239,10 @@ namespace clbc::fracture
     if (centroid != nullptr)
       {
         MPI_Bcast(sum, 4, MPI_DOUBLE, 0, comm);
-        *centroid = sum[3] > 0. ?
-                      Point<3>(sum[0] / sum[3], sum[1] / sum[3], sum[2] / sum[3]) :
-                      Point<3>(nan(), nan(), nan());
+        *centroid =
+          sum[3] > 0. ?
+            Point<3>(sum[0] / sum[3], sum[1] / sum[3], sum[2] / sum[3]) :
+            Point<3>(nan(), nan(), nan());
       }
     return count;
   }
@@ -288,61 +292,75 @@ namespace clbc::fracture
         if (m.norm() > 0.)
           {
             m /= m.norm();
-            // facets by window, in order
-            std::vector<std::pair<long, unsigned int>> in_window;
-            for (unsigned int i = 0; i < n; ++i)
-              in_window.emplace_back(
-                static_cast<long>(std::floor(reach(&F[8 * i]) / window)), i);
-            std::sort(in_window.begin(), in_window.end());
+            // the windows of the facets that `use` selects, in order
+            const auto windows_of = [&](const auto &use) {
+              std::vector<RoughnessWindow>               out;
+              std::vector<std::pair<long, unsigned int>> in_window;
+              for (unsigned int i = 0; i < n; ++i)
+                if (use(&F[8 * i]))
+                  in_window.emplace_back(static_cast<long>(std::floor(
+                                           reach(&F[8 * i]) / window)),
+                                         i);
+              std::sort(in_window.begin(), in_window.end());
+              for (std::size_t j = 0; j < in_window.size();)
+                {
+                  std::size_t e = j;
+                  while (e < in_window.size() &&
+                         in_window[e].first == in_window[j].first)
+                    ++e;
+                  // an area-weighted least-squares line h = alpha + beta s
+                  double W = 0., ms = 0., mh = 0., mt = 0.;
+                  for (std::size_t q = j; q < e; ++q)
+                    {
+                      const double *f = &F[8 * in_window[q].second];
+                      const double  hq =
+                        (Point<3>(f[0], f[1], f[2]) - prm.notch_tip) * m;
+                      W += f[3], ms += f[3] * reach(f), mh += f[3] * hq,
+                        mt += f[3] * f[7];
+                    }
+                  if (e - j >= 3 && W > 0.)
+                    {
+                      ms /= W, mh /= W, mt /= W;
+                      double sss = 0., ssh = 0., shh = 0.;
+                      for (std::size_t q = j; q < e; ++q)
+                        {
+                          const double *f  = &F[8 * in_window[q].second];
+                          const double  ds = reach(f) - ms;
+                          const double  dh =
+                            (Point<3>(f[0], f[1], f[2]) - prm.notch_tip) * m -
+                            mh;
+                          sss += f[3] * ds * ds, ssh += f[3] * ds * dh,
+                            shh += f[3] * dh * dh;
+                        }
+                      const double res = sss > 0. ? shh - ssh * ssh / sss : shh;
+                      RoughnessWindow w;
+                      w.start     = in_window[j].first * window;
+                      w.end       = w.start + window;
+                      w.n_facets  = e - j;
+                      w.area      = W;
+                      w.rms       = std::sqrt(std::max(0., res / W));
+                      w.mean_time = mt;
+                      out.push_back(w);
+                    }
+                  j = e;
+                }
+              return out;
+            };
+            windows = windows_of([](const double *) { return true; });
+            // the summary's figure: the face the crack left before it
+            // branched, i.e. the facets that had appeared by the first
+            // branch, in the windows behind the branch point (fragments
+            // damaged later do not enter it)
+            const bool   branched = !std::isnan(s.first_branch_time);
             const double branch_reach =
-              std::isnan(s.first_branch_time) ?
-                std::numeric_limits<double>::infinity() :
-                (s.first_branch_position - prm.notch_tip) * d;
+              branched ? (s.first_branch_position - prm.notch_tip) * d :
+                         std::numeric_limits<double>::infinity();
             double sum_a = 0., sum_a_rms2 = 0.;
-            for (std::size_t j = 0; j < in_window.size();)
-              {
-                std::size_t e = j;
-                while (e < in_window.size() &&
-                       in_window[e].first == in_window[j].first)
-                  ++e;
-                // an area-weighted least-squares line h = alpha + beta s
-                double W = 0., ms = 0., mh = 0., mt = 0.;
-                for (std::size_t q = j; q < e; ++q)
-                  {
-                    const double *f = &F[8 * in_window[q].second];
-                    const double  hq =
-                      (Point<3>(f[0], f[1], f[2]) - prm.notch_tip) * m;
-                    W += f[3], ms += f[3] * reach(f), mh += f[3] * hq,
-                      mt += f[3] * f[7];
-                  }
-                if (e - j >= 3 && W > 0.)
-                  {
-                    ms /= W, mh /= W, mt /= W;
-                    double sss = 0., ssh = 0., shh = 0.;
-                    for (std::size_t q = j; q < e; ++q)
-                      {
-                        const double *f  = &F[8 * in_window[q].second];
-                        const double  ds = reach(f) - ms;
-                        const double  dh =
-                          (Point<3>(f[0], f[1], f[2]) - prm.notch_tip) * m - mh;
-                        sss += f[3] * ds * ds, ssh += f[3] * ds * dh,
-                          shh += f[3] * dh * dh;
-                      }
-                    const double res =
-                      sss > 0. ? shh - ssh * ssh / sss : shh;
-                    RoughnessWindow w;
-                    w.start     = in_window[j].first * window;
-                    w.end       = w.start + window;
-                    w.n_facets  = e - j;
-                    w.area      = W;
-                    w.rms       = std::sqrt(std::max(0., res / W));
-                    w.mean_time = mt;
-                    windows.push_back(w);
-                    if (w.start >= 0. && w.end <= branch_reach)
-                      sum_a += W, sum_a_rms2 += W * w.rms * w.rms;
-                  }
-                j = e;
-              }
+            for (const auto &w : windows_of([&](const double *f) {
+                   return !branched || f[7] <= s.first_branch_time;
+                 }))
+              if (w.start >= 0. && w.end <= branch_reach)
+                sum_a += w.area, sum_a_rms2 += w.area * w.rms * w.rms;
             if (sum_a > 0.)
               rms = std::sqrt(sum_a_rms2 / sum_a);
           }

@@ -39,8 +39,8 @@ namespace clbc::fracture
     const auto &A = lat.arrays();
     local_facets.clear();
     std::fill(cracked.begin(), cracked.end(), 0);
-    double local_area = 0.;
-    double best_reach = -std::numeric_limits<double>::infinity();
+    double   local_area = 0.;
+    double   best_reach = -std::numeric_limits<double>::infinity();
     Point<3> best_tip;
     Point<3> weighted_centroid;
     for (unsigned int c = 0; c < A.n_cells(); ++c)
@@ -91,10 +91,10 @@ namespace clbc::fracture
                              weighted_centroid[0],
                              weighted_centroid[1],
                              weighted_centroid[2]};
-    const auto all = Utilities::MPI::all_gather(comm, mine);
-    area_          = 0.;
-    n_over         = 0;
-    double   reach = -std::numeric_limits<double>::infinity();
+    const auto          all = Utilities::MPI::all_gather(comm, mine);
+    area_                   = 0.;
+    n_over                  = 0;
+    double   reach          = -std::numeric_limits<double>::infinity();
     Point<3> centroid_sum;
     for (const auto &r : all)
       {

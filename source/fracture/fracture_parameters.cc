@@ -82,8 +82,8 @@ namespace clbc::fracture
       io::reject("Fracture/Tip direction",
                  prm.get("Tip direction"),
                  "must be a nonzero vector");
-    tip_direction  = d / d.norm();
-    check_interval = std::stoi(prm.get("Check interval"));
+    tip_direction        = d / d.norm();
+    check_interval       = std::stoi(prm.get("Check interval"));
     branch_section_width = prm.get_double("Branch section width");
     branch_section_lag   = prm.get_double("Branch section lag");
     min_branch_width     = prm.get_double("Minimum branch width");

@@ -15,7 +15,10 @@ namespace clbc::loads
     make_function(const std::string &expression, const unsigned int n)
     {
       auto f = std::make_unique<FunctionParser<3>>(n);
-      f->initialize("x,y,z,t", expression, std::map<std::string, double>(), true);
+      f->initialize("x,y,z,t",
+                    expression,
+                    std::map<std::string, double>(),
+                    true);
       return f;
     }
   } // namespace
@@ -41,7 +44,8 @@ namespace clbc::loads
           const unsigned int l = layout.node_local_index()[3 * i + c];
           if (l < n_owned)
             {
-              owned_position[l]  = Point<3>(X[3 * i], X[3 * i + 1], X[3 * i + 2]);
+              owned_position[l] =
+                Point<3>(X[3 * i], X[3 * i + 1], X[3 * i + 2]);
               owned_component[l] = c;
             }
         }
@@ -49,8 +53,8 @@ namespace clbc::loads
     // prescribed DoFs: each held by one item only
     held_mask.assign(n_owned, false);
     std::vector<std::string> held_by(n_owned);
-    unsigned int             n_held = 0;
-    auto add_items = [&](const std::vector<LoadItem> &items,
+    unsigned int             n_held    = 0;
+    auto                     add_items = [&](const std::vector<LoadItem> &items,
                          const bool                   velocity,
                          const std::string           &entry) {
       for (const auto &item : items)
@@ -85,7 +89,9 @@ namespace clbc::loads
     std::string error;
     try
       {
-        add_items(prm.prescribed_displacement, false, "Loads/Prescribed displacement");
+        add_items(prm.prescribed_displacement,
+                  false,
+                  "Loads/Prescribed displacement");
         add_items(prm.prescribed_velocity, true, "Loads/Prescribed velocity");
       }
     catch (const std::invalid_argument &e)
@@ -134,8 +140,8 @@ namespace clbc::loads
             tractions.push_back(
               {l, index, area.local_element(l), owned_position[l]});
       }
-    n_traction_global = Utilities::MPI::sum(
-      static_cast<unsigned int>(tractions.size()), comm);
+    n_traction_global =
+      Utilities::MPI::sum(static_cast<unsigned int>(tractions.size()), comm);
     v0 = make_function(prm.initial_velocity, 3);
   }
 
@@ -146,7 +152,7 @@ namespace clbc::loads
     if (n_layers == 0)
       return;
     // the volume of the cells at each node, per DoF
-    const auto       &dofs = layout.dof_handler();
+    const auto       &dofs      = layout.dof_handler();
     DistributedVector volume_at = layout.make_distributed_vector();
     for (const auto &cell : dofs.active_cell_iterators())
       if (cell->is_locally_owned())
@@ -205,7 +211,8 @@ namespace clbc::loads
       if (p.is_velocity)
         {
           if (advance)
-            u.local_element(p.local) += dt * value(p.item, p.position, t - 0.5 * dt);
+            u.local_element(p.local) +=
+              dt * value(p.item, p.position, t - 0.5 * dt);
           v.local_element(p.local) = value(p.item, p.position, t);
         }
       else

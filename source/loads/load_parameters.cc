@@ -1,8 +1,8 @@
 #include <clbc/loads/load_parameters.h>
 
 #include <deal.II/base/function_parser.h>
-#include <deal.II/lac/vector.h>
 #include <deal.II/base/utilities.h>
+#include <deal.II/lac/vector.h>
 
 #include <cctype>
 #include <map>
@@ -32,7 +32,10 @@ namespace clbc::loads
       try
         {
           dealii::FunctionParser<3> f(n_components);
-          f.initialize("x,y,z,t", expression, std::map<std::string, double>(), true);
+          f.initialize("x,y,z,t",
+                       expression,
+                       std::map<std::string, double>(),
+                       true);
           dealii::Vector<double> v(n_components);
           f.vector_value(dealii::Point<3>(), v);
         }
@@ -40,8 +43,9 @@ namespace clbc::loads
         {
           reject(entry,
                  item,
-                 "'" + expression + "' is not a muParser expression of x, y, "
-                 "z (m) and t (s)" +
+                 "'" + expression +
+                   "' is not a muParser expression of x, y, "
+                   "z (m) and t (s)" +
                    (n_components > 1 ? " (" + std::to_string(n_components) +
                                          " expressions separated by ';')" :
                                        std::string()));
@@ -71,15 +75,18 @@ namespace clbc::loads
               catch (...)
                 {}
               if (id < 0 || id > 255)
-                reject(entry, item.text, "'" + f[0] + "' is not a boundary id (0 to 255)");
+                reject(entry,
+                       item.text,
+                       "'" + f[0] + "' is not a boundary id (0 to 255)");
               item.target.is_boundary = true;
               item.target.boundary_id = id;
             }
           else if (boundary_only)
             reject(entry,
                    item.text,
-                   "'" + f[0] + "': a traction acts on boundary faces: give a "
-                   "boundary id (a number), not a node set");
+                   "'" + f[0] +
+                     "': a traction acts on boundary faces: give a "
+                     "boundary id (a number), not a node set");
           else
             item.target.node_set = f[0];
           item.components = io::parse_components(f[1], entry);
@@ -251,17 +258,21 @@ namespace clbc::loads
                                          "Loads/Prescribed displacement",
                                          "left_support: xy: 0",
                                          false);
-    prescribed_velocity     = parse_list(prm.get("Prescribed velocity"),
-                                     "Loads/Prescribed velocity",
-                                     "load_patch: y: -0.065 * min(t / 196e-6, 1)",
-                                     false);
-    traction                = parse_list(prm.get("Traction"),
+    prescribed_velocity =
+      parse_list(prm.get("Prescribed velocity"),
+                 "Loads/Prescribed velocity",
+                 "load_patch: y: -0.065 * min(t / 196e-6, 1)",
+                 false);
+    traction         = parse_list(prm.get("Traction"),
                           "Loads/Traction",
                           "3: y: 2.9e6 * min(t / 50e-6, 1)",
                           true);
-    traction_layers         = prm.get_integer("Traction layers");
-    initial_velocity        = prm.get("Initial velocity");
+    traction_layers  = prm.get_integer("Traction layers");
+    initial_velocity = prm.get("Initial velocity");
     prm.leave_subsection();
-    check_expression(initial_velocity, 3, "Loads/Initial velocity", initial_velocity);
+    check_expression(initial_velocity,
+                     3,
+                     "Loads/Initial velocity",
+                     initial_velocity);
   }
 } // namespace clbc::loads

@@ -152,8 +152,8 @@ namespace clbc::model
             f.points[1][d]              = f.points[f.n_points - 1][d];
             f.points[f.n_points - 1][d] = p1;
           }
-        const std::uint8_t e1          = f.point_edges[1];
-        f.point_edges[1]               = f.point_edges[f.n_points - 1];
+        const std::uint8_t e1         = f.point_edges[1];
+        f.point_edges[1]              = f.point_edges[f.n_points - 1];
         f.point_edges[f.n_points - 1] = e1;
       }
   }
@@ -212,9 +212,8 @@ namespace clbc::model
             sum += rt[e];
         const double mean = sum / n_cut;
         if (best < 0 || cut > best_cut ||
-            (cut == best_cut &&
-             (intact < best_intact ||
-              (intact == best_intact && mean > best_mean))))
+            (cut == best_cut && (intact < best_intact ||
+                                 (intact == best_intact && mean > best_mean))))
           {
             best        = s;
             best_cut    = cut;

@@ -67,8 +67,8 @@ namespace
       for (const double il : A.edge_inv_l0)
         max_bond = std::max(max_bond, 1. / il);
       max_bond = Utilities::MPI::max(max_bond, MPI_COMM_WORLD);
-      h_mean   = std::cbrt(6. * std::sqrt(2.) * Lx * Ly * Lz /
-                         box_cells(sim->tria));
+      h_mean =
+        std::cbrt(6. * std::sqrt(2.) * Lx * Ly * Lz / box_cells(sim->tria));
     }
   };
 
@@ -77,11 +77,12 @@ namespace
   // t(centroid). (A Y cannot be the zero set of one function of the vertex
   // alone: it parts three regions.)
   void
-  lay_crack(const Box                                            &box,
-            const std::function<double(const Point<3> &, const Point<3> &)> &phi,
-            const std::function<bool(const Point<3> &)>          &crack,
-            std::vector<fracture::Facet>                         &facets,
-            std::vector<std::uint8_t>                            &cracked)
+  lay_crack(
+    const Box                                                       &box,
+    const std::function<double(const Point<3> &, const Point<3> &)> &phi,
+    const std::function<bool(const Point<3> &)>                     &crack,
+    std::vector<fracture::Facet>                                    &facets,
+    std::vector<std::uint8_t>                                       &cracked)
   {
     const auto &A = box.sim->lattice->arrays();
     facets.clear();
@@ -97,15 +98,17 @@ namespace
           continue;
         std::uint8_t positive = 0;
         for (int v = 0; v < 4; ++v)
-          positive |=
-            (phi(Point<3>(Xc[3 * v], Xc[3 * v + 1], Xc[3 * v + 2]), centre) > 0.)
-            << v;
+          positive |= (phi(Point<3>(Xc[3 * v], Xc[3 * v + 1], Xc[3 * v + 2]),
+                           centre) > 0.)
+                      << v;
         if (positive == 0 || positive == 0xF)
           continue;
         // a lone vertex, or the pair holding vertex 0
-        const int    n     = __builtin_popcount(positive);
-        std::uint8_t group = n == 1 ? positive : n == 3 ? (~positive & 0xF) :
-                             (positive & 1) ? positive : (~positive & 0xF);
+        const int       n     = __builtin_popcount(positive);
+        std::uint8_t    group = n == 1         ? positive :
+                                n == 3         ? (~positive & 0xF) :
+                                (positive & 1) ? positive :
+                                                 (~positive & 0xF);
         fracture::Facet f;
         model::crack_facet_of_split(Xc, group, f.geometry);
         f.cell          = c;
@@ -133,8 +136,12 @@ TEST(CrackFront, StraightCrackFrontAndOneBranch)
   const double                 a = 45e-3;
   std::vector<fracture::Facet> facets;
   std::vector<std::uint8_t>    cracked;
-  lay_crack(box, flat, [&](const Point<3> &p) { return p[0] > x_notch && p[0] < a; },
-            facets, cracked);
+  lay_crack(
+    box,
+    flat,
+    [&](const Point<3> &p) { return p[0] > x_notch && p[0] < a; },
+    facets,
+    cracked);
   fracture::CrackFront front(*box.sim->lattice, box.prm.fracture);
   front.observe(facets, cracked, 1e-6);
 
@@ -147,12 +154,14 @@ TEST(CrackFront, StraightCrackFrontAndOneBranch)
   for (const auto &side : front.local_sides())
     for (const auto &p : side)
       {
-        const double to_front = std::min(std::abs(p[0] - a), std::abs(p[0] - x_notch));
+        const double to_front =
+          std::min(std::abs(p[0] - a), std::abs(p[0] - x_notch));
         EXPECT_LE(to_front, box.max_bond) << p;
       }
   for (const auto &side : front.local_sides())
-    n_outer += std::abs(side[0][2] - side[1][2]) < 1e-12 &&
-               (std::abs(side[0][2]) < 1e-12 || std::abs(side[0][2] - Lz) < 1e-12);
+    n_outer +=
+      std::abs(side[0][2] - side[1][2]) < 1e-12 &&
+      (std::abs(side[0][2]) < 1e-12 || std::abs(side[0][2] - Lz) < 1e-12);
   EXPECT_EQ(n_outer, 0u);
   // on 2 ranks the crack must cross the ranks' interface for the test to
   // see the ghost cells' flags
@@ -161,7 +170,8 @@ TEST(CrackFront, StraightCrackFrontAndOneBranch)
   for (const auto &f : facets)
     for (int k = 0; k < f.geometry.n_points; ++k)
       n_at_ghost +=
-        nb.across(f.cell, model::facet_side_opposite_vertex(f.geometry, k)) <= -2;
+        nb.across(f.cell, model::facet_side_opposite_vertex(f.geometry, k)) <=
+        -2;
   n_at_ghost = Utilities::MPI::sum(n_at_ghost, MPI_COMM_WORLD);
   if (Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
     EXPECT_GT(n_at_ghost, 0u);
@@ -182,12 +192,17 @@ TEST(CrackFront, BranchedCrackTwoBranchesAndTheBranchPoint)
   const auto   phi = [&](const Point<3> &p, const Point<3> &centre) -> double {
     if (centre[0] < b)
       return p[1] - y_crack;
-    return (p[1] - y_crack) * (p[1] - y_crack) - k * k * (p[0] - b) * (p[0] - b);
+    return (p[1] - y_crack) * (p[1] - y_crack) -
+           k * k * (p[0] - b) * (p[0] - b);
   };
   std::vector<fracture::Facet> facets;
   std::vector<std::uint8_t>    cracked;
-  lay_crack(box, phi, [&](const Point<3> &p) { return p[0] > x_notch && p[0] < a; },
-            facets, cracked);
+  lay_crack(
+    box,
+    phi,
+    [&](const Point<3> &p) { return p[0] > x_notch && p[0] < a; },
+    facets,
+    cracked);
   fracture::CrackFront front(*box.sim->lattice, box.prm.fracture);
   front.observe(facets, cracked, 2e-6);
   EXPECT_NEAR(front.position(), a - x_notch, box.max_bond);
@@ -200,8 +215,12 @@ TEST(CrackFront, BranchedCrackTwoBranchesAndTheBranchPoint)
 
   // the same surface before the branches separate by a piece's width: one
   // branch at the section
-  lay_crack(box, phi, [&](const Point<3> &q) { return q[0] > x_notch && q[0] < b + 4 * h; },
-            facets, cracked);
+  lay_crack(
+    box,
+    phi,
+    [&](const Point<3> &q) { return q[0] > x_notch && q[0] < b + 4 * h; },
+    facets,
+    cracked);
   fracture::CrackFront early(*box.sim->lattice, box.prm.fracture);
   early.observe(facets, cracked, 1e-6);
   EXPECT_EQ(early.n_branches(), 1u);
@@ -218,21 +237,29 @@ TEST(CrackFront, ScatteredCellsAreNotBranches)
       Box box(strict ? "" : "  set Minimum branch width = 1e-6\n");
       std::vector<fracture::Facet> facets;
       std::vector<std::uint8_t>    cracked;
-      lay_crack(box, flat, [&](const Point<3> &p) { return p[0] > x_notch && p[0] < a; },
-                facets, cracked);
+      lay_crack(
+        box,
+        flat,
+        [&](const Point<3> &p) { return p[0] > x_notch && p[0] < a; },
+        facets,
+        cracked);
       fracture::CrackFront front(*box.sim->lattice, box.prm.fracture);
       EXPECT_NEAR(front.section_lag(), 6. * box.h_mean, 1e-9 * h);
       // lone cells well off the crack plane, in the section band
-      const double section = a - x_notch - front.section_lag();
+      const double                 section = a - x_notch - front.section_lag();
       std::vector<fracture::Facet> extra;
       std::vector<std::uint8_t>    extra_flags;
-      lay_crack(box,
-                [&](const Point<3> &p, const Point<3> &) { return p[1] - (y_crack + 8e-3); },
-                [&](const Point<3> &p) {
-                  return std::abs(p[0] - x_notch - section) < 0.5 * h &&
-                         std::abs(p[2] - 0.5 * Lz) < 0.5 * h;
-                },
-                extra, extra_flags);
+      lay_crack(
+        box,
+        [&](const Point<3> &p, const Point<3> &) {
+          return p[1] - (y_crack + 8e-3);
+        },
+        [&](const Point<3> &p) {
+          return std::abs(p[0] - x_notch - section) < 0.5 * h &&
+                 std::abs(p[2] - 0.5 * Lz) < 0.5 * h;
+        },
+        extra,
+        extra_flags);
       for (unsigned int c = 0; c < extra_flags.size(); ++c)
         cracked[c] |= extra_flags[c];
       facets.insert(facets.end(), extra.begin(), extra.end());
@@ -256,21 +283,26 @@ TEST(CrackFront, ScatteredCellsAreNotBranches)
 TEST(CrackFront, RoughnessOfATriangleWave)
 {
   const double A = 5e-3, P = 40e-3; // slope 0.5
-  Box box("  set Roughness window = " + std::to_string(P) + "\n");
-  const auto tri = [&](const double x) {
+  Box          box("  set Roughness window = " + std::to_string(P) + "\n");
+  const auto   tri = [&](const double x) {
     const double u = std::fmod((x - x_notch) / P + 10., 1.); // 0..1
     return A * (1. - 4. * std::abs(u - 0.5));
   };
   std::vector<fracture::Facet> facets;
   std::vector<std::uint8_t>    cracked;
-  lay_crack(box, [&](const Point<3> &p, const Point<3> &) { return p[1] - y_crack - tri(p[0]); },
-            [&](const Point<3> &p) { return p[0] > x_notch && p[0] < x_notch + P; },
-            facets, cracked);
+  lay_crack(
+    box,
+    [&](const Point<3> &p, const Point<3> &) {
+      return p[1] - y_crack - tri(p[0]);
+    },
+    [&](const Point<3> &p) { return p[0] > x_notch && p[0] < x_notch + P; },
+    facets,
+    cracked);
   fracture::CrackFront front(*box.sim->lattice, box.prm.fracture);
   front.observe(facets, cracked, 1e-6);
-  double     rms = 0.;
-  const auto windows = front.roughness(facets, rms);
-  const double bound = 0.5 * box.max_bond;
+  double       rms     = 0.;
+  const auto   windows = front.roughness(facets, rms);
+  const double bound   = 0.5 * box.max_bond;
   EXPECT_NEAR(rms, A / std::sqrt(3.), bound);
   if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
     {
@@ -283,7 +315,8 @@ TEST(CrackFront, RoughnessOfATriangleWave)
             EXPECT_NEAR(w.end - w.start, P, 1e-12);
             // the times of the facets: x / 1000 m/s, mean at the window's
             // middle within a cell
-            EXPECT_NEAR(w.mean_time, (x_notch + w.start + 0.5 * P) / 1000.,
+            EXPECT_NEAR(w.mean_time,
+                        (x_notch + w.start + 0.5 * P) / 1000.,
                         box.max_bond / 1000.);
             area += w.area;
           }
@@ -293,8 +326,12 @@ TEST(CrackFront, RoughnessOfATriangleWave)
       EXPECT_LE(area, 1.5 * Lz * P * std::sqrt(1.25));
     }
 
-  lay_crack(box, flat, [&](const Point<3> &p) { return p[0] > x_notch && p[0] < x_notch + P; },
-            facets, cracked);
+  lay_crack(
+    box,
+    flat,
+    [&](const Point<3> &p) { return p[0] > x_notch && p[0] < x_notch + P; },
+    facets,
+    cracked);
   front.roughness(facets, rms);
   EXPECT_LE(rms, bound);
 }

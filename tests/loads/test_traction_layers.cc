@@ -45,9 +45,9 @@ namespace
     handler.parse_input_from_string(in.str());
     problems::Parameters prm;
     prm.parse_parameters(handler, ".");
-    std::ostringstream  sink;
-    ConditionalOStream  log(sink, false);
-    problems::Simulation sim(prm, MPI_COMM_WORLD, log);
+    std::ostringstream        sink;
+    ConditionalOStream        log(sink, false);
+    problems::Simulation      sim(prm, MPI_COMM_WORLD, log);
     const loads::DynamicLoads loads(
       prm.loads,
       *sim.layout,
@@ -67,10 +67,10 @@ namespace
     for (const double il : sim.lattice->arrays().edge_inv_l0)
       r.max_bond = std::max(r.max_bond, 1. / il);
     const MPI_Comm comm = MPI_COMM_WORLD;
-    r.total    = Utilities::MPI::sum(r.total, comm);
-    r.on_face  = Utilities::MPI::sum(r.on_face, comm);
-    r.deepest  = Utilities::MPI::max(r.deepest, comm);
-    r.max_bond = Utilities::MPI::max(r.max_bond, comm);
+    r.total             = Utilities::MPI::sum(r.total, comm);
+    r.on_face           = Utilities::MPI::sum(r.on_face, comm);
+    r.deepest           = Utilities::MPI::max(r.deepest, comm);
+    r.max_bond          = Utilities::MPI::max(r.max_bond, comm);
     return r;
   }
 } // namespace

@@ -22,8 +22,9 @@ namespace clbc::fracture
     explicit CellNeighbours(const lattice::Lattice &lattice);
 
     /// Across the face of flat cell c opposite its vertex v (the slot in the
-    /// lattice's cell_nodes, which are sorted): a local flat cell (>= 0), `boundary`, or a ghost cell, coded
-    /// as -2 - g with g its slot in ghost_flags().
+    /// lattice's cell_nodes, which are sorted): a local flat cell (>= 0),
+    /// `boundary`, or a ghost cell, coded as -2 - g with g its slot in
+    /// ghost_flags().
     int
     across(const unsigned int c, const unsigned int v) const
     {
@@ -43,9 +44,9 @@ namespace clbc::fracture
     }
 
   private:
-    std::vector<int>                              neighbour;
-    std::vector<unsigned int>                     owned_element; // per cell
-    unsigned int                                  n_owned = 0;
+    std::vector<int>                                  neighbour;
+    std::vector<unsigned int>                         owned_element; // per cell
+    unsigned int                                      n_owned = 0;
     dealii::LinearAlgebra::distributed::Vector<float> values;
   };
 } // namespace clbc::fracture

@@ -40,9 +40,9 @@ namespace clbc::fracture
   /// What the front remembers between observations, for checkpoints.
   struct FrontState
   {
-    double           position        = 0.; // m along the tip direction; NaN: none yet
-    unsigned int     n_branches      = 0;
-    unsigned int     max_branches    = 0;
+    double           position = 0.; // m along the tip direction; NaN: none yet
+    unsigned int     n_branches        = 0;
+    unsigned int     max_branches      = 0;
     double           first_branch_time = 0.; // NaN: no branch yet
     dealii::Point<3> first_branch_position;
   };
@@ -128,10 +128,11 @@ namespace clbc::fracture
     /// Roughness per window of crack length for facets `facets`, on rank 0
     /// (empty elsewhere), and in `rms_before_branch` the area-weighted RMS
     /// over the windows ahead of the notch tip and behind the first branch
-    /// point (all of them without a branch; NaN without facets);
-    /// collective.
+    /// point of the facets that had appeared by the first branch (all of
+    /// them without a branch; NaN without facets); collective.
     std::vector<RoughnessWindow>
-    roughness(const std::vector<Facet> &facets, double &rms_before_branch) const;
+    roughness(const std::vector<Facet> &facets,
+              double                   &rms_before_branch) const;
 
     /// The global key of the bond between local nodes i and j.
     std::uint64_t
@@ -149,14 +150,13 @@ namespace clbc::fracture
     double
     reach(const double *p) const;
 
-    const lattice::Lattice              &lat;
-    const FractureParameters            &prm;
-    CellNeighbours                       neighbours;
-    std::vector<std::uint32_t>           node_id; // global, per local node
-    double                               width = 0., lag = 0., min_width = 0.,
-                                         window = 0.;
-    FrontState                           s;
-    unsigned long                        n_sides = 0;
+    const lattice::Lattice    &lat;
+    const FractureParameters  &prm;
+    CellNeighbours             neighbours;
+    std::vector<std::uint32_t> node_id; // global, per local node
+    double        width = 0., lag = 0., min_width = 0., window = 0.;
+    FrontState    s;
+    unsigned long n_sides = 0;
     std::vector<std::array<dealii::Point<3>, 2>> sides;
   };
 } // namespace clbc::fracture

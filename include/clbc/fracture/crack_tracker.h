@@ -26,9 +26,9 @@ namespace clbc::fracture
   struct Facet
   {
     model::CrackFacet geometry;
-    double            time_appeared; // s, when the cell was first over-stretched
-    double            damage;        // fraction of the cell's bonds past the cut-off
-    unsigned int      cell;          // flat cell index
+    double       time_appeared; // s, when the cell was first over-stretched
+    double       damage;        // fraction of the cell's bonds past the cut-off
+    unsigned int cell;          // flat cell index
   };
 
   /// One observation of the crack area, kept for the 15-step speed.
@@ -146,21 +146,21 @@ namespace clbc::fracture
     set_state(const TrackerState &s);
 
   private:
-    const lattice::Lattice        &lat;
-    const FractureParameters      &prm;
-    std::vector<double>            threshold, cutoff; // per material group
-    std::vector<double>            first_time;        // per cell, NaN: never
-    std::vector<Facet>             local_facets;
-    std::vector<std::uint8_t>      cracked; // per cell, at the last observation
-    CrackFront                     front_;
-    double                         front_speed_ = 0., max_front_speed_ = 0.;
-    std::deque<Observation>        history;
-    double                         area_ = 0., speed_ = 0., max_speed_ = 0.;
-    unsigned int                   n_over = 0;
-    dealii::Point<3>               tip_;
-    bool                           initiated_       = false;
-    double                         initiation_time_ = 0.;
-    dealii::Point<3>               initiation_position_;
+    const lattice::Lattice   &lat;
+    const FractureParameters &prm;
+    std::vector<double>       threshold, cutoff; // per material group
+    std::vector<double>       first_time;        // per cell, NaN: never
+    std::vector<Facet>        local_facets;
+    std::vector<std::uint8_t> cracked; // per cell, at the last observation
+    CrackFront                front_;
+    double                    front_speed_ = 0., max_front_speed_ = 0.;
+    std::deque<Observation>   history;
+    double                    area_ = 0., speed_ = 0., max_speed_ = 0.;
+    unsigned int              n_over = 0;
+    dealii::Point<3>          tip_;
+    bool                      initiated_       = false;
+    double                    initiation_time_ = 0.;
+    dealii::Point<3>          initiation_position_;
   };
 } // namespace clbc::fracture
 

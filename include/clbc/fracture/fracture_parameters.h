@@ -10,10 +10,10 @@ namespace clbc::fracture
 {
   struct FractureParameters
   {
-    double            thickness;      // m, for the apparent crack speed
-    dealii::Point<3>  notch_tip;      // m
+    double               thickness;     // m, for the apparent crack speed
+    dealii::Point<3>     notch_tip;     // m
     dealii::Tensor<1, 3> tip_direction; // unit vector
-    unsigned int      check_interval; // steps between crack checks, divides 15
+    unsigned int check_interval; // steps between crack checks, divides 15
     // the crack front's branches and the roughness (m; 0: from the mean
     // cell size, see the declarations)
     double branch_section_width;

@@ -26,10 +26,13 @@ namespace clbc::loads
     /// Maps each item of `prm` onto DoFs. `dofs_of(target, component,
     /// entry)` returns the locally relevant DoFs of a target (throwing naming
     /// the entry if no rank has any). Throws if a DoF is prescribed twice.
-    DynamicLoads(const LoadParameters            &prm,
-                 const lattice::DofLayout        &layout,
-                 const std::function<std::vector<global_dof_index>(
-                   const Target &, unsigned int, const std::string &)> &dofs_of);
+    DynamicLoads(
+      const LoadParameters     &prm,
+      const lattice::DofLayout &layout,
+      const std::function<std::vector<global_dof_index>(const Target &,
+                                                        unsigned int,
+                                                        const std::string &)>
+        &dofs_of);
 
     /// A prescribed DoF (locally owned), by its local index in a
     /// distributed vector.
@@ -112,10 +115,10 @@ namespace clbc::loads
     std::vector<std::unique_ptr<dealii::FunctionParser<3>>> functions;
     std::vector<Prescribed>                                 held;
     std::vector<bool>                                       held_mask;
-    std::vector<TractionDof> tractions;
-    std::unique_ptr<dealii::FunctionParser<3>> v0;
-    std::vector<dealii::Point<3>>              owned_position; // per owned local index
-    std::vector<unsigned char>                 owned_component;
+    std::vector<TractionDof>                                tractions;
+    std::unique_ptr<dealii::FunctionParser<3>>              v0;
+    std::vector<dealii::Point<3>> owned_position; // per owned local index
+    std::vector<unsigned char>    owned_component;
   };
 } // namespace clbc::loads
 

@@ -69,8 +69,8 @@ namespace clbc::loads
     std::vector<LoadItem> prescribed_displacement; // m
     std::vector<LoadItem> prescribed_velocity;     // m/s
     std::vector<LoadItem> traction;                // Pa, boundary ids only
-    unsigned int          traction_layers;         // cell layers it spreads over
-    std::string           initial_velocity;        // "vx; vy; vz"
+    unsigned int          traction_layers;  // cell layers it spreads over
+    std::string           initial_velocity; // "vx; vy; vz"
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);

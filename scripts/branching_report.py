@@ -6,9 +6,12 @@ Section 7.3 statements, from each run's summary.json and crack.csv:
 
 Per run: crack start time and place, the crack speed before the first branch
 (the least-squares slope of crack.csv front_position against time from the
-start to the time the front passed the branch point, over c_R), the same
-slope over the last quarter of that time (the paper: the speed drops just
-before a branch), the first branch's time and place, and the most branches.
+start to the time the front passed the branch point, over c_R), the local
+speed before the branch (the paper: it drops just before a branch): the
+slope over a sliding 3 us window (the front moves in jumps of about a cell,
+0.8 mm, every 0.5-1 us, so 3 us hold a few of them), its peak in the 8 us
+before the branch point was passed and its lowest value after that peak,
+the first branch's time and place, and the most branches.
 Markdown on standard output; exit 1 if a directory lacks its files.
 """
 import csv
@@ -42,7 +45,8 @@ def report(directory):
            "start_mm": [v * 1e3 for v in s["crack_initiation_position"]] if t0 is not None else None,
            "branch_us": tb * 1e6 if tb is not None else float("nan"),
            "branch_mm": [v * 1e3 for v in s["first_branch_position"]] if tb is not None else None,
-           "max_branches": s.get("max_branches"), "v": float("nan"), "v_last": float("nan")}
+           "max_branches": s.get("max_branches"), "v": float("nan"), "v_peak": float("nan"),
+           "t_peak": float("nan"), "v_dip": float("nan"), "t_dip": float("nan"), "t_pass": float("nan")}
     if t0 is not None:
         notch = None
         with open(os.path.join(directory, "parameters_used.prm")) as f:
@@ -60,11 +64,23 @@ def report(directory):
             reach = sum((p - q) * e for p, q, e in zip(s["first_branch_position"], notch, d))
             passed = [t for t, x in rows if not math.isnan(x) and x >= reach]
             end = passed[0] if passed else tb
+            out["t_pass"] = end * 1e6
         pts = [(t, x) for t, x in rows if t0 <= t <= end and not math.isnan(x)]
         if pts:
             out["v"] = slope([t for t, _ in pts], [x for _, x in pts]) / c_r
-            last = [(t, x) for t, x in pts if t >= end - 0.25 * (end - t0)]
-            out["v_last"] = slope([t for t, _ in last], [x for _, x in last]) / c_r
+            # the local speed: a 3 us sliding slope every 0.25 us
+            local = []
+            tc = t0 + 1.5e-6
+            while tc <= end:
+                w = [(t, x) for t, x in pts if tc - 1.5e-6 <= t < tc + 1.5e-6]
+                local.append((tc, slope([t for t, _ in w], [x for _, x in w]) / c_r))
+                tc += 0.25e-6
+            before = [(t, v) for t, v in local if t >= end - 8e-6 and not math.isnan(v)]
+            if before:
+                k = max(range(len(before)), key=lambda i: before[i][1])
+                out["v_peak"], out["t_peak"] = before[k][1], before[k][0] * 1e6
+                dip = min(before[k:], key=lambda p: p[1])
+                out["v_dip"], out["t_dip"] = dip[1], dip[0] * 1e6
     return out
 
 
@@ -76,8 +92,9 @@ def main():
     if len(sys.argv) < 2:
         sys.exit(__doc__)
     print("| run | cells | start (us) | start at (mm) | v before 1st branch / c_R | "
-          "last quarter / c_R | 1st branch seen (us) | branch point (mm) | max branches |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "local peak / c_R (us) | then lowest / c_R (us) | branch point passed (us) | "
+          "1st branch seen (us) | branch point (mm) | max branches |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for d in sys.argv[1:]:
         try:
             r = report(d)
@@ -85,8 +102,8 @@ def main():
             print(f"branching_report.py: error: {d}: {e}", file=sys.stderr)
             sys.exit(1)
         print(f"| {r['run']} | {r['cells']} | {r['start_us']:.1f} | {fmt(r['start_mm'])} | "
-              f"{r['v']:.2f} | {r['v_last']:.2f} | {r['branch_us']:.1f} | {fmt(r['branch_mm'])} | "
-              f"{r['max_branches']} |")
+              f"{r['v']:.2f} | {r['v_peak']:.2f} ({r['t_peak']:.1f}) | {r['v_dip']:.2f} ({r['t_dip']:.1f}) | "
+              f"{r['t_pass']:.1f} | {r['branch_us']:.1f} | {fmt(r['branch_mm'])} | {r['max_branches']} |")
 
 
 if __name__ == "__main__":

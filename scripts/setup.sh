@@ -51,8 +51,9 @@ case "$mode" in
       --set "Output/Directory=output/default" || status=$?
     /usr/bin/python3 scripts/plot_fracture.py output/default
     echo "== results in $here/output/default: summary.json, crack.csv, energy.csv,"
-    echo "   crack_area.png, crack_speed.png, energy.png; open solution.pvd and"
-    echo "   crack_surface.pvd in ParaView"
+    echo "   roughness.csv, crack_area.png, crack_speed.png, crack_front.png,"
+    echo "   roughness.png, energy.png; open solution.pvd and crack_surface.pvd in"
+    echo "   ParaView (or: xvfb-run -a pvbatch scripts/render_crack.py output/default)"
     exit "${status:-0}" ;;
   *)
     echo "usage: scripts/setup.sh [--test|--build]" >&2; exit 2 ;;

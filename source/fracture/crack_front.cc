@@ -44,15 +44,14 @@ namespace clbc::fracture
     , neighbours(lattice)
   {
     const auto &layout = lat.layout();
+    // the same test on every rank (the global DoF count), so that all throw
+    if (layout.dof_handler().n_dofs() >
+        std::numeric_limits<std::uint32_t>::max())
+      throw std::runtime_error(
+        "the crack front's bond keys need fewer than 2^32 degrees of freedom");
     node_id.resize(layout.n_nodes());
     for (unsigned int i = 0; i < layout.n_nodes(); ++i)
-      {
-        const auto dof = layout.node_dofs()[3 * i];
-        if (dof > std::numeric_limits<std::uint32_t>::max())
-          throw std::runtime_error(
-            "the crack front's bond keys need DoF indices below 2^32");
-        node_id[i] = static_cast<std::uint32_t>(dof);
-      }
+      node_id[i] = static_cast<std::uint32_t>(layout.node_dofs()[3 * i]);
     // h: the edge of a regular tet of the mean cell volume, V = h^3 / 6 sqrt 2
     const MPI_Comm comm = layout.communicator();
     const auto    &vol  = lat.cell_volume();
@@ -142,10 +141,14 @@ namespace clbc::fracture
         nearest         = Utilities::MPI::min(nearest, comm);
         double hi       = s.position - lag + 0.5 * width;
         double lo_found = hi - width;
-        for (double lo = hi - width; hi > nearest; hi = lo, lo -= width)
+        // at most 10^4 bands (a width far below the crack's length would
+        // otherwise take as many collective rounds; every rank stops alike)
+        unsigned int n_bands = 0;
+        for (double lo = hi - width; hi > nearest && n_bands < 10000;
+             hi        = lo, lo -= width, ++n_bands)
           {
-            lo_found = lo;
-            if (count_branches(facets, lo, hi, nullptr) <= 1)
+                   lo_found = lo;
+                   if (count_branches(facets, lo, hi, nullptr) <= 1)
               break;
           }
         Point<3> centroid;

@@ -237,8 +237,9 @@ namespace clbc::loads
       "on the loaded face's vertices; n > 0 spreads those forces n times over "
       "the cells at each node (each node's force to the vertices of its "
       "cells, in proportion to their volumes), into a layer about n cells "
-      "deep. The total force is kept; the traction expression is evaluated "
-      "where each force lands. A lattice's surface cells under nodal forces "
+      "deep. The traction expression is evaluated where each force lands, so "
+      "the total is kept for a traction uniform in space; a share that lands "
+      "on a prescribed degree of freedom is dropped. A lattice's surface cells under nodal forces "
       "carry them through few bonds and can over-stretch at loads the bulk "
       "bears (doc/validation/branching.md).");
     prm.declare_entry(

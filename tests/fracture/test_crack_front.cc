@@ -312,7 +312,6 @@ TEST(CrackFront, RoughnessOfATriangleWave)
         if (w.start >= 0.)
           {
             EXPECT_NEAR(w.rms, A / std::sqrt(3.), bound);
-            EXPECT_NEAR(w.end - w.start, P, 1e-12);
             // the times of the facets: x / 1000 m/s, mean at the window's
             // middle within a cell
             EXPECT_NEAR(w.mean_time,

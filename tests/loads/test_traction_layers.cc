@@ -4,6 +4,7 @@
 // force between nodes); with n layers no force lands deeper than n cells
 // (n times the longest bond from the face), and the face's own nodes keep
 // less of it as n grows. Run on 1 and on 2 ranks.
+// (With n layers, force lands exactly n vertex planes deep: L / 16 apart.)
 #include <clbc/loads/dynamic_loads.h>
 #include <clbc/problems/simulation.h>
 
@@ -24,7 +25,7 @@ namespace
 
   struct Loaded
   {
-    double total = 0., on_face = 0., deepest = 0., max_bond = 0.;
+    double total = 0., on_face = 0., deepest = 0.;
   };
 
   Loaded
@@ -64,13 +65,10 @@ namespace
         if (f != 0.)
           r.deepest = std::max(r.deepest, L - d.position[0]);
       }
-    for (const double il : sim.lattice->arrays().edge_inv_l0)
-      r.max_bond = std::max(r.max_bond, 1. / il);
     const MPI_Comm comm = MPI_COMM_WORLD;
     r.total             = Utilities::MPI::sum(r.total, comm);
     r.on_face           = Utilities::MPI::sum(r.on_face, comm);
     r.deepest           = Utilities::MPI::max(r.deepest, comm);
-    r.max_bond          = Utilities::MPI::max(r.max_bond, comm);
     return r;
   }
 } // namespace
@@ -83,7 +81,10 @@ TEST(TractionLayers, ForceKeptAndSpreadNoDeeperThanTheLayers)
     {
       const Loaded r = run(n);
       EXPECT_NEAR(r.total, F, 1e-12 * F) << n << " layers";
-      EXPECT_LE(r.deepest, n * r.max_bond + 1e-12) << n << " layers";
+      // the box's vertices lie on planes L / 16 apart in x, and one pass
+      // moves a force to the vertices of the cells at its node: exactly one
+      // plane deeper
+      EXPECT_NEAR(r.deepest, n * L / 16., 1e-12) << n << " layers";
       if (n == 0)
         {
           EXPECT_NEAR(r.on_face, F, 1e-12 * F);

@@ -30,6 +30,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -40,10 +41,12 @@ namespace clbc::fracture
   /// What the front remembers between observations, for checkpoints.
   struct FrontState
   {
-    double           position = 0.; // m along the tip direction; NaN: none yet
-    unsigned int     n_branches        = 0;
-    unsigned int     max_branches      = 0;
-    double           first_branch_time = 0.; // NaN: no branch yet
+    /// m along the tip direction; NaN: no front yet
+    double       position     = std::numeric_limits<double>::quiet_NaN();
+    unsigned int n_branches   = 0;
+    unsigned int max_branches = 0;
+    /// s; NaN: no branch yet
+    double first_branch_time = std::numeric_limits<double>::quiet_NaN();
     dealii::Point<3> first_branch_position;
   };
 

@@ -107,7 +107,7 @@ namespace clbc::loads
     double
     value(unsigned int item, const dealii::Point<3> &p, double t) const;
     /// 'Loads/Traction layers': n passes of nodal shares to the vertices of
-    /// each node's cells, by cell volume; the sum is kept.
+    /// each node's cells, by cell volume; the sum of the shares is kept.
     void
     spread_over_layers(DistributedVector &a, unsigned int n_layers) const;
 

@@ -123,6 +123,15 @@ def save_atomically(fig, path):
     print("wrote", path)
 
 
+def finish_plot(fig, ax, title, path):
+    """Title, grid and legend as every plot here has them, then the PNG."""
+    ax.set_title(title, fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="upper left")
+    fig.tight_layout()
+    save_atomically(fig, path)
+
+
 def style(n):
     """Markers when there are too few points to see a line."""
     return {"marker": "o", "ms": 4} if n <= 3 else {}
@@ -166,11 +175,7 @@ def plot_run(directory):
         mark_no_data(ax, "no crack data yet")
     ax.set_xlabel("time (us)")
     ax.set_ylabel("crack area (mm$^2$)")
-    ax.set_title(f"{name}: crack surface area", fontsize=9)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="upper left")
-    fig.tight_layout()
-    save_atomically(fig, os.path.join(directory, "crack_area.png"))
+    finish_plot(fig, ax, f"{name}: crack surface area", os.path.join(directory, "crack_area.png"))
 
     # Crack speed, against 0.35 c_R (the paper: no branching below it)
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
@@ -192,11 +197,8 @@ def plot_run(directory):
         mark_no_data(ax, "no crack data yet")
     ax.set_xlabel("time (us)")
     ax.set_ylabel("crack speed (m/s)")
-    ax.set_title(f"{name}: apparent crack speed (area rate / thickness)", fontsize=9)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="upper left")
-    fig.tight_layout()
-    save_atomically(fig, os.path.join(directory, "crack_speed.png"))
+    finish_plot(fig, ax, f"{name}: apparent crack speed (area rate / thickness)",
+                os.path.join(directory, "crack_speed.png"))
 
     # Crack front and branches (crack.csv of clbc with crack-front tracking)
     try:
@@ -216,15 +218,13 @@ def plot_run(directory):
         right.set_ylim(0, max([2] + front["n_branches"]) + 1)
         fb = number(summary, "first_branch_time")
         if fb is not None:
-            ax.axvline(fb * 1e6, color="C3", ls=":", lw=1, label=f"first branch seen, {fb * 1e6:.1f} us")
+            ax.axvline(fb * 1e6, color="C3", ls=":", lw=1,
+                       label=f"first branch seen, {fb * 1e6:.1f} us")
         mark_initiation(ax, summary)
         if not tf:
             mark_no_data(ax, "no crack data yet")
-        ax.set_title(f"{name}: crack front and branches", fontsize=9)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, loc="upper left")
-        fig.tight_layout()
-        save_atomically(fig, os.path.join(directory, "crack_front.png"))
+        finish_plot(fig, ax, f"{name}: crack front and branches",
+                    os.path.join(directory, "crack_front.png"))
 
     # Roughness against crack length (the crack speed is in crack_front.png)
     rough_csv = os.path.join(directory, "roughness.csv")
@@ -238,11 +238,8 @@ def plot_run(directory):
         ax.set_ylabel("RMS roughness (mm)")
         if not mid:
             mark_no_data(ax, "no facets")
-        ax.set_title(f"{name}: crack-face roughness per window", fontsize=9)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, loc="upper left")
-        fig.tight_layout()
-        save_atomically(fig, os.path.join(directory, "roughness.png"))
+        finish_plot(fig, ax, f"{name}: crack-face roughness per window",
+                    os.path.join(directory, "roughness.png"))
 
     # Energies
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
@@ -258,11 +255,7 @@ def plot_run(directory):
         mark_no_data(ax)
     ax.set_xlabel("time (us)")
     ax.set_ylabel(f"energy ({unit})")
-    ax.set_title(f"{name}: energy balance", fontsize=9)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="upper left")
-    fig.tight_layout()
-    save_atomically(fig, os.path.join(directory, "energy.png"))
+    finish_plot(fig, ax, f"{name}: energy balance", os.path.join(directory, "energy.png"))
 
 
 def plot_compare(specs, out):
@@ -291,11 +284,7 @@ def plot_compare(specs, out):
                 **style(len(t_us)))
     ax.set_xlabel("time (us)")
     ax.set_ylabel("crack area (mm$^2$)")
-    ax.set_title("Crack surface area", fontsize=9)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="upper left")
-    fig.tight_layout()
-    save_atomically(fig, out)
+    finish_plot(fig, ax, "Crack surface area", out)
 
 
 def main():

@@ -37,41 +37,27 @@ endfunction()
 set(CLBC_MPIEXEC "${DEAL_II_MPIEXEC}")
 set(CLBC_MPI_FLAGS --allow-run-as-root --oversubscribe)
 
-# the flat serial mesh and its distribution against deal.II's own path, on 1
-# and on 2 ranks
-add_executable(clbc_mesh_tests mesh/test_mesh_distribution.cc)
-target_link_libraries(clbc_mesh_tests clbc_lib GTest::gtest)
+# A GoogleTest program on deal.II and MPI (with the shared main()), run as
+# ctest tests <name> on 1 rank and <name>.mpirun=2 on 2.
+function(clbc_add_mpi_gtest name target timeout)
+  add_executable(${target} ${ARGN} common/mpi_gtest_main.cc)
+  target_link_libraries(${target} clbc_lib GTest::gtest)
+  deal_ii_setup_target(${target})
+  add_test(NAME ${name} COMMAND ${target})
+  add_test(NAME ${name}.mpirun=2
+    COMMAND ${CLBC_MPIEXEC} ${CLBC_MPI_FLAGS} -np 2 $<TARGET_FILE:${target}>)
+  set_tests_properties(${name} ${name}.mpirun=2 PROPERTIES TIMEOUT ${timeout}
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  clbc_private_tmpdir(${name} ${name}.mpirun=2)
+endfunction()
+
+# the flat serial mesh and its distribution against deal.II's own path
+clbc_add_mpi_gtest(mesh.distribution clbc_mesh_tests 120 mesh/test_mesh_distribution.cc)
 target_compile_definitions(clbc_mesh_tests PRIVATE CLBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-deal_ii_setup_target(clbc_mesh_tests)
-add_test(NAME mesh.distribution COMMAND clbc_mesh_tests)
-add_test(NAME mesh.distribution.mpirun=2
-  COMMAND ${CLBC_MPIEXEC} ${CLBC_MPI_FLAGS} -np 2 $<TARGET_FILE:clbc_mesh_tests>)
-set_tests_properties(mesh.distribution mesh.distribution.mpirun=2 PROPERTIES TIMEOUT 120
-  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
-clbc_private_tmpdir(mesh.distribution mesh.distribution.mpirun=2)
-
-# the crack front, branches and roughness on surfaces laid in by hand, on 1
-# and on 2 ranks
-add_executable(clbc_fracture_tests fracture/test_crack_front.cc)
-target_link_libraries(clbc_fracture_tests clbc_lib GTest::gtest)
-deal_ii_setup_target(clbc_fracture_tests)
-add_test(NAME fracture.crack_front COMMAND clbc_fracture_tests)
-add_test(NAME fracture.crack_front.mpirun=2
-  COMMAND ${CLBC_MPIEXEC} ${CLBC_MPI_FLAGS} -np 2 $<TARGET_FILE:clbc_fracture_tests>)
-set_tests_properties(fracture.crack_front fracture.crack_front.mpirun=2 PROPERTIES TIMEOUT 300
-  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
-clbc_private_tmpdir(fracture.crack_front fracture.crack_front.mpirun=2)
-
-# the spreading of tractions over cell layers, on 1 and on 2 ranks
-add_executable(clbc_load_tests loads/test_traction_layers.cc)
-target_link_libraries(clbc_load_tests clbc_lib GTest::gtest)
-deal_ii_setup_target(clbc_load_tests)
-add_test(NAME loads.traction_layers COMMAND clbc_load_tests)
-add_test(NAME loads.traction_layers.mpirun=2
-  COMMAND ${CLBC_MPIEXEC} ${CLBC_MPI_FLAGS} -np 2 $<TARGET_FILE:clbc_load_tests>)
-set_tests_properties(loads.traction_layers loads.traction_layers.mpirun=2 PROPERTIES TIMEOUT 300
-  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
-clbc_private_tmpdir(loads.traction_layers loads.traction_layers.mpirun=2)
+# the crack front, branches and roughness on surfaces laid in by hand
+clbc_add_mpi_gtest(fracture.crack_front clbc_fracture_tests 300 fracture/test_crack_front.cc)
+# the spreading of tractions over cell layers
+clbc_add_mpi_gtest(loads.traction_layers clbc_load_tests 300 loads/test_traction_layers.cc)
 
 function(clbc_add_python_test name script)
   add_test(NAME ${name}

@@ -106,7 +106,7 @@ namespace clbc::fracture
               continue;
             const double *p = g.points[k], *q = g.points[(k + 1) % g.n_points];
             sides.push_back(
-              {Point<3>(p[0], p[1], p[2]), Point<3>(q[0], q[1], q[2])});
+              {{Point<3>(p[0], p[1], p[2]), Point<3>(q[0], q[1], q[2])}});
             const double mid[3] = {0.5 * (p[0] + q[0]),
                                    0.5 * (p[1] + q[1]),
                                    0.5 * (p[2] + q[2])};

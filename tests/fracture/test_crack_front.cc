@@ -334,12 +334,3 @@ TEST(CrackFront, RoughnessOfATriangleWave)
   front.roughness(facets, rms);
   EXPECT_LE(rms, bound);
 }
-
-int
-main(int argc, char **argv)
-{
-  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  ::testing::InitGoogleTest(&argc, argv);
-  const int failed = RUN_ALL_TESTS();
-  return Utilities::MPI::max(failed, MPI_COMM_WORLD);
-}

@@ -98,12 +98,3 @@ TEST(TractionLayers, ForceKeptAndSpreadNoDeeperThanTheLayers)
       face_was = r.on_face;
     }
 }
-
-int
-main(int argc, char **argv)
-{
-  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  ::testing::InitGoogleTest(&argc, argv);
-  const int failed = RUN_ALL_TESTS();
-  return Utilities::MPI::max(failed, MPI_COMM_WORLD);
-}

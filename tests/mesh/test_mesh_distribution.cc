@@ -394,14 +394,3 @@ TEST(MeshDistribution, SameTriangulationAsDealII)
     return clbc::mesh::from_triangulation(t);
   });
 }
-
-int
-main(int argc, char **argv)
-{
-  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  ::testing::InitGoogleTest(&argc, argv);
-  // a failed assertion on one rank can leave the other waiting in a
-  // collective: the ctest timeout ends such a run as a failure
-  const int failed = RUN_ALL_TESTS();
-  return Utilities::MPI::max(failed, MPI_COMM_WORLD);
-}

@@ -56,6 +56,34 @@ namespace
     return std::sqrt(dot(a, a));
   }
 
+  // Calls f(x) for n random cells (vertices offset + uniform(-1, 1) per
+  // coordinate, from seed), skipping near-flat ones.
+  template <class F>
+  void
+  for_random_cells(const unsigned int seed,
+                   const int          n,
+                   const double       offset,
+                   F                &&f)
+  {
+    std::mt19937                           rng(seed);
+    std::uniform_real_distribution<double> u(-1., 1.);
+    int                                    n_checked = 0;
+    while (n_checked < n)
+      {
+        double x[12];
+        for (double &v : x)
+          v = offset + u(rng);
+        double e[3][3], c[3];
+        for (int k = 0; k < 3; ++k)
+          sub(x + 3 * (k + 1), x, e[k]);
+        cross(e[1], e[2], c);
+        if (std::abs(dot(e[0], c)) < 0.05) // skip near-flat cells
+          continue;
+        f(x);
+        ++n_checked;
+      }
+  }
+
   // rt = 1 on all bonds, `high` on the bonds of mask `over`.
   void
   stretches(const unsigned over, const double high, double *rt)
@@ -374,29 +402,16 @@ TEST(CrackFacet, FourBondsThreeAtAVertex)
 
 TEST(CrackFacet, RandomCellsAllSplits)
 {
-  std::mt19937                           rng(3);
-  std::uniform_real_distribution<double> u(-1., 1.);
-  int                                    n_checked = 0;
-  while (n_checked < 200)
-    {
-      double x[12];
-      for (double &v : x)
-        v = 10. + u(rng); // off the origin: tolerances scale with the size
-      double e[3][3], c[3];
-      for (int k = 0; k < 3; ++k)
-        sub(x + 3 * (k + 1), x, e[k]);
-      cross(e[1], e[2], c);
-      if (std::abs(dot(e[0], c)) < 0.05) // skip near-flat cells
-        continue;
-      for (int s = 0; s < 7; ++s)
-        {
-          CrackFacet f;
-          crack_facet_of_split(x, groups[s], f);
-          EXPECT_EQ(f.cut_edges, cuts[s]);
-          check_invariants(x, f, "random");
-        }
-      ++n_checked;
-    }
+  // off the origin: tolerances scale with the size
+  for_random_cells(3, 200, 10., [](const double *x) {
+    for (int s = 0; s < 7; ++s)
+      {
+        CrackFacet f;
+        crack_facet_of_split(x, groups[s], f);
+        EXPECT_EQ(f.cut_edges, cuts[s]);
+        check_invariants(x, f, "random");
+      }
+  });
   CrackFacet f;
   EXPECT_THROW(crack_facet_of_split(corner, 0x6, f), std::invalid_argument);
   EXPECT_THROW(crack_facet_of_split(corner, 0x0, f), std::invalid_argument);
@@ -423,69 +438,55 @@ TEST(CrackFacet, DegenerateCellGivesZeroAreaNoNaN)
 // and the opposite vertex is off it. Independent of how the cycle was built.
 TEST(CrackFacet, SidesLieInTheFacesNamed)
 {
-  std::mt19937                           rng(5);
-  std::uniform_real_distribution<double> u(-1., 1.);
-  int                                    n_checked = 0;
-  while (n_checked < 50)
-    {
-      double x[12];
-      for (double &v : x)
-        v = u(rng);
-      double e[3][3], c[3];
-      for (int k = 0; k < 3; ++k)
-        sub(x + 3 * (k + 1), x, e[k]);
-      cross(e[1], e[2], c);
-      if (std::abs(dot(e[0], c)) < 0.05)
-        continue;
-      for (int s = 0; s < 7; ++s)
-        {
-          CrackFacet f;
-          crack_facet_of_split(x, groups[s], f);
-          unsigned int edges = 0;
-          for (int k = 0; k < f.n_points; ++k)
-            {
-              const int ed = f.point_edges[k];
-              edges |= 1u << ed;
-              for (int d = 0; d < 3; ++d)
-                EXPECT_NEAR(f.points[k][d],
-                            0.5 * (x[3 * edge_vertices[ed][0] + d] +
-                                   x[3 * edge_vertices[ed][1] + d]),
-                            1e-15);
-            }
-          EXPECT_EQ(edges, cuts[s]);
-          int faces_seen = 0;
-          for (int k = 0; k < f.n_points; ++k)
-            {
-              const int opp = facet_side_opposite_vertex(f, k);
-              ASSERT_GE(opp, 0);
-              ASSERT_LT(opp, 4);
-              faces_seen |= 1 << opp;
-              // the plane of the face: through its 3 vertices
-              int fv[3], n = 0;
-              for (int v = 0; v < 4; ++v)
-                if (v != opp)
-                  fv[n++] = v;
-              double a[3], b[3], nrm[3];
-              sub(x + 3 * fv[1], x + 3 * fv[0], a);
-              sub(x + 3 * fv[2], x + 3 * fv[0], b);
-              cross(a, b, nrm);
-              const double scale = norm(nrm);
-              for (const int q : {k, (k + 1) % f.n_points})
-                {
-                  double r[3];
-                  sub(f.points[q], x + 3 * fv[0], r);
-                  EXPECT_NEAR(dot(r, nrm) / scale, 0., 1e-12);
-                }
-              double r[3];
-              sub(x + 3 * opp, x + 3 * fv[0], r);
-              EXPECT_GT(std::abs(dot(r, nrm) / scale), 1e-3);
-            }
-          // a triangle's sides lie in the 3 faces at its lone vertex, a
-          // quad's in all 4
-          EXPECT_EQ(__builtin_popcount(faces_seen), f.n_points);
-        }
-      ++n_checked;
-    }
+  for_random_cells(5, 50, 0., [](const double *x) {
+    for (int s = 0; s < 7; ++s)
+      {
+        CrackFacet f;
+        crack_facet_of_split(x, groups[s], f);
+        unsigned int edges = 0;
+        for (int k = 0; k < f.n_points; ++k)
+          {
+            const int ed = f.point_edges[k];
+            edges |= 1u << ed;
+            for (int d = 0; d < 3; ++d)
+              EXPECT_NEAR(f.points[k][d],
+                          0.5 * (x[3 * edge_vertices[ed][0] + d] +
+                                 x[3 * edge_vertices[ed][1] + d]),
+                          1e-15);
+          }
+        EXPECT_EQ(edges, cuts[s]);
+        int faces_seen = 0;
+        for (int k = 0; k < f.n_points; ++k)
+          {
+            const int opp = facet_side_opposite_vertex(f, k);
+            ASSERT_GE(opp, 0);
+            ASSERT_LT(opp, 4);
+            faces_seen |= 1 << opp;
+            // the plane of the face: through its 3 vertices
+            int fv[3], n = 0;
+            for (int v = 0; v < 4; ++v)
+              if (v != opp)
+                fv[n++] = v;
+            double a[3], b[3], nrm[3];
+            sub(x + 3 * fv[1], x + 3 * fv[0], a);
+            sub(x + 3 * fv[2], x + 3 * fv[0], b);
+            cross(a, b, nrm);
+            const double scale = norm(nrm);
+            for (const int q : {k, (k + 1) % f.n_points})
+              {
+                double r[3];
+                sub(f.points[q], x + 3 * fv[0], r);
+                EXPECT_NEAR(dot(r, nrm) / scale, 0., 1e-12);
+              }
+            double r[3];
+            sub(x + 3 * opp, x + 3 * fv[0], r);
+            EXPECT_GT(std::abs(dot(r, nrm) / scale), 1e-3);
+          }
+        // a triangle's sides lie in the 3 faces at its lone vertex, a
+        // quad's in all 4
+        EXPECT_EQ(__builtin_popcount(faces_seen), f.n_points);
+      }
+  });
   CrackFacet none;
   EXPECT_THROW(facet_side_opposite_vertex(none, 0), std::invalid_argument);
 }

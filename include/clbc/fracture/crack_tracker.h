@@ -16,7 +16,6 @@
 
 #include <deal.II/base/point.h>
 
-#include <deque>
 #include <utility>
 #include <vector>
 
@@ -71,12 +70,12 @@ namespace clbc::fracture
     double
     area() const
     {
-      return area_;
+      return st.area;
     }
     unsigned int
     n_overstretched() const
     {
-      return n_over;
+      return st.n_overstretched;
     }
     /// (A(t) - A(t')) / (t - t') / thickness (m/s), t' the time 15 steps
     /// back, at observations on the check interval (others keep the last
@@ -84,12 +83,12 @@ namespace clbc::fracture
     double
     speed() const
     {
-      return speed_;
+      return st.speed;
     }
     double
     max_speed() const
     {
-      return max_speed_;
+      return st.max_speed;
     }
     /// The facet centroid farthest from the notch tip along the tip
     /// direction; NaN until the first crack facet (then the last tip seen,
@@ -97,34 +96,34 @@ namespace clbc::fracture
     const dealii::Point<3> &
     tip() const
     {
-      return tip_;
+      return st.tip;
     }
     bool
     initiated() const
     {
-      return initiated_;
+      return st.initiated;
     }
     double
     initiation_time() const
     {
-      return initiation_time_;
+      return st.initiation_time;
     }
     /// Area-weighted centroid of the first observed facets.
     const dealii::Point<3> &
     initiation_position() const
     {
-      return initiation_position_;
+      return st.initiation_position;
     }
     /// The front's rate of advance (m/s) over the same 15 steps as speed().
     double
     front_speed() const
     {
-      return front_speed_;
+      return st.front_speed;
     }
     double
     max_front_speed() const
     {
-      return max_front_speed_;
+      return st.max_front_speed;
     }
     const CrackFront &
     front() const
@@ -136,7 +135,7 @@ namespace clbc::fracture
     const std::vector<Facet> &
     facets() const
     {
-      return local_facets;
+      return st.facets;
     }
 
     TrackerState
@@ -149,18 +148,10 @@ namespace clbc::fracture
     const lattice::Lattice   &lat;
     const FractureParameters &prm;
     std::vector<double>       threshold, cutoff; // per material group
-    std::vector<double>       first_time;        // per cell, NaN: never
-    std::vector<Facet>        local_facets;
+    /// what state() returns, but for `front`, which front_ keeps
+    TrackerState              st;
     std::vector<std::uint8_t> cracked; // per cell, at the last observation
     CrackFront                front_;
-    double                    front_speed_ = 0., max_front_speed_ = 0.;
-    std::deque<Observation>   history;
-    double                    area_ = 0., speed_ = 0., max_speed_ = 0.;
-    unsigned int              n_over = 0;
-    dealii::Point<3>          tip_;
-    bool                      initiated_       = false;
-    double                    initiation_time_ = 0.;
-    dealii::Point<3>          initiation_position_;
   };
 } // namespace clbc::fracture
 

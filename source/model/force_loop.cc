@@ -44,7 +44,8 @@ namespace clbc::model
                     const std::vector<int>          &cell_group,
                     const std::vector<std::uint8_t> &node_is_ghost,
                     const std::vector<unsigned int> &cell_part_begin,
-                    const unsigned int               chunk_batches)
+                    const unsigned int               chunk_batches,
+                    const bool                       reuse_record_slots)
   {
     const unsigned int n_cells = cell_nodes.size() / 4;
     if (X.size() != 3 * n_nodes || cell_nodes.size() != 4 * n_cells ||
@@ -200,7 +201,7 @@ namespace clbc::model
             const unsigned int c    = real ? c0 : parts[p + 1] - 1;
             for (int e = 0; e < 6; ++e)
               L.batch_edge_offset[(6 * k + e) * W + l] =
-                8 * L.cell_edges[6 * c + e];
+                L.cell_edges[6 * c + e]; // the record's offset below
             for (int t = 0; t < 12; ++t)
               L.batch_c0[(12 * k + t) * W + l] = L.cell_c0[12 * c + t];
             L.batch_a[W * k + l] = real ? L.cell_a[c] : 0.;
@@ -246,6 +247,59 @@ namespace clbc::model
               L.chunk_edge_end[2 * n_groups * i + 2 * g + k] = end;
             }
         }
+
+    // Record slots: an edge's record is written by the chunk whose cells
+    // reach it first and read until the last one that does; a slot freed
+    // then is reused (last freed, first reused), so the records in use stay
+    // about as many as the edges between the cells done and those to come,
+    // and in the L2 cache (a record per edge would stream the whole array)
+    std::vector<unsigned int> last_chunk(n_edges, 0);
+    for (unsigned int c = 0; c < n_cells; ++c)
+      for (int e = 0; e < 6; ++e)
+        last_chunk[L.cell_edges[6 * c + e]] =
+          std::max(last_chunk[L.cell_edges[6 * c + e]], cell_chunk[c]);
+    std::vector<std::vector<unsigned int>> freed_after(n_chunks);
+    for (unsigned int e = 0; e < n_edges; ++e)
+      freed_after[last_chunk[e]].push_back(e);
+    std::vector<int>          slot(n_edges, -1);
+    std::vector<unsigned int> free_slots;
+    unsigned int              n_slots = 0;
+    for (unsigned int i = 0; i < n_chunks; ++i)
+      {
+        for (unsigned int g = 0; g < n_groups; ++g)
+          for (unsigned int k = 0; k < 2; ++k)
+            {
+              const unsigned int begin =
+                i > 0  ? L.chunk_edge_end[2 * n_groups * (i - 1) + 2 * g + k] :
+                k == 0 ? L.group_edge_begin[g] :
+                         L.group_edge_split[g];
+              for (unsigned int e = begin;
+                   e < L.chunk_edge_end[2 * n_groups * i + 2 * g + k];
+                   ++e)
+                if (!reuse_record_slots || free_slots.empty())
+                  slot[e] = n_slots++;
+                else
+                  {
+                    slot[e] = free_slots.back();
+                    free_slots.pop_back();
+                  }
+            }
+        for (const unsigned int e : freed_after[i])
+          free_slots.push_back(slot[e]);
+      }
+    L.n_record_slots = n_slots;
+    L.edge_record.resize(n_edges);
+    for (unsigned int e = 0; e < n_edges; ++e)
+      {
+        if (slot[e] < 0)
+          throw std::logic_error("TetLattice::build: edge " +
+                                 std::to_string(e) + " has no record slot");
+        L.edge_record[e] = 8 * slot[e];
+      }
+    for (unsigned int k = 0; k < n_batches; ++k)
+      for (unsigned int i = 0; i < 6 * W; ++i)
+        L.batch_edge_offset[6 * W * k + i] =
+          L.edge_record[L.batch_edge_offset[6 * W * k + i]];
     return L;
   }
 } // namespace clbc::model

@@ -98,7 +98,7 @@ namespace
   struct Seen
   {
     std::vector<unsigned> broken;    // per group: edge records with rt >= r0
-    std::vector<double>   rt, dP, G; // per edge record, from the force loop
+    std::vector<double>   rt, dP, G; // per edge record: rt, dP/dH, G
   };
 
   // The force loop against the generic kernel (forces, strain energy), its
@@ -120,9 +120,52 @@ namespace
     const double        W = add_internal_forces<Pot, true>(
       pots.data(), lat, x.data(), f.data(), scratch);
     Seen seen;
-    seen.rt = scratch.rt;
-    seen.dP = scratch.dP;
-    seen.G  = scratch.G;
+    // the edge terms from the records, of a lattice that keeps them all
+    // (the same forces bit for bit: slot reuse changes no arithmetic):
+    // rt = sqrt(2 H) / l0 is the loop's sqrt(L^2) / l0 bit for bit, dPH and
+    // hdG vanish with dP/drt and dG/drt
+    const TetLattice all_records =
+      TetLattice::build(s.X.size() / 3,
+                        s.X,
+                        s.cells,
+                        s.a,
+                        s.b,
+                        s.group,
+                        {},
+                        {},
+                        TetLattice::default_chunk_batches,
+                        false);
+    EXPECT_EQ(all_records.n_record_slots, all_records.n_edges());
+    EdgeScratch         all_scratch;
+    std::vector<double> f_all(nd, 0.);
+    add_internal_forces<Pot, true>(
+      pots.data(), all_records, x.data(), f_all.data(), all_scratch);
+    EXPECT_EQ(f_all, f);
+    // and chunks of one batch, where records share slots the most: the same
+    // forces to round-off
+    const TetLattice shared_records = TetLattice::build(
+      s.X.size() / 3, s.X, s.cells, s.a, s.b, s.group, {}, {}, 1);
+    EXPECT_LT(2 * shared_records.n_record_slots, shared_records.n_edges());
+    std::vector<double> f_shared(nd, 0.);
+    EdgeScratch         shared_scratch;
+    add_internal_forces(
+      pots.data(), shared_records, x.data(), f_shared.data(), shared_scratch);
+    const double f_norm =
+      *std::max_element(f.begin(), f.end(), [](double p, double q) {
+        return std::abs(p) < std::abs(q);
+      });
+    for (unsigned i = 0; i < nd; ++i)
+      EXPECT_NEAR(f_shared[i], f[i], 1e-13 * std::abs(f_norm)) << i;
+    std::vector<double> hdG;
+    for (unsigned e = 0; e < lat.n_edges(); ++e)
+      {
+        const EdgeScratch::Edge &E =
+          all_scratch.edges[all_records.edge_record[e] / 8];
+        seen.rt.push_back(std::sqrt(2. * E.H) * lat.edge_inv_l0[e]);
+        seen.dP.push_back(E.dPH);
+        seen.G.push_back(E.G);
+        hdG.push_back(E.hdG);
+      }
 
     // reference: the generic kernel per cell, geometry from X (not from lat)
     const CellTopology &tet = CellTopology::tetrahedron();
@@ -239,9 +282,9 @@ namespace
         if (seen.rt[e] >= pots[g].cutoff())
           {
             ++seen.broken[g];
-            EXPECT_EQ(scratch.dP[e], 0.) << e;
-            EXPECT_EQ(scratch.G[e], 0.) << e;
-            EXPECT_EQ(scratch.dG[e], 0.) << e;
+            EXPECT_EQ(seen.dP[e], 0.) << e;
+            EXPECT_EQ(seen.G[e], 0.) << e;
+            EXPECT_EQ(hdG[e], 0.) << e;
           }
         else if constexpr (Pot::has_radial_factor)
           {
@@ -250,9 +293,9 @@ namespace
             const auto  &sh = pots[g].shape();
             const double x  = 1. / (seen.rt[e] - sh.r0) - 1. / (1. - sh.r0);
             if (x > -700.)
-              EXPECT_NE(scratch.dP[e], 0.) << e;
+              EXPECT_NE(seen.dP[e], 0.) << e;
             if (sh.gamma * x > -700.)
-              EXPECT_GT(scratch.G[e], 0.) << e;
+              EXPECT_GT(seen.G[e], 0.) << e;
           }
     for (unsigned c = 0; c < s.n_cells(); ++c)
       for (int k = 0; k < 6; ++k)

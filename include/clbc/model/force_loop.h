@@ -69,12 +69,19 @@ namespace clbc::model
     std::vector<double>
       cell_c0; ///< 12 per cell: reference cosines, CellTopology order
 
+    /// Where each edge's record lives in EdgeScratch::edges: 8 x its slot
+    /// (a double offset). Slots are reused once the cells that read a
+    /// record are done (see build()), so there are n_record_slots of them,
+    /// fewer than edges.
+    std::vector<int> edge_record;
+    unsigned int     n_record_slots = 0;
+
     /// The angle pass's copy of the cell data, in batches of batch_width
     /// cells, lane-major so that one vector load reads a batch's value:
     /// batch k's slot s of lane l at [(k * slots + s) * batch_width + l].
     /// The last batch is padded with copies of the last cell with b = 0.
     unsigned int        batch_width = 0;
-    std::vector<int>    batch_edge_offset; ///< 6 slots: 8 * edge index
+    std::vector<int>    batch_edge_offset; ///< 6 slots: edge_record
     std::vector<double> batch_c0;          ///< 12 slots
     std::vector<double> batch_a;           ///< 1 slot
     std::vector<double> batch_b;           ///< 1 slot
@@ -174,7 +181,9 @@ namespace clbc::model
     /// edges are stored after the others of their group) and
     /// `cell_part_begin` splits the cells, in the given order, into parts
     /// (empty: one part); `chunk_batches` sets the chunks' size (the
-    /// forces do not depend on it beyond round-off). Throws
+    /// forces do not depend on it beyond round-off);
+    /// `reuse_record_slots = false` gives every edge its own record (for
+    /// tests that inspect them after an evaluation). Throws
     /// std::invalid_argument for inconsistent sizes or a group outside
     /// [0, max_groups).
     static TetLattice
@@ -186,33 +195,47 @@ namespace clbc::model
           const std::vector<int>          &cell_group      = {},
           const std::vector<std::uint8_t> &node_is_ghost   = {},
           const std::vector<unsigned int> &cell_part_begin = {},
-          unsigned int chunk_batches = default_chunk_batches);
+          unsigned int chunk_batches      = default_chunk_batches,
+          bool         reuse_record_slots = true);
   };
 
   /// Per-edge scratch of one force evaluation: sized once, reused every step.
+  ///
+  /// The angle pass works with the bonds' half squared lengths H = L^2 / 2:
+  /// a cell's angle terms depend on its 6 bond lengths only (the cosine at
+  /// vertex i between its bonds p and q is (H_p + H_q - H_o) / (L_p L_q),
+  /// o the bond opposite i in the face), so its energy W(H_1..H_6) gives the
+  /// forces as dW/dH_e times the bond vectors d_e, with no per-angle vector
+  /// algebra (see internal::angle_vertex).
   struct EdgeScratch
   {
-    /// One cache line per edge, gathered field by field by the angle pass.
+    /// One cache line per edge, loaded whole by the angle pass.
     struct alignas(64) Edge
     {
-      double u[3]; ///< unit vector from first to second node
-      double inv_L;
-      double G;   ///< radial factor of the angle terms
-      double dG;  ///< dG/dL
-      double dPl; ///< dP/drt / l0: the two-body force per unit a
-      double pad;
+      double inv_L; ///< 1 / L
+      double H;     ///< L^2 / 2
+      double G;     ///< radial factor of the angle terms
+      double hdG;   ///< dG/dH / 2 = dG/dL / (2 L)
+      double d[3];  ///< bond vector, second node minus first
+      double dPH;   ///< dP/dH per unit a: dP/drt / (l0 L)
     };
-    std::vector<Edge>   edges;
-    std::vector<double> rt, dP, G, dG; // SoA for the vectorised potential pass
+    std::vector<Edge> edges;
+
+    /// The edge passes run over blocks of at most `block` edges, with the
+    /// block's geometry, the potential's input rt = L / l0 and its results
+    /// dP/drt, G, dG/drt in these arrays (SoA for the vectorised passes,
+    /// small enough to stay in the L1 cache).
+    static constexpr unsigned int block = 128;
+    struct alignas(64) Block
+    {
+      double d0[block], d1[block], d2[block], L2[block];
+      double rt[block], dP[block], G[block], dG[block];
+    } soa;
 
     void
     resize(const unsigned int n_edges)
     {
       edges.resize(n_edges);
-      rt.resize(n_edges);
-      dP.resize(n_edges);
-      G.resize(n_edges);
-      dG.resize(n_edges);
     }
   };
 
@@ -235,82 +258,55 @@ namespace clbc::model
                                             {0, 1, 3},
                                             {0, 1, 2}};
 
-    /// The three angle terms b (cos - c0)^2 G_p G_q at vertex i of a batch of
-    /// cells, added to the node gradients g = dW/dx. With w_r = s_r v[e_r]
-    /// the unit vectors from i along its edges r = 0, 1, 2 (s_r = +-1: the
-    /// record runs from the lower node) and the pair terms
-    ///   Wc_t = 2 b d_t G_p G_q,  E_t = b d_t^2,  d_t = w_p.w_q - c0_t,
-    /// the gradient at the far node j_r of edge r is a combination of the
-    /// three w:
-    ///   g_j_r = iL_r sum_{t = (r, o)} Wc_t w_o
-    ///           + (dG_r sum_t E_t G_o - iL_r sum_t Wc_t cos_t) w_r,
-    /// and g_i = -(g_j_0 + g_j_1 + g_j_2): 36 multiply-adds per vertex
-    /// instead of two projections per angle.
+    // For each local vertex and each of its pairs of edges (0,1) (0,2) (1,2):
+    // the edge opposite it, between the pair's far nodes.
+    constexpr int tet_vertex_opposite[4][3] = {{3, 4, 5},
+                                               {1, 2, 5},
+                                               {0, 2, 4},
+                                               {0, 1, 3}};
+
+    /// The three angle terms b (c - c0)^2 G_p G_q at vertex i of a batch of
+    /// cells, their derivatives in the half squared lengths H added to T
+    /// (T_e = dW/dH_e) and twice their energy to `energy2`. With o the edge
+    /// opposite the pair (p, q) and ipq = 1 / (L_p L_q):
+    ///   c = (H_p + H_q - H_o) ipq,
+    ///   dc/dH_p = ipq - c / L_p^2,   dc/dH_o = -ipq,
+    /// so each angle costs about 19 multiply-adds, none of them on vectors.
+    /// hdG = dG/dH / 2 and the factor 2 of 2 b d folded into b2 = 2 b.
     template <int i, class V>
     inline __attribute__((always_inline)) void
-    angle_vertex(const V (&v)[6][3],
-                 const V (&iL)[6],
+    angle_vertex(const V (&iL)[6],
+                 const V (&Q)[6], // 1 / L^2
+                 const V (&H)[6],
                  const V (&G)[6],
-                 const V (&dG)[6],
+                 const V (&hdG)[6],
                  const double *c0,
-                 const V       b,
-                 V (&g)[4][3],
-                 V &energy)
+                 const V       b2,
+                 V (&T)[6],
+                 V &energy2)
     {
-      constexpr int    W    = sizeof(V) / sizeof(double);
-      constexpr int    e[3] = {tet_vertex_edge[i][0],
-                               tet_vertex_edge[i][1],
-                               tet_vertex_edge[i][2]};
-      constexpr int    j[3] = {tet_vertex_other[i][0],
-                               tet_vertex_other[i][1],
-                               tet_vertex_other[i][2]};
-      constexpr double s[3] = {tet_vertex_out[i][0] ? 1. : -1.,
-                               tet_vertex_out[i][1] ? 1. : -1.,
-                               tet_vertex_out[i][2] ? 1. : -1.};
-      // pairs t = (0,1), (0,2), (1,2)
+      constexpr int W = sizeof(V) / sizeof(double);
+      // pairs t = (0,1), (0,2), (1,2) of the vertex's edges
       constexpr int p[3] = {0, 0, 1}, q[3] = {1, 2, 2};
-      V             cs[3], Wc[3], E[3];
       for (int t = 0; t < 3; ++t)
         {
-          const int ep = e[p[t]], eq = e[q[t]];
-          const V   dot =
-            v[ep][0] * v[eq][0] + v[ep][1] * v[eq][1] + v[ep][2] * v[eq][2];
-          cs[t] = (s[p[t]] * s[q[t]]) * dot;
-          V c0t;
+          const int ep = tet_vertex_edge[i][p[t]];
+          const int eq = tet_vertex_edge[i][q[t]];
+          const int eo = tet_vertex_opposite[i][t];
+          V         c0t;
           std::memcpy(&c0t, c0 + (3 * i + t) * W, sizeof(V));
-          const V d  = cs[t] - c0t;
-          const V bd = b * d;
-          Wc[t]      = 2. * bd * G[ep] * G[eq];
-          E[t]       = bd * d;
-          energy += E[t] * G[ep] * G[eq];
+          const V ipq = iL[ep] * iL[eq];
+          const V c   = (H[ep] + H[eq] - H[eo]) * ipq;
+          const V d   = c - c0t;
+          const V bd2 = b2 * d; // 2 b d
+          const V GG  = G[ep] * G[eq];
+          const V X   = bd2 * GG; // dW_t/dc
+          const V E2  = bd2 * d;  // 2 b d^2
+          energy2 += E2 * GG;
+          T[ep] += X * (ipq - c * Q[ep]) + E2 * G[eq] * hdG[ep];
+          T[eq] += X * (ipq - c * Q[eq]) + E2 * G[ep] * hdG[eq];
+          T[eo] -= X * ipq;
         }
-      // K[r][o]: coefficient of w_o in g_j_r
-      V K[3][3];
-      K[0][1] = iL[e[0]] * Wc[0];
-      K[0][2] = iL[e[0]] * Wc[1];
-      K[1][0] = iL[e[1]] * Wc[0];
-      K[1][2] = iL[e[1]] * Wc[2];
-      K[2][0] = iL[e[2]] * Wc[1];
-      K[2][1] = iL[e[2]] * Wc[2];
-      K[0][0] = dG[e[0]] * (E[0] * G[e[1]] + E[1] * G[e[2]]) -
-                (K[0][1] * cs[0] + K[0][2] * cs[1]);
-      K[1][1] = dG[e[1]] * (E[0] * G[e[0]] + E[2] * G[e[2]]) -
-                (K[1][0] * cs[0] + K[1][2] * cs[2]);
-      K[2][2] = dG[e[2]] * (E[1] * G[e[0]] + E[2] * G[e[1]]) -
-                (K[2][0] * cs[1] + K[2][1] * cs[2]);
-      V col[3] = {};
-      for (int r = 0; r < 3; ++r)
-        for (int o = 0; o < 3; ++o)
-          {
-            // on the stored vector v[e_o] = s_o w_o
-            const V c = s[o] * K[r][o];
-            col[o] += c;
-            for (int d = 0; d < 3; ++d)
-              g[j[r]][d] += c * v[e[o]][d];
-          }
-      for (int o = 0; o < 3; ++o)
-        for (int d = 0; d < 3; ++d)
-          g[i][d] -= col[o] * v[e[o]][d];
     }
   } // namespace internal
 
@@ -330,10 +326,11 @@ namespace clbc::model
                               const unsigned int k_begin,
                               const unsigned int k_end)
     {
-      // The 12 angle terms, simd::width cells at a time: each batch gathers its
-      // cells' 6 edge records field by field, evaluates the angles of each
-      // vertex in the closed form of angle_vertex() and scatters the 4 node
-      // gradients (scalar: cells share nodes).
+      // The 12 angle terms, simd::width cells at a time: each batch loads
+      // its cells' 6 edge records, sums dW/dH per bond (its share of the
+      // two-body term and the angle terms of angle_vertex()), forms the node
+      // gradients from the bond vectors and scatters them (scalar: cells
+      // share nodes).
       using simd::vdouble;
       constexpr int W = simd::width;
       if (lat.batch_width != W)
@@ -347,12 +344,12 @@ namespace clbc::model
       const unsigned int     c_first = lat.part_cell_begin[part];
       const unsigned int     c_end   = lat.part_cell_begin[part + 1];
       const unsigned int     k_first = lat.part_batch_begin[part];
-      vdouble                en{};
+      vdouble                en2{};
       constexpr unsigned int prefetch_distance = 4;
       for (unsigned int k = k_begin; k < k_end; ++k)
         {
           const int *const eo = &lat.batch_edge_offset[6 * W * k];
-          // the gathers wait on the slowest of their W records: ask for the
+          // the loads wait on the slowest of their W records: ask for the
           // records of a batch ahead now (its edge offsets stream in order)
           if (k + prefetch_distance < k_end)
             {
@@ -361,37 +358,40 @@ namespace clbc::model
                 __builtin_prefetch(rec + next[i]);
             }
           const vdouble a = simd::load(&lat.batch_a[W * k]);
-          vdouble       v[6][3], iL[6], G[6], dG[6];
-          vdouble       g[4][3]{};
+          vdouble       iL[6], Q[6], H[6], G[6], hdG[6], d[6][3], T[6];
           for (int e = 0; e < 6; ++e)
             {
-              vdouble r[7];
+              vdouble r[8];
               simd::load_records(rec, eo + W * e, r);
-              v[e][0] = r[0];
-              v[e][1] = r[1];
-              v[e][2] = r[2];
-              iL[e]   = r[3];
-              G[e]    = r[4];
-              dG[e]   = r[5];
-              // the cell's two-body term a P(L / l0) on edge e: gradient
-              // a dP/dL v at the edge's higher vertex, minus that at the lower
-              const vdouble f = a * r[6];
-              for (int d = 0; d < 3; ++d)
-                {
-                  g[tet_edge_ends[e][1]][d] += f * v[e][d];
-                  g[tet_edge_ends[e][0]][d] -= f * v[e][d];
-                }
+              iL[e]  = r[0];
+              Q[e]   = r[0] * r[0];
+              H[e]   = r[1];
+              G[e]   = r[2];
+              hdG[e] = r[3];
+              for (int k = 0; k < 3; ++k)
+                d[e][k] = r[4 + k];
+              // the cell's two-body term a P(L / l0) on edge e
+              T[e] = a * r[7];
             }
           const double *const c0 = &lat.batch_c0[12 * W * k];
-          const vdouble       b  = simd::load(&lat.batch_b[W * k]);
-          angle_vertex<0>(v, iL, G, dG, c0, b, g, en);
-          angle_vertex<1>(v, iL, G, dG, c0, b, g, en);
-          angle_vertex<2>(v, iL, G, dG, c0, b, g, en);
-          angle_vertex<3>(v, iL, G, dG, c0, b, g, en);
+          const vdouble       b2 = 2. * simd::load(&lat.batch_b[W * k]);
+          angle_vertex<0>(iL, Q, H, G, hdG, c0, b2, T, en2);
+          angle_vertex<1>(iL, Q, H, G, hdG, c0, b2, T, en2);
+          angle_vertex<2>(iL, Q, H, G, hdG, c0, b2, T, en2);
+          angle_vertex<3>(iL, Q, H, G, hdG, c0, b2, T, en2);
+          // dH_e/dx is +d_e at the edge's higher node, -d_e at the lower
+          vdouble g[4][3]{};
+          for (int e = 0; e < 6; ++e)
+            for (int k = 0; k < 3; ++k)
+              {
+                const vdouble f = T[e] * d[e][k];
+                g[tet_edge_ends[e][1]][k] += f;
+                g[tet_edge_ends[e][0]][k] -= f;
+              }
           alignas(64) double gs[4][3][W];
           for (int a = 0; a < 4; ++a)
-            for (int d = 0; d < 3; ++d)
-              simd::store(gs[a][d], g[a][d]);
+            for (int k = 0; k < 3; ++k)
+              simd::store(gs[a][k], g[a][k]);
           const unsigned int c_begin = c_first + W * (k - k_first);
           const unsigned int n_lanes =
             std::min<unsigned int>(W, c_end - c_begin);
@@ -404,7 +404,7 @@ namespace clbc::model
                 f[2] -= gs[a][2][l];
               }
         }
-      return simd::sum(en);
+      return 0.5 * simd::sum(en2);
     }
   } // namespace internal
 
@@ -436,6 +436,114 @@ namespace clbc::model
 
   namespace internal
   {
+    /// edge_range_terms() for the n <= EdgeScratch::block records from e0.
+    template <class Potential, bool compute_energy>
+    double
+    edge_block_terms(const Potential   &potential,
+                     const TetLattice  &lat,
+                     const double      *x,
+                     double            *force,
+                     EdgeScratch       &scratch,
+                     const unsigned int e0,
+                     const unsigned int n)
+    {
+      using simd::vdouble;
+      constexpr unsigned int W = simd::width;
+      double *const    rec   = reinterpret_cast<double *>(scratch.edges.data());
+      const int *const ro    = lat.edge_record.data() + e0;
+      const int *const en    = lat.edge_nodes.data() + 2 * e0;
+      const int *const o0    = lat.edge_offset[0].data() + e0;
+      const int *const o1    = lat.edge_offset[1].data() + e0;
+      const double *const il = lat.edge_inv_l0.data() + e0;
+      EdgeScratch::Block &B  = scratch.soa;
+      // Pass 1: geometry, simd::width edges at a time (positions gathered,
+      // one vector square root), the rest one by one.
+      unsigned int j = 0;
+      for (; j + W <= n; j += W)
+        {
+          const vdouble d0 = simd::gather(x, o1 + j) - simd::gather(x, o0 + j);
+          const vdouble d1 =
+            simd::gather(x + 1, o1 + j) - simd::gather(x + 1, o0 + j);
+          const vdouble d2 =
+            simd::gather(x + 2, o1 + j) - simd::gather(x + 2, o0 + j);
+          const vdouble L2 = d0 * d0 + d1 * d1 + d2 * d2;
+          simd::store(B.d0 + j, d0);
+          simd::store(B.d1 + j, d1);
+          simd::store(B.d2 + j, d2);
+          simd::store(B.L2 + j, L2);
+          simd::store(B.rt + j, simd::sqrt(L2) * simd::load(il + j));
+        }
+      for (; j < n; ++j)
+        {
+          const double *x0 = x + 3 * en[2 * j], *x1 = x + 3 * en[2 * j + 1];
+          B.d0[j] = x1[0] - x0[0];
+          B.d1[j] = x1[1] - x0[1];
+          B.d2[j] = x1[2] - x0[2];
+          B.L2[j] = B.d0[j] * B.d0[j] + B.d1[j] * B.d1[j] + B.d2[j] * B.d2[j];
+          B.rt[j] = std::sqrt(B.L2[j]) * il[j];
+        }
+      // Pass 2: the potential's exponentials, vectorised.
+      potential.edge_terms_batch(B.rt, n, B.dP, B.G, B.dG);
+      // Pass 3: the records, W at a time, transposed in registers:
+      // 1/L = l0^-1 / rt, dG/dH = dG/drt / (l0 L), dP/dH = dP/drt / (l0 L)
+      const auto record = [&](const auto il0, const unsigned int j, auto &f) {
+        using T       = std::remove_reference_t<decltype(f[0])>;
+        const auto ld = [j](const double *p) {
+          if constexpr (std::is_same_v<T, double>)
+            return p[j];
+          else
+            return simd::load(p + j);
+        };
+        const T iL = il0 / ld(B.rt);
+        const T s  = il0 * iL;
+        f[0]       = iL;
+        f[1]       = 0.5 * ld(B.L2);
+        f[2]       = ld(B.G);
+        f[3]       = (0.5 * s) * ld(B.dG);
+        f[4]       = ld(B.d0);
+        f[5]       = ld(B.d1);
+        f[6]       = ld(B.d2);
+        f[7]       = s * ld(B.dP);
+      };
+      for (j = 0; j + W <= n; j += W)
+        {
+          vdouble f[8];
+          record(simd::load(il + j), j, f);
+          simd::store_records(rec, ro + j, f);
+        }
+      for (; j < n; ++j)
+        {
+          double f[8];
+          record(il[j], j, f);
+          std::memcpy(rec + ro[j], f, sizeof(f));
+        }
+      // the energy is the strain energy, W - W(rest): each bond's term
+      // taken relative to its (cohesive, negative) value at rest, where it
+      // is small; the two-body forces here only for a generic angular(), the
+      // closed-form angle pass adds each cell's share a_c dP/dH d itself (no
+      // scatter per edge)
+      double energy = 0.;
+      if constexpr (compute_energy)
+        {
+          const double P_rest = potential.pair(1.).v;
+          for (j = 0; j < n; ++j)
+            energy += lat.edge_a[e0 + j] * (potential.pair(B.rt[j]).v - P_rest);
+        }
+      if constexpr (!Potential::cosine_squared_angles)
+        for (j = 0; j < n; ++j)
+          {
+            const EdgeScratch::Edge &E =
+              scratch.edges[lat.edge_record[e0 + j] / 8];
+            const double f = lat.edge_a[e0 + j] * E.dPH;
+            for (int k = 0; k < 3; ++k)
+              {
+                force[3 * en[2 * j] + k] += f * E.d[k];
+                force[3 * en[2 * j + 1] + k] -= f * E.d[k];
+              }
+          }
+      return energy;
+    }
+
     /// The edge passes over the records [e_begin, e_end) of one group, with
     /// its potential: bond geometry, the potential's radial factors into
     /// `scratch` and, for a generic angular(), the two-body forces. Returns
@@ -450,84 +558,16 @@ namespace clbc::model
                      const unsigned int e_begin,
                      const unsigned int e_end)
     {
-      EdgeScratch::Edge *const es = scratch.edges.data();
-      const int *const         en = lat.edge_nodes.data();
-      // Pass 1: geometry, simd::width edges at a time (positions gathered,
-      // one vector square root and division), the rest one by one.
-      constexpr unsigned int W  = simd::width;
-      const int *const       o0 = lat.edge_offset[0].data();
-      const int *const       o1 = lat.edge_offset[1].data();
-      unsigned int           e  = e_begin;
-      for (; e + W <= e_end; e += W)
-        {
-          using simd::vdouble;
-          const vdouble d0 = simd::gather(x, o1 + e) - simd::gather(x, o0 + e);
-          const vdouble d1 =
-            simd::gather(x + 1, o1 + e) - simd::gather(x + 1, o0 + e);
-          const vdouble d2 =
-            simd::gather(x + 2, o1 + e) - simd::gather(x + 2, o0 + e);
-          const vdouble L  = simd::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
-          const vdouble iL = 1. / L;
-          const vdouble u0 = d0 * iL, u1 = d1 * iL, u2 = d2 * iL;
-          simd::store(&scratch.rt[e], L * simd::load(&lat.edge_inv_l0[e]));
-          for (unsigned int l = 0; l < W; ++l)
-            {
-              EdgeScratch::Edge &E = es[e + l];
-              E.u[0]               = u0[l];
-              E.u[1]               = u1[l];
-              E.u[2]               = u2[l];
-              E.inv_L              = iL[l];
-            }
-        }
-      for (; e < e_end; ++e)
-        {
-          const int          n0 = en[2 * e], n1 = en[2 * e + 1];
-          const double       d0 = x[3 * n1] - x[3 * n0];
-          const double       d1 = x[3 * n1 + 1] - x[3 * n0 + 1];
-          const double       d2 = x[3 * n1 + 2] - x[3 * n0 + 2];
-          const double       L  = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
-          const double       iL = 1. / L;
-          EdgeScratch::Edge &E  = es[e];
-          E.u[0]                = d0 * iL;
-          E.u[1]                = d1 * iL;
-          E.u[2]                = d2 * iL;
-          E.inv_L               = iL;
-          scratch.rt[e]         = L * lat.edge_inv_l0[e];
-        }
-      // Pass 2: the potential's exponentials, vectorised.
-      potential.edge_terms_batch(scratch.rt.data() + e_begin,
-                                 e_end - e_begin,
-                                 scratch.dP.data() + e_begin,
-                                 scratch.G.data() + e_begin,
-                                 scratch.dG.data() + e_begin);
-      // the energy is the strain energy, W - W(rest): each bond's term
-      // taken relative to its (cohesive, negative) value at rest, where it
-      // is small
-      const double P_rest = compute_energy ? potential.pair(1.).v : 0.;
-      double       energy = 0.;
-      // Pass 3: the radial factors into the records; the two-body forces
-      // here only for a generic angular(), the closed-form angle pass adds
-      // each cell's share a_c dP/dL itself (no scatter per edge)
-      for (e = e_begin; e < e_end; ++e)
-        {
-          EdgeScratch::Edge &E = es[e];
-          E.G                  = scratch.G[e];
-          E.dG                 = scratch.dG[e] * lat.edge_inv_l0[e];
-          E.dPl                = scratch.dP[e] * lat.edge_inv_l0[e];
-          if constexpr (compute_energy)
-            energy +=
-              lat.edge_a[e] * (potential.pair(scratch.rt[e]).v - P_rest);
-          if constexpr (!Potential::cosine_squared_angles)
-            {
-              const int    n0 = en[2 * e], n1 = en[2 * e + 1];
-              const double f = lat.edge_a[e] * E.dPl;
-              for (int k = 0; k < 3; ++k)
-                {
-                  force[3 * n0 + k] += f * E.u[k];
-                  force[3 * n1 + k] -= f * E.u[k];
-                }
-            }
-        }
+      double energy = 0.;
+      for (unsigned int b = e_begin; b < e_end; b += EdgeScratch::block)
+        energy += edge_block_terms<Potential, compute_energy>(
+          potential,
+          lat,
+          x,
+          force,
+          scratch,
+          b,
+          std::min(e_end - b, EdgeScratch::block));
       return energy;
     }
   } // namespace internal
@@ -596,13 +636,14 @@ namespace clbc::model
                     c_begin + std::min<int>(l, n_lanes - 1);
                   for (int k = 0; k < 6; ++k)
                     {
-                      const EdgeScratch::Edge &E = es[ce[6 * c + k]];
-                      v[k][0][l]                 = E.u[0];
-                      v[k][1][l]                 = E.u[1];
-                      v[k][2][l]                 = E.u[2];
-                      iL[k][l]                   = E.inv_L;
-                      G[k][l]                    = E.G;
-                      dG[k][l]                   = E.dG;
+                      const EdgeScratch::Edge &E =
+                        es[lat.edge_record[ce[6 * c + k]] / 8];
+                      v[k][0][l] = E.d[0] * E.inv_L;
+                      v[k][1][l] = E.d[1] * E.inv_L;
+                      v[k][2][l] = E.d[2] * E.inv_L;
+                      iL[k][l]   = E.inv_L;
+                      G[k][l]    = E.G;
+                      dG[k][l]   = 2. * E.hdG / E.inv_L; // dG/dL
                     }
                   for (int t = 0; t < 12; ++t)
                     c0[t][l] = c0s[12 * c + t];
@@ -691,7 +732,7 @@ namespace clbc::model
                   EdgeScratch       &scratch,
                   const unsigned int part)
   {
-    scratch.resize(lat.n_edges());
+    scratch.resize(lat.n_record_slots);
     const unsigned int        n_classes = 2 * lat.n_groups();
     const unsigned int *const ends      = lat.chunk_edge_end.data();
     double                    energy    = 0.;

@@ -71,71 +71,117 @@ namespace clbc::model::simd
 #endif
   }
 
-  /// The first 7 fields of `width` records of 8 doubles, the record of lane
-  /// l at rec + idx[l]: field f of every lane in out[f]. One load per record
-  /// and a transposition in registers, instead of 7 gathers (on AMD Zen 4 a
-  /// gather of 8 doubles costs about as much as 8 loads plus 3 shuffles).
+  /// Records of 8 doubles, one per lane, turned into fields (field f of
+  /// every lane in f[f]) and back: an 8 x 8 transposition in registers with
+  /// width 8 (24 shuffles), two 4 x 4 ones with width 4, where lane l's
+  /// record is r[2 l] (fields 0-3) and r[2 l + 1] (fields 4-7). The same
+  /// shuffles serve both ways (a transposition is its own inverse).
   inline void
-  load_records(const double *rec, const int *idx, vdouble (&out)[7])
+  transpose_records(const vdouble (&in)[8], vdouble (&out)[8])
   {
-    using V    = vdouble;
-    V *const o = out;
+    using V = vdouble;
 #if CLBC_SIMD_WIDTH_CHOSEN == 8
-    {
-      V r[8];
-      for (int l = 0; l < 8; ++l)
-        std::memcpy(&r[l], rec + idx[l], sizeof(V));
-      V t[8], u[8];
-      for (int l = 0; l < 8; l += 2)
-        {
-          // fields 0 2 4 6 and 1 3 5 7 of records l, l + 1, interleaved
-          t[l] =
-            __builtin_shufflevector(r[l], r[l + 1], 0, 8, 2, 10, 4, 12, 6, 14);
-          t[l + 1] =
-            __builtin_shufflevector(r[l], r[l + 1], 1, 9, 3, 11, 5, 13, 7, 15);
-        }
-      for (int h = 0; h < 8; h += 4)
-        {
-          // fields (0, 4), (2, 6), (1, 5), (3, 7) of records h .. h + 3
-          u[h] =
-            __builtin_shufflevector(t[h], t[h + 2], 0, 1, 8, 9, 4, 5, 12, 13);
-          u[h + 1] =
-            __builtin_shufflevector(t[h], t[h + 2], 2, 3, 10, 11, 6, 7, 14, 15);
-          u[h + 2] = __builtin_shufflevector(
-            t[h + 1], t[h + 3], 0, 1, 8, 9, 4, 5, 12, 13);
-          u[h + 3] = __builtin_shufflevector(
-            t[h + 1], t[h + 3], 2, 3, 10, 11, 6, 7, 14, 15);
-        }
-      constexpr int lo[4] = {0, 2, 1, 3}; // field of u[k]'s low half
-      for (int k = 0; k < 4; ++k)
-        {
-          o[lo[k]] =
-            __builtin_shufflevector(u[k], u[k + 4], 0, 1, 2, 3, 8, 9, 10, 11);
-          if (lo[k] + 4 < 7)
-            o[lo[k] + 4] = __builtin_shufflevector(
-              u[k], u[k + 4], 4, 5, 6, 7, 12, 13, 14, 15);
-        }
-    }
+    V t[8], u[8];
+    for (int l = 0; l < 8; l += 2)
+      {
+        // elements 0 2 4 6 and 1 3 5 7 of rows l, l + 1, interleaved
+        t[l] =
+          __builtin_shufflevector(in[l], in[l + 1], 0, 8, 2, 10, 4, 12, 6, 14);
+        t[l + 1] =
+          __builtin_shufflevector(in[l], in[l + 1], 1, 9, 3, 11, 5, 13, 7, 15);
+      }
+    for (int h = 0; h < 8; h += 4)
+      {
+        // elements (0, 4), (2, 6), (1, 5), (3, 7) of rows h .. h + 3
+        u[h] =
+          __builtin_shufflevector(t[h], t[h + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+        u[h + 1] =
+          __builtin_shufflevector(t[h], t[h + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+        u[h + 2] =
+          __builtin_shufflevector(t[h + 1], t[h + 3], 0, 1, 8, 9, 4, 5, 12, 13);
+        u[h + 3] = __builtin_shufflevector(
+          t[h + 1], t[h + 3], 2, 3, 10, 11, 6, 7, 14, 15);
+      }
+    constexpr int lo[4] = {0, 2, 1, 3}; // element of u[k]'s low half
+    for (int k = 0; k < 4; ++k)
+      {
+        out[lo[k]] =
+          __builtin_shufflevector(u[k], u[k + 4], 0, 1, 2, 3, 8, 9, 10, 11);
+        out[lo[k] + 4] =
+          __builtin_shufflevector(u[k], u[k + 4], 4, 5, 6, 7, 12, 13, 14, 15);
+      }
 #else
-    {
-      // each record two vectors: fields 0-3 and 4-7, transposed 4 x 4
-      for (int half = 0; half < 2; ++half)
-        {
-          V r[4];
-          for (int l = 0; l < 4; ++l)
-            std::memcpy(&r[l], rec + idx[l] + 4 * half, sizeof(V));
-          const V t0      = __builtin_shufflevector(r[0], r[1], 0, 4, 2, 6);
-          const V t1      = __builtin_shufflevector(r[0], r[1], 1, 5, 3, 7);
-          const V t2      = __builtin_shufflevector(r[2], r[3], 0, 4, 2, 6);
-          const V t3      = __builtin_shufflevector(r[2], r[3], 1, 5, 3, 7);
-          o[4 * half]     = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
-          o[4 * half + 1] = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
-          o[4 * half + 2] = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
-          if (half == 0)
-            o[3] = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
-        }
-    }
+    // in[2 l + h] <-> out[4 h + l]: the 4 x 4 blocks of either half
+    for (int h = 0; h < 2; ++h)
+      {
+        const V t0 = __builtin_shufflevector(in[h], in[2 + h], 0, 4, 2, 6);
+        const V t1 = __builtin_shufflevector(in[h], in[2 + h], 1, 5, 3, 7);
+        const V t2 = __builtin_shufflevector(in[4 + h], in[6 + h], 0, 4, 2, 6);
+        const V t3 = __builtin_shufflevector(in[4 + h], in[6 + h], 1, 5, 3, 7);
+        out[4 * h] = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+        out[4 * h + 1] = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+        out[4 * h + 2] = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+        out[4 * h + 3] = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+      }
 #endif
+  }
+
+  /// The inverse of transpose_records() for width 4 maps out[4 h + l] back
+  /// to in[2 l + h]; with width 8 it is transpose_records() itself.
+  inline void
+  transpose_fields(const vdouble (&in)[8], vdouble (&out)[8])
+  {
+#if CLBC_SIMD_WIDTH_CHOSEN == 8
+    transpose_records(in, out);
+#else
+    using V = vdouble;
+    for (int h = 0; h < 2; ++h)
+      {
+        const V *f  = in + 4 * h;
+        const V  t0 = __builtin_shufflevector(f[0], f[1], 0, 4, 2, 6);
+        const V  t1 = __builtin_shufflevector(f[0], f[1], 1, 5, 3, 7);
+        const V  t2 = __builtin_shufflevector(f[2], f[3], 0, 4, 2, 6);
+        const V  t3 = __builtin_shufflevector(f[2], f[3], 1, 5, 3, 7);
+        out[h]      = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+        out[2 + h]  = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+        out[4 + h]  = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+        out[6 + h]  = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+      }
+#endif
+  }
+
+  /// The 8 fields of `width` records of 8 doubles, the record of lane l at
+  /// rec + idx[l]: field f of every lane in out[f]. One load per record (two
+  /// with width 4) and a transposition in registers, instead of 8 gathers
+  /// (on AMD Zen 4 a gather of 8 doubles costs about as much as 8 loads plus
+  /// 3 shuffles).
+  inline void
+  load_records(const double *rec, const int *idx, vdouble (&out)[8])
+  {
+    vdouble r[8];
+    if constexpr (width == 8)
+      for (int l = 0; l < 8; ++l)
+        std::memcpy(&r[l], rec + idx[l], sizeof(vdouble));
+    else
+      for (int l = 0; l < 4; ++l)
+        for (int h = 0; h < 2; ++h)
+          std::memcpy(&r[2 * l + h], rec + idx[l] + 4 * h, sizeof(vdouble));
+    transpose_records(r, out);
+  }
+
+  /// The inverse: lane l's record, at rec + idx[l], from field f of in[f].
+  inline void
+  store_records(double *rec, const int *idx, const vdouble (&in)[8])
+  {
+    vdouble r[8];
+    transpose_fields(in, r);
+    if constexpr (width == 8)
+      for (int l = 0; l < 8; ++l)
+        std::memcpy(rec + idx[l], &r[l], sizeof(vdouble));
+    else
+      for (int l = 0; l < 4; ++l)
+        for (int h = 0; h < 2; ++h)
+          std::memcpy(rec + idx[l] + 4 * h, &r[2 * l + h], sizeof(vdouble));
   }
 
   inline vdouble

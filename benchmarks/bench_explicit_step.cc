@@ -164,6 +164,12 @@ main(int argc, char **argv)
   const auto   bytes = Utilities::MPI::min_max_avg(sent, comm);
   const auto   cells_here =
     Utilities::MPI::min_max_avg(double(lat.arrays().n_cells()), comm);
+  // the edge records in use (slots reused once their cells are done)
+  const clbc::model::TetLattice &tl = lat.arrays();
+  if (root)
+    std::cout << "edge records on rank 0: " << tl.n_record_slots
+              << " slots for " << tl.n_edges() << " edges ("
+              << 64. * tl.n_record_slots / 1024. << " KiB)\n";
   if (root)
     std::cout << "cells per rank " << cells_here.min << "-" << cells_here.max
               << ", ghost exchange per step and rank: " << bytes.avg

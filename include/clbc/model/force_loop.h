@@ -273,7 +273,7 @@ namespace clbc::model
     ///   dc/dH_p = ipq - c / L_p^2,   dc/dH_o = -ipq,
     /// so each angle costs about 19 multiply-adds, none of them on vectors.
     /// hdG = dG/dH / 2 and the factor 2 of 2 b d folded into b2 = 2 b.
-    template <int i, class V>
+    template <int i, bool compute_energy, class V>
     inline __attribute__((always_inline)) void
     angle_vertex(const V (&iL)[6],
                  const V (&Q)[6], // 1 / L^2
@@ -302,7 +302,8 @@ namespace clbc::model
           const V GG  = G[ep] * G[eq];
           const V X   = bd2 * GG; // dW_t/dc
           const V E2  = bd2 * d;  // 2 b d^2
-          energy2 += E2 * GG;
+          if constexpr (compute_energy)
+            energy2 += E2 * GG;
           T[ep] += X * (ipq - c * Q[ep]) + E2 * G[eq] * hdG[ep];
           T[eq] += X * (ipq - c * Q[eq]) + E2 * G[ep] * hdG[eq];
           T[eo] -= X * ipq;
@@ -313,11 +314,13 @@ namespace clbc::model
   namespace internal
   {
     /// The angle pass of add_internal_forces() for F(c) = (c - c0)^2: adds
-    /// the angle terms' forces to `force` and returns their energy. One
-    /// function for the force-only and the energy evaluations (not inlined:
-    /// the compiler's multiply-add contraction then cannot differ between
-    /// them), so both give the same forces bit for bit.
-    template <class Potential>
+    /// the angle terms' forces to `force` and returns their energy when
+    /// compute_energy (else 0). The energy's products feed no force term and
+    /// take none of the force terms' multiply-adds (those multiply results
+    /// that the energy shares, G_p G_q and 2 b d^2, only ever feed
+    /// multiplications), so both instantiations give the same forces bit
+    /// for bit (tested: model.ForceLoop.*).
+    template <class Potential, bool compute_energy>
     __attribute__((noinline)) double
     cosine_squared_angle_pass(const TetLattice  &lat,
                               const EdgeScratch &scratch,
@@ -357,6 +360,15 @@ namespace clbc::model
               for (int i = 0; i < 6 * W; ++i)
                 __builtin_prefetch(rec + next[i]);
             }
+          // and the force lines of the next batch's nodes, to be written
+          if (k + 1 < k_end)
+            {
+              const unsigned int c_next = c_first + W * (k + 1 - k_first);
+              const unsigned int c_stop = std::min(c_end, c_next + W);
+              for (unsigned int c = c_next; c < c_stop; ++c)
+                for (int a = 0; a < 4; ++a)
+                  __builtin_prefetch(force + 3 * cn[4 * c + a], 1);
+            }
           const vdouble a = simd::load(&lat.batch_a[W * k]);
           vdouble       iL[6], Q[6], H[6], G[6], hdG[6], d[6][3], T[6];
           for (int e = 0; e < 6; ++e)
@@ -375,10 +387,10 @@ namespace clbc::model
             }
           const double *const c0 = &lat.batch_c0[12 * W * k];
           const vdouble       b2 = 2. * simd::load(&lat.batch_b[W * k]);
-          angle_vertex<0>(iL, Q, H, G, hdG, c0, b2, T, en2);
-          angle_vertex<1>(iL, Q, H, G, hdG, c0, b2, T, en2);
-          angle_vertex<2>(iL, Q, H, G, hdG, c0, b2, T, en2);
-          angle_vertex<3>(iL, Q, H, G, hdG, c0, b2, T, en2);
+          angle_vertex<0, compute_energy>(iL, Q, H, G, hdG, c0, b2, T, en2);
+          angle_vertex<1, compute_energy>(iL, Q, H, G, hdG, c0, b2, T, en2);
+          angle_vertex<2, compute_energy>(iL, Q, H, G, hdG, c0, b2, T, en2);
+          angle_vertex<3, compute_energy>(iL, Q, H, G, hdG, c0, b2, T, en2);
           // dH_e/dx is +d_e at the edge's higher node, -d_e at the lower
           vdouble g[4][3]{};
           for (int e = 0; e < 6; ++e)
@@ -595,9 +607,8 @@ namespace clbc::model
       using namespace internal;
       if constexpr (Potential::cosine_squared_angles)
         {
-          const double e = cosine_squared_angle_pass<Potential>(
+          return cosine_squared_angle_pass<Potential, compute_energy>(
             lat, scratch, force, part, k_begin, k_end);
-          return compute_energy ? e : 0.;
         }
       else
         {

@@ -123,7 +123,7 @@ namespace
     // the edge terms from the records, of a lattice that keeps them all
     // (the same forces bit for bit: slot reuse changes no arithmetic):
     // rt = sqrt(2 H) / l0 is the loop's sqrt(L^2) / l0 bit for bit, dPH and
-    // hdG vanish with dP/drt and dG/drt
+    // R vanish with dP/drt and G
     const TetLattice all_records =
       TetLattice::build(s.X.size() / 3,
                         s.X,
@@ -164,7 +164,7 @@ namespace
         seen.rt.push_back(std::sqrt(2. * E.H) * lat.edge_inv_l0[e]);
         seen.dP.push_back(E.dPH);
         seen.G.push_back(E.G);
-        hdG.push_back(E.hdG);
+        hdG.push_back(E.R);
       }
 
     // reference: the generic kernel per cell, geometry from X (not from lat)

@@ -215,7 +215,7 @@ namespace clbc::model
       double inv_L; ///< 1 / L
       double H;     ///< L^2 / 2
       double G;     ///< radial factor of the angle terms
-      double hdG;   ///< dG/dH / 2 = dG/dL / (2 L)
+      double R;     ///< (dG/dH) / (2 G), 0 where G = 0 (see angle_vertex)
       double d[3];  ///< bond vector, second node minus first
       double dPH;   ///< dP/dH per unit a: dP/drt / (l0 L)
     };
@@ -271,15 +271,19 @@ namespace clbc::model
     /// opposite the pair (p, q) and ipq = 1 / (L_p L_q):
     ///   c = (H_p + H_q - H_o) ipq,
     ///   dc/dH_p = ipq - c / L_p^2,   dc/dH_o = -ipq,
-    /// so each angle costs about 19 multiply-adds, none of them on vectors.
-    /// hdG = dG/dH / 2 and the factor 2 of 2 b d folded into b2 = 2 b.
+    /// and with R = (dG/dH) / (2 G) per edge (so that 2 b d^2 G_q dG_p/dH_p
+    /// = X d R_p, X = 2 b d G_p G_q = dW_t/dc):
+    ///   dW_t/dH_p = X (ipq - c / L_p^2 + d R_p),   dW_t/dH_o = -X ipq:
+    /// 15 multiply-adds per angle, none of them on vectors. The factor 2 of
+    /// 2 b d is folded into b2 = 2 b. A broken bond has G = 0, so X = 0 in
+    /// both its angles (and R = 0).
     template <int i, bool compute_energy, class V>
     inline __attribute__((always_inline)) void
     angle_vertex(const V (&iL)[6],
                  const V (&Q)[6], // 1 / L^2
                  const V (&H)[6],
                  const V (&G)[6],
-                 const V (&hdG)[6],
+                 const V (&R)[6],
                  const double *c0,
                  const V       b2,
                  V (&T)[6],
@@ -298,14 +302,12 @@ namespace clbc::model
           const V ipq = iL[ep] * iL[eq];
           const V c   = (H[ep] + H[eq] - H[eo]) * ipq;
           const V d   = c - c0t;
-          const V bd2 = b2 * d; // 2 b d
-          const V GG  = G[ep] * G[eq];
-          const V X   = bd2 * GG; // dW_t/dc
-          const V E2  = bd2 * d;  // 2 b d^2
+          const V bd2 = b2 * d;                // 2 b d
+          const V X   = bd2 * (G[ep] * G[eq]); // dW_t/dc
           if constexpr (compute_energy)
-            energy2 += E2 * GG;
-          T[ep] += X * (ipq - c * Q[ep]) + E2 * G[eq] * hdG[ep];
-          T[eq] += X * (ipq - c * Q[eq]) + E2 * G[ep] * hdG[eq];
+            energy2 += X * d; // 2 b d^2 G_p G_q
+          T[ep] += X * (ipq - c * Q[ep] + d * R[ep]);
+          T[eq] += X * (ipq - c * Q[eq] + d * R[eq]);
           T[eo] -= X * ipq;
         }
     }
@@ -370,16 +372,16 @@ namespace clbc::model
                   __builtin_prefetch(force + 3 * cn[4 * c + a], 1);
             }
           const vdouble a = simd::load(&lat.batch_a[W * k]);
-          vdouble       iL[6], Q[6], H[6], G[6], hdG[6], d[6][3], T[6];
+          vdouble       iL[6], Q[6], H[6], G[6], R[6], d[6][3], T[6];
           for (int e = 0; e < 6; ++e)
             {
               vdouble r[8];
               simd::load_records(rec, eo + W * e, r);
-              iL[e]  = r[0];
-              Q[e]   = r[0] * r[0];
-              H[e]   = r[1];
-              G[e]   = r[2];
-              hdG[e] = r[3];
+              iL[e] = r[0];
+              Q[e]  = r[0] * r[0];
+              H[e]  = r[1];
+              G[e]  = r[2];
+              R[e]  = r[3];
               for (int k = 0; k < 3; ++k)
                 d[e][k] = r[4 + k];
               // the cell's two-body term a P(L / l0) on edge e
@@ -387,10 +389,10 @@ namespace clbc::model
             }
           const double *const c0 = &lat.batch_c0[12 * W * k];
           const vdouble       b2 = 2. * simd::load(&lat.batch_b[W * k]);
-          angle_vertex<0, compute_energy>(iL, Q, H, G, hdG, c0, b2, T, en2);
-          angle_vertex<1, compute_energy>(iL, Q, H, G, hdG, c0, b2, T, en2);
-          angle_vertex<2, compute_energy>(iL, Q, H, G, hdG, c0, b2, T, en2);
-          angle_vertex<3, compute_energy>(iL, Q, H, G, hdG, c0, b2, T, en2);
+          angle_vertex<0, compute_energy>(iL, Q, H, G, R, c0, b2, T, en2);
+          angle_vertex<1, compute_energy>(iL, Q, H, G, R, c0, b2, T, en2);
+          angle_vertex<2, compute_energy>(iL, Q, H, G, R, c0, b2, T, en2);
+          angle_vertex<3, compute_energy>(iL, Q, H, G, R, c0, b2, T, en2);
           // dH_e/dx is +d_e at the edge's higher node, -d_e at the lower
           vdouble g[4][3]{};
           for (int e = 0; e < 6; ++e)
@@ -497,7 +499,8 @@ namespace clbc::model
       // Pass 2: the potential's exponentials, vectorised.
       potential.edge_terms_batch(B.rt, n, B.dP, B.G, B.dG);
       // Pass 3: the records, W at a time, transposed in registers:
-      // 1/L = l0^-1 / rt, dG/dH = dG/drt / (l0 L), dP/dH = dP/drt / (l0 L)
+      // 1/L = l0^-1 / rt, dG/dH = dG/drt / (l0 L), dP/dH = dP/drt / (l0 L);
+      // R = (dG/dH) / (2 G) (not a length's derivative: 0 where G = 0)
       const auto record = [&](const auto il0, const unsigned int j, auto &f) {
         using T       = std::remove_reference_t<decltype(f[0])>;
         const auto ld = [j](const double *p) {
@@ -510,8 +513,9 @@ namespace clbc::model
         const T s  = il0 * iL;
         f[0]       = iL;
         f[1]       = 0.5 * ld(B.L2);
-        f[2]       = ld(B.G);
-        f[3]       = (0.5 * s) * ld(B.dG);
+        const T Gv = ld(B.G);
+        f[2]       = Gv;
+        f[3]       = Gv > 0. ? (0.5 * s) * ld(B.dG) / Gv : T{};
         f[4]       = ld(B.d0);
         f[5]       = ld(B.d1);
         f[6]       = ld(B.d2);
@@ -654,7 +658,7 @@ namespace clbc::model
                       v[k][2][l] = E.d[2] * E.inv_L;
                       iL[k][l]   = E.inv_L;
                       G[k][l]    = E.G;
-                      dG[k][l]   = 2. * E.hdG / E.inv_L; // dG/dL
+                      dG[k][l]   = 2. * E.R * E.G / E.inv_L; // dG/dL
                     }
                   for (int t = 0; t < 12; ++t)
                     c0[t][l] = c0s[12 * c + t];

@@ -176,7 +176,7 @@ namespace clbc::model
     static_assert(sizeof(EdgeScratch::Edge) == 8 * sizeof(double));
     if (8. * n_edges > double(std::numeric_limits<int>::max()))
       throw std::invalid_argument(
-        "TetLattice::build: too many edges for 32-bit gather offsets");
+        "TetLattice::build: too many edges for 32-bit record offsets");
     L.part_cell_begin = parts;
     L.part_batch_begin.assign(1, 0);
     for (unsigned int p = 0; p + 1 < parts.size(); ++p)

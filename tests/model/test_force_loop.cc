@@ -101,6 +101,57 @@ namespace
     std::vector<double>   rt, dP, G; // per edge record: rt, dP/dH, G
   };
 
+  // No two edges that share a record slot are in use at the same time: the
+  // chunks whose cells read one edge (from its first to its last) and those
+  // of the other do not overlap.
+  void
+  expect_slots_outlive_their_readers(const TetLattice &lat)
+  {
+    const unsigned int W = lat.batch_width;
+    std::vector<int>   cell_chunk(lat.n_cells(), -1);
+    for (unsigned p = 0; p < lat.n_parts(); ++p)
+      for (unsigned i = lat.part_chunk_begin[p];
+           i < lat.part_chunk_begin[p + 1];
+           ++i)
+        for (unsigned k = lat.chunk_batch_begin[i];
+             k < lat.chunk_batch_begin[i + 1];
+             ++k)
+          for (unsigned l = 0; l < W; ++l)
+            {
+              const unsigned c =
+                lat.part_cell_begin[p] + W * (k - lat.part_batch_begin[p]) + l;
+              if (c < lat.part_cell_begin[p + 1])
+                cell_chunk[c] = i;
+            }
+    std::vector<int> first(lat.n_edges(), 1 << 30), last(lat.n_edges(), -1);
+    for (unsigned c = 0; c < lat.n_cells(); ++c)
+      {
+        ASSERT_GE(cell_chunk[c], 0) << c;
+        for (int k = 0; k < 6; ++k)
+          {
+            const int e = lat.cell_edges[6 * c + k];
+            first[e]    = std::min(first[e], cell_chunk[c]);
+            last[e]     = std::max(last[e], cell_chunk[c]);
+          }
+      }
+    std::map<int, std::vector<std::pair<int, int>>> users; // slot: intervals
+    for (unsigned e = 0; e < lat.n_edges(); ++e)
+      {
+        ASSERT_EQ(lat.edge_record[e] % 8, 0);
+        ASSERT_LT(lat.edge_record[e] / 8, int(lat.n_record_slots));
+        users[lat.edge_record[e] / 8].push_back({first[e], last[e]});
+      }
+    unsigned shared = 0;
+    for (auto &[slot, intervals] : users)
+      {
+        std::sort(intervals.begin(), intervals.end());
+        for (unsigned j = 1; j < intervals.size(); ++j, ++shared)
+          EXPECT_LT(intervals[j - 1].second, intervals[j].first)
+            << "slot " << slot;
+      }
+    EXPECT_GT(shared, 0u);
+  }
+
   // The force loop against the generic kernel (forces, strain energy), its
   // forces against a central difference of its own energy on a few DoFs, and
   // the broken bonds: counted, carrying nothing, and counted alike by the
@@ -120,42 +171,35 @@ namespace
     const double        W = add_internal_forces<Pot, true>(
       pots.data(), lat, x.data(), f.data(), scratch);
     Seen seen;
-    // the edge terms from the records, of a lattice that keeps them all
-    // (the same forces bit for bit: slot reuse changes no arithmetic):
-    // rt = sqrt(2 H) / l0 is the loop's sqrt(L^2) / l0 bit for bit, dPH and
-    // R vanish with dP/drt and G
-    const TetLattice all_records =
-      TetLattice::build(s.X.size() / 3,
-                        s.X,
-                        s.cells,
-                        s.a,
-                        s.b,
-                        s.group,
-                        {},
-                        {},
-                        TetLattice::default_chunk_batches,
-                        false);
+    // Record slots. Chunks of one batch, where records share slots the most,
+    // with and without slot reuse: the same forces bit for bit (reuse changes
+    // no arithmetic), and the chunks' forces those of the default chunks to
+    // round-off. The lattice without reuse keeps every record for the checks
+    // of the edge terms below.
+    const auto build_chunks_of_one = [&](const bool reuse) {
+      return TetLattice::build(
+        s.X.size() / 3, s.X, s.cells, s.a, s.b, s.group, {}, {}, 1, reuse);
+    };
+    const TetLattice all_records    = build_chunks_of_one(false);
+    const TetLattice shared_records = build_chunks_of_one(true);
     EXPECT_EQ(all_records.n_record_slots, all_records.n_edges());
-    EdgeScratch         all_scratch;
-    std::vector<double> f_all(nd, 0.);
+    EXPECT_LT(2 * shared_records.n_record_slots, shared_records.n_edges());
+    expect_slots_outlive_their_readers(shared_records);
+    EdgeScratch         all_scratch, shared_scratch;
+    std::vector<double> f_all(nd, 0.), f_shared(nd, 0.);
     add_internal_forces<Pot, true>(
       pots.data(), all_records, x.data(), f_all.data(), all_scratch);
-    EXPECT_EQ(f_all, f);
-    // and chunks of one batch, where records share slots the most: the same
-    // forces to round-off
-    const TetLattice shared_records = TetLattice::build(
-      s.X.size() / 3, s.X, s.cells, s.a, s.b, s.group, {}, {}, 1);
-    EXPECT_LT(2 * shared_records.n_record_slots, shared_records.n_edges());
-    std::vector<double> f_shared(nd, 0.);
-    EdgeScratch         shared_scratch;
-    add_internal_forces(
+    add_internal_forces<Pot, true>(
       pots.data(), shared_records, x.data(), f_shared.data(), shared_scratch);
+    EXPECT_EQ(f_shared, f_all);
     const double f_norm =
       *std::max_element(f.begin(), f.end(), [](double p, double q) {
         return std::abs(p) < std::abs(q);
       });
     for (unsigned i = 0; i < nd; ++i)
-      EXPECT_NEAR(f_shared[i], f[i], 1e-13 * std::abs(f_norm)) << i;
+      EXPECT_NEAR(f_all[i], f[i], 1e-13 * std::abs(f_norm)) << i;
+    // the edge terms from the records: rt = sqrt(2 H) / l0 is the loop's
+    // sqrt(L^2) / l0 bit for bit, dPH and R vanish with dP/drt and G
     std::vector<double> hdG;
     for (unsigned e = 0; e < lat.n_edges(); ++e)
       {
@@ -543,6 +587,8 @@ TEST(ForceLoop, StagedEvaluationMatchesOneStage)
       ASSERT_GE(staged.part_chunk_begin[2] - staged.part_chunk_begin[1],
                 chunk_batches < 8 ? 2u : 1u);
       ASSERT_EQ(staged.n_parts(), 3u);
+      if (chunk_batches == 1)
+        expect_slots_outlive_their_readers(staged);
       for (unsigned g = 0; g < 2; ++g)
         {
           // group 0 (x < 1.5) has no ghost node, group 1 has both kinds
@@ -592,4 +638,28 @@ TEST(ForceLoop, StagedEvaluationMatchesOneStage)
         }
       EXPECT_NEAR(W, W_ref, 1e-12 * std::abs(W_ref));
     }
+}
+
+TEST(Simd, RecordsRoundTrip)
+{
+  // load_records() and store_records() at this build's width: lane l's
+  // record at an offset of its own, field f of lane l in out[f][l], and back
+  constexpr int          W = simd::width;
+  std::vector<double>    rec(8 * 3 * W, -1.), back(8 * 3 * W, -1.);
+  const std::vector<int> idx = [] {
+    std::vector<int> i;
+    for (int l = 0; l < W; ++l)
+      i.push_back(8 * ((5 * l + 2) % (3 * W))); // distinct, not in order
+    return i;
+  }();
+  for (int l = 0; l < W; ++l)
+    for (int f = 0; f < 8; ++f)
+      rec[idx[l] + f] = 100. * l + f;
+  simd::vdouble out[8];
+  simd::load_records(rec.data(), idx.data(), out);
+  for (int f = 0; f < 8; ++f)
+    for (int l = 0; l < W; ++l)
+      EXPECT_EQ(out[f][l], 100. * l + f) << "field " << f << " lane " << l;
+  simd::store_records(back.data(), idx.data(), out);
+  EXPECT_EQ(back, rec); // the records written, nothing else
 }

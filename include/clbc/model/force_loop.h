@@ -45,7 +45,8 @@ namespace clbc::model
     unsigned int        n_nodes = 0;
     std::vector<double> X; ///< reference positions, 3 per node
 
-    /// Edge records, group-major: those of group g are
+    /// Edges (one per (n0, n1, group), each with one record while it is in
+    /// use, see edge_record), group-major: those of group g are
     /// [group_edge_begin[g], group_edge_begin[g + 1]), within a group in the
     /// order the cells first reach them.
     std::vector<int> edge_nodes; ///< 2 per edge, first < second
@@ -98,7 +99,7 @@ namespace clbc::model
     /// k (0: no ghost node, 1: a ghost node) up to
     /// chunk_edge_end[2 n_groups() i + 2 g + k], from where chunk i - 1's
     /// ended (from the class's first record for i = 0). The records are then
-    /// still in the L1/L2 cache when the chunk's angle pass gathers them.
+    /// still in the L1/L2 cache when the chunk's angle pass loads them.
     static constexpr unsigned int default_chunk_batches = 32;
     std::vector<unsigned int>     part_chunk_begin, chunk_batch_begin;
     std::vector<unsigned int>     chunk_edge_end;
@@ -199,7 +200,8 @@ namespace clbc::model
           bool         reuse_record_slots = true);
   };
 
-  /// Per-edge scratch of one force evaluation: sized once, reused every step.
+  /// Scratch of one force evaluation, an edge record per record slot of the
+  /// lattice (TetLattice::edge_record): sized once, reused every step.
   ///
   /// The angle pass works with the bonds' half squared lengths H = L^2 / 2:
   /// a cell's angle terms depend on its 6 bond lengths only (the cosine at
@@ -209,15 +211,18 @@ namespace clbc::model
   /// algebra (see internal::angle_vertex).
   struct EdgeScratch
   {
-    /// One cache line per edge, loaded whole by the angle pass.
+    /// One cache line per record, loaded whole by the angle pass.
     struct alignas(64) Edge
     {
       double inv_L; ///< 1 / L
       double H;     ///< L^2 / 2
       double G;     ///< radial factor of the angle terms
-      double R;     ///< (dG/dH) / (2 G), 0 where G = 0 (see angle_vertex)
-      double d[3];  ///< bond vector, second node minus first
-      double dPH;   ///< dP/dH per unit a: dP/drt / (l0 L)
+      /// (dG/dH) / (2 G), set to 0 where G = 0 (see angle_vertex): exact as
+      /// long as dG vanishes with G, as for G = exp(gamma / (rt - r0) - ..)
+      /// (dG/drt = -gamma G / (rt - r0)^2) and beyond the cut-off
+      double R;
+      double d[3]; ///< bond vector, second node minus first
+      double dPH;  ///< dP/dH per unit a: dP/drt / (l0 L)
     };
     std::vector<Edge> edges;
 
@@ -233,9 +238,9 @@ namespace clbc::model
     } soa;
 
     void
-    resize(const unsigned int n_edges)
+    resize(const unsigned int n_record_slots)
     {
-      edges.resize(n_edges);
+      edges.resize(n_record_slots);
     }
   };
 
@@ -318,10 +323,10 @@ namespace clbc::model
     /// The angle pass of add_internal_forces() for F(c) = (c - c0)^2: adds
     /// the angle terms' forces to `force` and returns their energy when
     /// compute_energy (else 0). The energy's products feed no force term and
-    /// take none of the force terms' multiply-adds (those multiply results
-    /// that the energy shares, G_p G_q and 2 b d^2, only ever feed
-    /// multiplications), so both instantiations give the same forces bit
-    /// for bit (tested: model.ForceLoop.*).
+    /// take none of the force terms' multiply-adds (the one product the
+    /// energy shares, X = 2 b d G_p G_q, only ever feeds multiplications), so
+    /// both instantiations give the same forces bit for bit (tested:
+    /// model.ForceLoop.*).
     template <class Potential, bool compute_energy>
     __attribute__((noinline)) double
     cosine_squared_angle_pass(const TetLattice  &lat,

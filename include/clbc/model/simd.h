@@ -72,10 +72,11 @@ namespace clbc::model::simd
   }
 
   /// Records of 8 doubles, one per lane, turned into fields (field f of
-  /// every lane in f[f]) and back: an 8 x 8 transposition in registers with
-  /// width 8 (24 shuffles), two 4 x 4 ones with width 4, where lane l's
-  /// record is r[2 l] (fields 0-3) and r[2 l + 1] (fields 4-7). The same
-  /// shuffles serve both ways (a transposition is its own inverse).
+  /// every lane in out[f]): an 8 x 8 transposition in registers with width 8
+  /// (24 shuffles), two 4 x 4 ones with width 4, where lane l's record is
+  /// in[2 l] (fields 0-3) and in[2 l + 1] (fields 4-7). transpose_fields()
+  /// goes back (with width 8 the same shuffles: a transposition is its own
+  /// inverse).
   inline void
   transpose_records(const vdouble (&in)[8], vdouble (&out)[8])
   {

@@ -269,13 +269,8 @@ namespace clbc::model
         for (unsigned int g = 0; g < n_groups; ++g)
           for (unsigned int k = 0; k < 2; ++k)
             {
-              const unsigned int begin =
-                i > 0  ? L.chunk_edge_end[2 * n_groups * (i - 1) + 2 * g + k] :
-                k == 0 ? L.group_edge_begin[g] :
-                         L.group_edge_split[g];
-              for (unsigned int e = begin;
-                   e < L.chunk_edge_end[2 * n_groups * i + 2 * g + k];
-                   ++e)
+              const auto [begin, end] = L.chunk_edge_range(i, g, k);
+              for (unsigned int e = begin; e < end; ++e)
                 if (!reuse_record_slots || free_slots.empty())
                   slot[e] = n_slots++;
                 else

@@ -119,6 +119,13 @@ namespace
       }
   }
 
+  // the cells whose centroid lies between the notch tip and x = a
+  std::function<bool(const Point<3> &)>
+  between_notch_and(const double a)
+  {
+    return [a](const Point<3> &p) { return p[0] > x_notch && p[0] < a; };
+  }
+
   double
   flat(const Point<3> &p, const Point<3> &)
   {
@@ -136,12 +143,7 @@ TEST(CrackFront, StraightCrackFrontAndOneBranch)
   const double                 a = 45e-3;
   std::vector<fracture::Facet> facets;
   std::vector<std::uint8_t>    cracked;
-  lay_crack(
-    box,
-    flat,
-    [&](const Point<3> &p) { return p[0] > x_notch && p[0] < a; },
-    facets,
-    cracked);
+  lay_crack(box, flat, between_notch_and(a), facets, cracked);
   fracture::CrackFront front(*box.sim->lattice, box.prm.fracture);
   front.observe(facets, cracked, 1e-6);
 
@@ -197,12 +199,7 @@ TEST(CrackFront, BranchedCrackTwoBranchesAndTheBranchPoint)
   };
   std::vector<fracture::Facet> facets;
   std::vector<std::uint8_t>    cracked;
-  lay_crack(
-    box,
-    phi,
-    [&](const Point<3> &p) { return p[0] > x_notch && p[0] < a; },
-    facets,
-    cracked);
+  lay_crack(box, phi, between_notch_and(a), facets, cracked);
   fracture::CrackFront front(*box.sim->lattice, box.prm.fracture);
   front.observe(facets, cracked, 2e-6);
   EXPECT_NEAR(front.position(), a - x_notch, box.max_bond);
@@ -237,12 +234,7 @@ TEST(CrackFront, ScatteredCellsAreNotBranches)
       Box box(strict ? "" : "  set Minimum branch width = 1e-6\n");
       std::vector<fracture::Facet> facets;
       std::vector<std::uint8_t>    cracked;
-      lay_crack(
-        box,
-        flat,
-        [&](const Point<3> &p) { return p[0] > x_notch && p[0] < a; },
-        facets,
-        cracked);
+      lay_crack(box, flat, between_notch_and(a), facets, cracked);
       fracture::CrackFront front(*box.sim->lattice, box.prm.fracture);
       EXPECT_NEAR(front.section_lag(), 6. * box.h_mean, 1e-9 * h);
       // lone cells well off the crack plane, in the section band

@@ -103,6 +103,20 @@ namespace clbc::model
     static constexpr unsigned int default_chunk_batches = 32;
     std::vector<unsigned int>     part_chunk_begin, chunk_batch_begin;
     std::vector<unsigned int>     chunk_edge_end;
+    /// The edges that chunk i computes in group g and class k (see above):
+    /// [first, second).
+    std::pair<unsigned int, unsigned int>
+    chunk_edge_range(const unsigned int i,
+                     const unsigned int g,
+                     const unsigned int k) const
+    {
+      const unsigned int n = 2 * n_groups();
+      return {i > 0  ? chunk_edge_end[n * (i - 1) + 2 * g + k] :
+              k == 0 ? group_edge_begin[g] :
+                       group_edge_split[g],
+              chunk_edge_end[n * i + 2 * g + k]};
+    }
+
     unsigned int
     n_chunks() const
     {
@@ -455,7 +469,11 @@ namespace clbc::model
 
   namespace internal
   {
-    /// edge_range_terms() for the n <= EdgeScratch::block records from e0.
+    /// The edge passes over the n <= EdgeScratch::block edges from e0 (of one
+    /// group), with its potential: bond geometry, the potential's radial
+    /// factors and two-body derivative into the edges' records and, for a
+    /// generic angular(), the two-body forces. Returns the bonds' strain
+    /// energy when compute_energy, else 0.
     template <class Potential, bool compute_energy>
     double
     edge_block_terms(const Potential   &potential,
@@ -565,32 +583,6 @@ namespace clbc::model
       return energy;
     }
 
-    /// The edge passes over the records [e_begin, e_end) of one group, with
-    /// its potential: bond geometry, the potential's radial factors into
-    /// `scratch` and, for a generic angular(), the two-body forces. Returns
-    /// the bonds' strain energy when compute_energy, else 0.
-    template <class Potential, bool compute_energy>
-    double
-    edge_range_terms(const Potential   &potential,
-                     const TetLattice  &lat,
-                     const double      *x,
-                     double            *force,
-                     EdgeScratch       &scratch,
-                     const unsigned int e_begin,
-                     const unsigned int e_end)
-    {
-      double energy = 0.;
-      for (unsigned int b = e_begin; b < e_end; b += EdgeScratch::block)
-        energy += edge_block_terms<Potential, compute_energy>(
-          potential,
-          lat,
-          x,
-          force,
-          scratch,
-          b,
-          std::min(e_end - b, EdgeScratch::block));
-      return energy;
-    }
   } // namespace internal
 
   namespace internal
@@ -753,9 +745,7 @@ namespace clbc::model
                   const unsigned int part)
   {
     scratch.resize(lat.n_record_slots);
-    const unsigned int        n_classes = 2 * lat.n_groups();
-    const unsigned int *const ends      = lat.chunk_edge_end.data();
-    double                    energy    = 0.;
+    double energy = 0.;
     for (unsigned int i = lat.part_chunk_begin[part];
          i < lat.part_chunk_begin[part + 1];
          ++i)
@@ -763,14 +753,16 @@ namespace clbc::model
         for (unsigned int g = 0; g < lat.n_groups(); ++g)
           for (unsigned int k = 0; k < 2; ++k)
             {
-              const unsigned int begin =
-                i > 0  ? ends[n_classes * (i - 1) + 2 * g + k] :
-                k == 0 ? lat.group_edge_begin[g] :
-                         lat.group_edge_split[g];
-              const unsigned int end = ends[n_classes * i + 2 * g + k];
-              if (begin < end)
-                energy += internal::edge_range_terms<Potential, compute_energy>(
-                  potentials[g], lat, x, force, scratch, begin, end);
+              const auto [begin, end] = lat.chunk_edge_range(i, g, k);
+              for (unsigned int e = begin; e < end; e += EdgeScratch::block)
+                energy += internal::edge_block_terms<Potential, compute_energy>(
+                  potentials[g],
+                  lat,
+                  x,
+                  force,
+                  scratch,
+                  e,
+                  std::min(end - e, EdgeScratch::block));
             }
         energy += internal::angle_terms<Potential, compute_energy>(
           lat,

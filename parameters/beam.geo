@@ -7,7 +7,8 @@
 // x = 0.0127 and 0.2159 on the bottom face, load at mid-span x = 0.1143 on
 // the top face. The notch is cut from the bottom face, 0.01905 m deep and
 // notch_width wide, centred at x = 0.1143 - gamma * 0.1016 (gamma = 0.5:
-// x = 0.0635, so the notch tip is the face y = 0.01905, x = 0.0635 +- w/2).
+// x = 0.0635, so the notch tip is the face y = 0.01905, x = 0.0635 +- w/2, or
+// with notch_round_tip the half cylinder that ends at y = 0.01905).
 //
 // Variables a caller may define BEFORE including this file (defaults here):
 //   characteristic_length  fine cell size on the crack path and around the
@@ -21,6 +22,9 @@
 //                          crack path / notch (m)                     10e-3
 //   grading_distance       distance over which they grow to coarse (m) 20e-3
 //   notch_tip_size         cell size at the notch tip face (m)  min(notch_width, h)
+//   notch_round_tip        1: the notch ends in a half cylinder of
+//                          radius notch_width/2 (tip still at notch
+//                          depth), 0: a flat tip face                  0
 //   refine_midspan         1: also fine within fine_band_halfwidth of the
 //                          mid-span plane x = 0.1143 (a crack from the
 //                          bottom at mid-span, gamma >= 0.77) 1 if gamma >= 0.7
@@ -62,6 +66,7 @@ If (!Exists(load_patch_width))      load_patch_width      = 5e-3; EndIf
 If (!Exists(support_width))         support_width         = 2e-3; EndIf
 If (!Exists(fine_band_halfwidth))   fine_band_halfwidth   = 10e-3; EndIf
 If (!Exists(grading_distance))      grading_distance      = 20e-3; EndIf
+If (!Exists(notch_round_tip))       notch_round_tip       = 0;    EndIf
 If (!Exists(notch_tip_size))
   notch_tip_size = (notch_width < characteristic_length) ? notch_width
                                                           : characteristic_length;
@@ -101,9 +106,18 @@ EndIf
 // The beam minus the notch. The notch box overhangs the bottom and the
 // front/back faces so that the cut leaves no sliver faces.
 Box(1) = {0, 0, 0, beam_length, beam_height, beam_thickness};
-Box(2) = {x_notch - notch_width / 2, -0.1 * beam_height, -0.1 * beam_thickness,
-          notch_width, notch_depth + 0.1 * beam_height, 1.2 * beam_thickness};
-BooleanDifference(3) = { Volume{1}; Delete; }{ Volume{2}; Delete; };
+If (notch_round_tip)
+  Box(2) = {x_notch - notch_width / 2, -0.1 * beam_height, -0.1 * beam_thickness,
+            notch_width, notch_depth - notch_width / 2 + 0.1 * beam_height, 1.2 * beam_thickness};
+  Cylinder(4) = {x_notch, notch_depth - notch_width / 2, -0.1 * beam_thickness,
+                 0, 0, 1.2 * beam_thickness, notch_width / 2};
+  BooleanUnion(5) = { Volume{2}; Delete; }{ Volume{4}; Delete; };
+  BooleanDifference(3) = { Volume{1}; Delete; }{ Volume{5}; Delete; };
+Else
+  Box(2) = {x_notch - notch_width / 2, -0.1 * beam_height, -0.1 * beam_thickness,
+            notch_width, notch_depth + 0.1 * beam_height, 1.2 * beam_thickness};
+  BooleanDifference(3) = { Volume{1}; Delete; }{ Volume{2}; Delete; };
+EndIf
 
 // The strips: segments along x swept through the thickness (exact
 // coordinates, no rotation round-off). Fragmenting the beam with them splits
@@ -148,7 +162,7 @@ notch() = Surface In BoundingBox{
   x_notch - notch_width / 2 - tol, -tol, -tol,
   x_notch + notch_width / 2 + tol, notch_depth + tol, beam_thickness + tol};
 notch_tip() = Surface In BoundingBox{
-  x_notch - notch_width / 2 - tol, notch_depth - tol, -tol,
+  x_notch - notch_width / 2 - tol, notch_depth - notch_round_tip * notch_width / 2 - tol, -tol,
   x_notch + notch_width / 2 + tol, notch_depth + tol, beam_thickness + tol};
 
 If (#left_support() != 1 || #right_support() != 1 || #load_patch() != 1 || #notch() != 3 ||

@@ -1,0 +1,72 @@
+"""The notched beam under impact of the paper's Section 7.1
+(parameters/beam_case_{I,II,III}.prm, doc/validation/beam.md) on the prm
+files' own coarse mesh (h = 2.5 mm, 25,818 cells, notch-tip cells 0.5 mm),
+2 ranks. The statements checked are the paper's, with bounds from the set-up:
+
+1. Case III to 600 us (the prm as it is):
+   - the crack starts at the notch tip: within 2 tip cells (1 mm) of the tip
+     face's centre line x = 63.5 mm, y = 19.05 mm;
+   - it runs towards the load point (mixed mode), not straight up (mode I):
+     whenever the tip is 10 mm or more above the notch, its direction from
+     the notch tip is nearer the line to the load point (48.4 degrees from
+     the x axis) than the vertical (90), i.e. below 69.2 degrees, and above
+     the horizontal half of that angle (24.2); it gets 20 mm above the notch
+     by 600 us;
+   - the mean apparent crack speed is below the paper's 0.35 c_R;
+   - the energy balance holds through the fracture (the lattice is
+     conservative: cut bonds store their energy, none is lost): residual
+     below 1e-3 of the external work.
+2. The paper's ordering of the start times (only initiation is needed, so
+   each run stops at 330 us): a larger eps_t starts later (Case I before
+   Case II, same E) and a larger E earlier (Case II before Case III, same
+   eps_t and r0).
+"""
+import math
+import os
+
+import numpy as np
+
+from common import arguments, run, check, finish
+from dynamics import read_series
+
+args = arguments()
+notch_tip = (0.0635, 0.01905)
+load_point = (0.1143, 0.0762)
+tip_cell = 0.5e-3
+quiet = ["Output/Write VTU=false"]
+
+s3 = run(args, "parameters/beam_case_III.prm", quiet, "case_III", ranks=2)
+check(s3["crack_initiated"], "Case III: the crack starts by 600 us")
+if s3["crack_initiated"]:
+    x, y, _ = s3["crack_initiation_position"]
+    check(abs(x - notch_tip[0]) <= 2 * tip_cell and abs(y - notch_tip[1]) <= 2 * tip_cell,
+          f"Case III starts at the notch tip: ({x * 1e3:.2f}, {y * 1e3:.2f}) mm, the tip at (63.5, 19.05) mm")
+
+    c = read_series(os.path.join(args.work, "case_III"), "crack.csv")
+    to_load = math.degrees(math.atan2(load_point[1] - notch_tip[1], load_point[0] - notch_tip[0]))
+    upper, lower = (to_load + 90) / 2, to_load / 2
+    rise = c["tip_y"] - notch_tip[1]
+    far = rise >= 10e-3
+    angles = [math.degrees(math.atan2(dy, dx))
+              for dx, dy in zip(c["tip_x"][far] - notch_tip[0], rise[far])]
+    check(len(angles) > 0 and all(lower < a < upper for a in angles),
+          f"the tip, once 10 mm above the notch, heads for the load point: {len(angles)} rows, "
+          f"directions {min(angles, default=float('nan')):.1f}-{max(angles, default=float('nan')):.1f} "
+          f"degrees, within ({lower:.1f}, {upper:.1f}); the load point is at {to_load:.1f}")
+    check(np.nanmax(rise) >= 20e-3, f"the tip rises {np.nanmax(rise) * 1e3:.1f} mm above the notch by 600 us (>= 20)")
+    v = s3["mean_crack_speed_over_rayleigh"]
+    check(0 < v < 0.35, f"mean crack speed {v:.3f} c_R (paper: below 0.35 c_R)")
+    r = s3["max_energy_residual_relative"]
+    check(r < 1e-3, f"energy balance residual {r:.2e} of the external work (< 1e-3)")
+
+start = {"III": s3["crack_initiation_time"] if s3["crack_initiated"] else math.inf}
+for case in ("I", "II"):
+    s = run(args, f"parameters/beam_case_{case}.prm", quiet + ["Time/End time=330e-6"],
+            f"case_{case}", ranks=2)
+    start[case] = s["crack_initiation_time"] if s["crack_initiated"] else math.inf
+print("start times (us): " + ", ".join(f"{k} {v * 1e6:.1f}" for k, v in start.items()))
+check(start["I"] < start["II"],
+      f"a larger eps_t starts later: Case I {start['I'] * 1e6:.1f} us before Case II {start['II'] * 1e6:.1f} us")
+check(start["II"] < start["III"],
+      f"a larger E starts earlier: Case II {start['II'] * 1e6:.1f} us before Case III {start['III'] * 1e6:.1f} us")
+finish()

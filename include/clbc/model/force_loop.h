@@ -251,10 +251,21 @@ namespace clbc::model
       double rt[block], dP[block], G[block], dG[block];
     } soa;
 
+    /// The angle pass's node forces, 4 doubles per node (x, y, z and a pad
+    /// that collects junk): one 256-bit load, subtract and store per cell
+    /// node instead of three scalar ones. Zeroed before a part, added to the
+    /// caller's forces (3 per node) after it.
+    struct alignas(32) NodeForce
+    {
+      double v[4];
+    };
+    std::vector<NodeForce> node_force;
+
     void
-    resize(const unsigned int n_record_slots)
+    resize(const unsigned int n_record_slots, const unsigned int n_nodes)
     {
       edges.resize(n_record_slots);
+      node_force.resize(n_nodes);
     }
   };
 
@@ -344,8 +355,7 @@ namespace clbc::model
     template <class Potential, bool compute_energy>
     __attribute__((noinline)) double
     cosine_squared_angle_pass(const TetLattice  &lat,
-                              const EdgeScratch &scratch,
-                              double            *force,
+                              EdgeScratch       &scratch,
                               const unsigned int part,
                               const unsigned int k_begin,
                               const unsigned int k_end)
@@ -364,6 +374,7 @@ namespace clbc::model
           std::to_string(W));
       const double *const rec =
         reinterpret_cast<const double *>(scratch.edges.data());
+      EdgeScratch::NodeForce *const nf = scratch.node_force.data();
       const int *const       cn      = lat.cell_nodes.data();
       const unsigned int     c_first = lat.part_cell_begin[part];
       const unsigned int     c_end   = lat.part_cell_begin[part + 1];
@@ -388,23 +399,21 @@ namespace clbc::model
               const unsigned int c_stop = std::min(c_end, c_next + W);
               for (unsigned int c = c_next; c < c_stop; ++c)
                 for (int a = 0; a < 4; ++a)
-                  __builtin_prefetch(force + 3 * cn[4 * c + a], 1);
+                  __builtin_prefetch(nf + cn[4 * c + a], 1);
             }
           const vdouble a = simd::load(&lat.batch_a[W * k]);
-          vdouble       iL[6], Q[6], H[6], G[6], R[6], d[6][3], T[6];
+          vdouble       iL[6], Q[6], H[6], G[6], R[6], T[6];
           for (int e = 0; e < 6; ++e)
             {
-              vdouble r[8];
-              simd::load_records(rec, eo + W * e, r);
+              vdouble r[5];
+              simd::load_record_heads(rec, eo + W * e, r);
               iL[e] = r[0];
               Q[e]  = r[0] * r[0];
               H[e]  = r[1];
               G[e]  = r[2];
               R[e]  = r[3];
-              for (int k = 0; k < 3; ++k)
-                d[e][k] = r[4 + k];
               // the cell's two-body term a P(L / l0) on edge e
-              T[e] = a * r[7];
+              T[e] = a * r[4];
             }
           const double *const c0 = &lat.batch_c0[12 * W * k];
           const vdouble       b2 = 2. * simd::load(&lat.batch_b[W * k]);
@@ -412,30 +421,37 @@ namespace clbc::model
           angle_vertex<1, compute_energy>(iL, Q, H, G, R, c0, b2, T, en2);
           angle_vertex<2, compute_energy>(iL, Q, H, G, R, c0, b2, T, en2);
           angle_vertex<3, compute_energy>(iL, Q, H, G, R, c0, b2, T, en2);
-          // dH_e/dx is +d_e at the edge's higher node, -d_e at the lower
-          vdouble g[4][3]{};
+          // dH_e/dx is +d_e at the edge's higher node, -d_e at the lower:
+          // per cell, its 4 node forces (256-bit rows) take -T_e d_e at the
+          // higher node and +T_e d_e at the lower, with d_e read from the
+          // record's upper half (d and dP/dH: the pad takes T_e dP/dH)
+          alignas(64) double Ts[6][W];
           for (int e = 0; e < 6; ++e)
-            for (int k = 0; k < 3; ++k)
-              {
-                const vdouble f = T[e] * d[e][k];
-                g[tet_edge_ends[e][1]][k] += f;
-                g[tet_edge_ends[e][0]][k] -= f;
-              }
-          alignas(64) double gs[4][3][W];
-          for (int a = 0; a < 4; ++a)
-            for (int k = 0; k < 3; ++k)
-              simd::store(gs[a][k], g[a][k]);
+            simd::store(Ts[e], T[e]);
           const unsigned int c_begin = c_first + W * (k - k_first);
           const unsigned int n_lanes =
             std::min<unsigned int>(W, c_end - c_begin);
           for (unsigned int l = 0; l < n_lanes; ++l)
-            for (int a = 0; a < 4; ++a)
-              {
-                double *f = force + 3 * cn[4 * (c_begin + l) + a];
-                f[0] -= gs[a][0][l];
-                f[1] -= gs[a][1][l];
-                f[2] -= gs[a][2][l];
-              }
+            {
+              const int *const nodes = cn + 4 * (c_begin + l);
+              simd::vdouble4  *f[4];
+              simd::vdouble4   F[4];
+              for (int a = 0; a < 4; ++a)
+                {
+                  f[a] = reinterpret_cast<simd::vdouble4 *>(nf + nodes[a]);
+                  F[a] = *f[a];
+                }
+              for (int e = 0; e < 6; ++e)
+                {
+                  const simd::vdouble4 t =
+                    simd::broadcast4(Ts[e][l]) *
+                    simd::load4(rec + eo[W * e + l] + 4);
+                  F[tet_edge_ends[e][1]] -= t;
+                  F[tet_edge_ends[e][0]] += t;
+                }
+              for (int a = 0; a < 4; ++a)
+                *f[a] = F[a];
+            }
         }
       return 0.5 * simd::sum(en2);
     }
@@ -594,7 +610,7 @@ namespace clbc::model
     template <class Potential, bool compute_energy>
     double
     angle_terms(const TetLattice  &lat,
-                const EdgeScratch &scratch,
+                EdgeScratch       &scratch,
                 double            *force,
                 const unsigned int part,
                 const unsigned int k_begin,
@@ -609,7 +625,7 @@ namespace clbc::model
       if constexpr (Potential::cosine_squared_angles)
         {
           return cosine_squared_angle_pass<Potential, compute_energy>(
-            lat, scratch, force, part, k_begin, k_end);
+            lat, scratch, part, k_begin, k_end);
         }
       else
         {
@@ -744,11 +760,19 @@ namespace clbc::model
                   EdgeScratch       &scratch,
                   const unsigned int part)
   {
-    scratch.resize(lat.n_record_slots);
+    scratch.resize(lat.n_record_slots, lat.n_nodes);
+    const unsigned int i_begin = lat.part_chunk_begin[part];
+    const unsigned int i_end   = lat.part_chunk_begin[part + 1];
+    if (i_begin == i_end)
+      return 0.;
+    // the closed-form angle pass accumulates in scratch.node_force
+    constexpr bool padded = Potential::cosine_squared_angles;
+    if constexpr (padded)
+      std::memset(static_cast<void *>(scratch.node_force.data()),
+                  0,
+                  sizeof(EdgeScratch::NodeForce) * lat.n_nodes);
     double energy = 0.;
-    for (unsigned int i = lat.part_chunk_begin[part];
-         i < lat.part_chunk_begin[part + 1];
-         ++i)
+    for (unsigned int i = i_begin; i < i_end; ++i)
       {
         for (unsigned int g = 0; g < lat.n_groups(); ++g)
           for (unsigned int k = 0; k < 2; ++k)
@@ -772,6 +796,10 @@ namespace clbc::model
           lat.chunk_batch_begin[i],
           lat.chunk_batch_begin[i + 1]);
       }
+    if constexpr (padded)
+      for (unsigned int n = 0; n < lat.n_nodes; ++n)
+        for (int k = 0; k < 3; ++k)
+          force[3 * n + k] += scratch.node_force[n].v[k];
     return energy;
   }
 

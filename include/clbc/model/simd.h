@@ -27,6 +27,25 @@ namespace clbc::model::simd
 
   typedef double vdouble __attribute__((vector_size(width * sizeof(double))));
 
+  /// 4 doubles (a node's padded row) at any width.
+  typedef double vdouble4 __attribute__((vector_size(4 * sizeof(double))));
+
+  inline vdouble4
+  broadcast4(const double a)
+  {
+    // not vdouble4{} + a: adding +0 is no identity for -0, so the compiler
+    // must do it
+    return vdouble4{a, a, a, a};
+  }
+
+  inline vdouble4
+  load4(const double *p)
+  {
+    vdouble4 v;
+    std::memcpy(&v, p, sizeof(v));
+    return v;
+  }
+
   inline vdouble
   broadcast(const double a)
   {
@@ -168,6 +187,57 @@ namespace clbc::model::simd
         for (int h = 0; h < 2; ++h)
           std::memcpy(&r[2 * l + h], rec + idx[l] + 4 * h, sizeof(vdouble));
     transpose_records(r, out);
+  }
+
+  /// Fields 0-3 of `width` records of 8 doubles (the record of lane l at
+  /// rec + idx[l]) into out[0..3]: with width 8, two records per register
+  /// (a 256-bit load and a masked 256-bit broadcast, no shuffle) and a 4 x 8
+  /// transposition (8 shuffles instead of the 21 that load_records() needs
+  /// for the same fields); otherwise load_records().
+  inline void
+  load_record_heads(const double *rec, const int *idx, vdouble (&out)[5])
+  {
+#if defined(__AVX512F__) && CLBC_SIMD_WIDTH_CHOSEN == 8
+    // z[j] = record j (low half), record j + 4 (high half)
+    vdouble z[4];
+    for (int j = 0; j < 4; ++j)
+      z[j] = (vdouble)_mm512_mask_broadcast_f64x4(
+        _mm512_castpd256_pd512(_mm256_loadu_pd(rec + idx[j])),
+        0xf0,
+        _mm256_loadu_pd(rec + idx[j + 4]));
+    // t0 = (r0f0 r1f0 r0f2 r1f2 | r4f0 r5f0 r4f2 r5f2), t1 the same with
+    // f1, f3; t2, t3 for records 2, 3, 6, 7
+    const vdouble t0 =
+      __builtin_shufflevector(z[0], z[1], 0, 8, 2, 10, 4, 12, 6, 14);
+    const vdouble t1 =
+      __builtin_shufflevector(z[0], z[1], 1, 9, 3, 11, 5, 13, 7, 15);
+    const vdouble t2 =
+      __builtin_shufflevector(z[2], z[3], 0, 8, 2, 10, 4, 12, 6, 14);
+    const vdouble t3 =
+      __builtin_shufflevector(z[2], z[3], 1, 9, 3, 11, 5, 13, 7, 15);
+    out[0] = __builtin_shufflevector(t0, t2, 0, 1, 8, 9, 4, 5, 12, 13);
+    out[2] = __builtin_shufflevector(t0, t2, 2, 3, 10, 11, 6, 7, 14, 15);
+    out[1] = __builtin_shufflevector(t1, t3, 0, 1, 8, 9, 4, 5, 12, 13);
+    out[3] = __builtin_shufflevector(t1, t3, 2, 3, 10, 11, 6, 7, 14, 15);
+    // field 7 from the upper halves
+    vdouble y[4];
+    for (int j = 0; j < 4; ++j)
+      y[j] = (vdouble)_mm512_mask_broadcast_f64x4(
+        _mm512_castpd256_pd512(_mm256_loadu_pd(rec + idx[j] + 4)),
+        0xf0,
+        _mm256_loadu_pd(rec + idx[j + 4] + 4));
+    const vdouble u =
+      __builtin_shufflevector(y[0], y[1], 3, 11, 7, 15, 3, 11, 7, 15);
+    const vdouble v =
+      __builtin_shufflevector(y[2], y[3], 3, 11, 7, 15, 3, 11, 7, 15);
+    out[4] = __builtin_shufflevector(u, v, 0, 1, 8, 9, 2, 3, 10, 11);
+#else
+    vdouble all[8];
+    load_records(rec, idx, all);
+    for (int f = 0; f < 4; ++f)
+      out[f] = all[f];
+    out[4] = all[7];
+#endif
   }
 
   /// The inverse: lane l's record, at rec + idx[l], from field f of in[f].

@@ -380,27 +380,9 @@ namespace clbc::model
       const unsigned int     c_end   = lat.part_cell_begin[part + 1];
       const unsigned int     k_first = lat.part_batch_begin[part];
       vdouble                en2{};
-      constexpr unsigned int prefetch_distance = 4;
       for (unsigned int k = k_begin; k < k_end; ++k)
         {
           const int *const eo = &lat.batch_edge_offset[6 * W * k];
-          // the loads wait on the slowest of their W records: ask for the
-          // records of a batch ahead now (its edge offsets stream in order)
-          if (k + prefetch_distance < k_end)
-            {
-              const int *const next = eo + 6 * W * prefetch_distance;
-              for (int i = 0; i < 6 * W; ++i)
-                __builtin_prefetch(rec + next[i]);
-            }
-          // and the force lines of the next batch's nodes, to be written
-          if (k + 1 < k_end)
-            {
-              const unsigned int c_next = c_first + W * (k + 1 - k_first);
-              const unsigned int c_stop = std::min(c_end, c_next + W);
-              for (unsigned int c = c_next; c < c_stop; ++c)
-                for (int a = 0; a < 4; ++a)
-                  __builtin_prefetch(nf + cn[4 * c + a], 1);
-            }
           const vdouble a = simd::load(&lat.batch_a[W * k]);
           vdouble       iL[6], Q[6], H[6], G[6], R[6], T[6];
           for (int e = 0; e < 6; ++e)

@@ -68,7 +68,7 @@ namespace clbc::model
     L.n_nodes = n_nodes;
     L.X       = X;
     // nodes in increasing order: each cell edge then runs like its record
-    L.cell_nodes = cell_nodes;
+    L.cell_nodes.assign(cell_nodes.begin(), cell_nodes.end());
     for (unsigned int c = 0; c < n_cells; ++c)
       std::sort(&L.cell_nodes[4 * c], &L.cell_nodes[4 * c] + 4);
     L.cell_a = a;

@@ -23,6 +23,7 @@
 #define clbc_model_force_loop_h
 
 #include <clbc/model/cell_kernel.h>
+#include <clbc/model/huge_page_allocator.h>
 #include <clbc/model/potential.h>
 #include <clbc/model/simd.h>
 
@@ -49,10 +50,10 @@ namespace clbc::model
     /// use, see edge_record), group-major: those of group g are
     /// [group_edge_begin[g], group_edge_begin[g + 1]), within a group in the
     /// order the cells first reach them.
-    std::vector<int> edge_nodes; ///< 2 per edge, first < second
+    hot_vector<int> edge_nodes; ///< 2 per edge, first < second
     /// 3 x first node and 3 x second node of each edge: gather offsets
-    std::vector<int>          edge_offset[2];
-    std::vector<double>       edge_inv_l0; ///< 1 / reference length
+    hot_vector<int>           edge_offset[2];
+    hot_vector<double>        edge_inv_l0; ///< 1 / reference length
     std::vector<double>       edge_a; ///< sum of its group's holding cells' a
     std::vector<unsigned int> group_edge_begin; ///< n_groups() + 1 offsets
     /// Per group: its edges with a ghost node (see build()) are the last,
@@ -61,7 +62,7 @@ namespace clbc::model
 
     /// 4 per cell, in increasing order: every cell edge (a, b), a < b, then
     /// runs from its lower to its higher node, the direction of its record.
-    std::vector<int> cell_nodes;
+    hot_vector<int> cell_nodes;
     std::vector<int>
       cell_edges; ///< 6 per cell, local edges (0,1)(0,2)(0,3)(1,2)(1,3)(2,3)
     std::vector<int>    cell_group; ///< material group, 0..n_groups()-1
@@ -74,18 +75,18 @@ namespace clbc::model
     /// (a double offset). Slots are reused once the cells that read a
     /// record are done (see build()), so there are n_record_slots of them,
     /// fewer than edges.
-    std::vector<int> edge_record;
-    unsigned int     n_record_slots = 0;
+    hot_vector<int> edge_record;
+    unsigned int    n_record_slots = 0;
 
     /// The angle pass's copy of the cell data, in batches of batch_width
     /// cells, lane-major so that one vector load reads a batch's value:
     /// batch k's slot s of lane l at [(k * slots + s) * batch_width + l].
     /// The last batch is padded with copies of the last cell with b = 0.
-    unsigned int        batch_width = 0;
-    std::vector<int>    batch_edge_offset; ///< 6 slots: edge_record
-    std::vector<double> batch_c0;          ///< 12 slots
-    std::vector<double> batch_a;           ///< 1 slot
-    std::vector<double> batch_b;           ///< 1 slot
+    unsigned int       batch_width = 0;
+    hot_vector<int>    batch_edge_offset; ///< 6 slots: edge_record
+    hot_vector<double> batch_c0;          ///< 12 slots
+    hot_vector<double> batch_a;           ///< 1 slot
+    hot_vector<double> batch_b;           ///< 1 slot
 
     /// Cells come in parts (one unless build() was given more), part p the
     /// cells [part_cell_begin[p], part_cell_begin[p + 1]) and the batches
@@ -238,7 +239,7 @@ namespace clbc::model
       double d[3]; ///< bond vector, second node minus first
       double dPH;  ///< dP/dH per unit a: dP/drt / (l0 L)
     };
-    std::vector<Edge> edges;
+    hot_vector<Edge> edges;
 
     /// The edge passes run over blocks of at most `block` edges, with the
     /// block's geometry, the potential's input rt = L / l0 and its results
@@ -259,7 +260,7 @@ namespace clbc::model
     {
       double v[4];
     };
-    std::vector<NodeForce> node_force;
+    hot_vector<NodeForce> node_force;
 
     void
     resize(const unsigned int n_record_slots, const unsigned int n_nodes)
@@ -374,17 +375,17 @@ namespace clbc::model
           std::to_string(W));
       const double *const rec =
         reinterpret_cast<const double *>(scratch.edges.data());
-      EdgeScratch::NodeForce *const nf = scratch.node_force.data();
-      const int *const       cn      = lat.cell_nodes.data();
-      const unsigned int     c_first = lat.part_cell_begin[part];
-      const unsigned int     c_end   = lat.part_cell_begin[part + 1];
-      const unsigned int     k_first = lat.part_batch_begin[part];
-      vdouble                en2{};
+      EdgeScratch::NodeForce *const nf      = scratch.node_force.data();
+      const int *const              cn      = lat.cell_nodes.data();
+      const unsigned int            c_first = lat.part_cell_begin[part];
+      const unsigned int            c_end   = lat.part_cell_begin[part + 1];
+      const unsigned int            k_first = lat.part_batch_begin[part];
+      vdouble                       en2{};
       for (unsigned int k = k_begin; k < k_end; ++k)
         {
           const int *const eo = &lat.batch_edge_offset[6 * W * k];
-          const vdouble a = simd::load(&lat.batch_a[W * k]);
-          vdouble       iL[6], Q[6], H[6], G[6], R[6], T[6];
+          const vdouble    a  = simd::load(&lat.batch_a[W * k]);
+          vdouble          iL[6], Q[6], H[6], G[6], R[6], T[6];
           for (int e = 0; e < 6; ++e)
             {
               vdouble r[5];
@@ -425,9 +426,8 @@ namespace clbc::model
                 }
               for (int e = 0; e < 6; ++e)
                 {
-                  const simd::vdouble4 t =
-                    simd::broadcast4(Ts[e][l]) *
-                    simd::load4(rec + eo[W * e + l] + 4);
+                  const simd::vdouble4 t = simd::broadcast4(Ts[e][l]) *
+                                           simd::load4(rec + eo[W * e + l] + 4);
                   F[tet_edge_ends[e][1]] -= t;
                   F[tet_edge_ends[e][0]] += t;
                 }

@@ -201,10 +201,11 @@ namespace clbc::model::simd
     // z[j] = record j (low half), record j + 4 (high half)
     vdouble z[4];
     for (int j = 0; j < 4; ++j)
-      z[j] = (vdouble)_mm512_mask_broadcast_f64x4(
-        _mm512_castpd256_pd512(_mm256_loadu_pd(rec + idx[j])),
-        0xf0,
-        _mm256_loadu_pd(rec + idx[j + 4]));
+      z[j] =
+        (vdouble)_mm512_mask_broadcast_f64x4(_mm512_castpd256_pd512(
+                                               _mm256_loadu_pd(rec + idx[j])),
+                                             0xf0,
+                                             _mm256_loadu_pd(rec + idx[j + 4]));
     // t0 = (r0f0 r1f0 r0f2 r1f2 | r4f0 r5f0 r4f2 r5f2), t1 the same with
     // f1, f3; t2, t3 for records 2, 3, 6, 7
     const vdouble t0 =

@@ -11,11 +11,16 @@ files' own coarse mesh (h = 2.5 mm, 25,818 cells, notch-tip cells 0.5 mm),
      the notch tip is nearer the line to the load point (48.4 degrees from
      the x axis) than the vertical (90), i.e. below 69.2 degrees, and above
      the horizontal half of that angle (24.2); it gets 20 mm above the notch
-     by 600 us;
+     by 600 us; and the tip is the crack's (no facet far from it): between
+     two rows of crack.csv it moves at most c_R dt plus 3 fine cells (7.5 mm;
+     the coarse mesh's largest jump is 4.6-4.8 mm, a facet appearing a cell
+     ahead), so a facet appearing elsewhere, e.g. under the load patch, fails;
    - the mean apparent crack speed is below the paper's 0.35 c_R;
    - the energy balance holds through the fracture (the lattice is
      conservative: cut bonds store their energy, none is lost): residual
-     below 1e-3 of the external work.
+     below 1e-3 of the external work, the issue's bound for elastic runs
+     (measured: 4e-5; a lost or doubled term of the balance is of the order of
+     the kinetic or strain energy, 0.2-0.8 of the work).
 2. The paper's ordering of the start times (only initiation is needed, so
    each run stops at 330 us): a larger eps_t starts later (Case I before
    Case II, same E) and a larger E earlier (Case II before Case III, same
@@ -43,6 +48,7 @@ if s3["crack_initiated"]:
           f"Case III starts at the notch tip: ({x * 1e3:.2f}, {y * 1e3:.2f}) mm, the tip at (63.5, 19.05) mm")
 
     c = read_series(os.path.join(args.work, "case_III"), "crack.csv")
+    c_r = s3["rayleigh_wave_speed"]
     to_load = math.degrees(math.atan2(load_point[1] - notch_tip[1], load_point[0] - notch_tip[0]))
     upper, lower = (to_load + 90) / 2, to_load / 2
     rise = c["tip_y"] - notch_tip[1]
@@ -53,6 +59,11 @@ if s3["crack_initiated"]:
           f"the tip, once 10 mm above the notch, heads for the load point: {len(angles)} rows, "
           f"directions {min(angles, default=float('nan')):.1f}-{max(angles, default=float('nan')):.1f} "
           f"degrees, within ({lower:.1f}, {upper:.1f}); the load point is at {to_load:.1f}")
+    ok = np.isfinite(c["tip_x"]) & np.isfinite(c["tip_y"])
+    t, tx, ty = c["time"][ok], c["tip_x"][ok], c["tip_y"][ok]
+    jump = (np.hypot(np.diff(tx), np.diff(ty)) - c_r * np.diff(t)) if len(t) > 1 else np.zeros(1)
+    check(jump.max() <= 3 * 2.5e-3,
+          f"the tip moves continuously: at most {jump.max() * 1e3:.1f} mm beyond c_R dt between rows (<= 7.5)")
     check(np.nanmax(rise) >= 20e-3, f"the tip rises {np.nanmax(rise) * 1e3:.1f} mm above the notch by 600 us (>= 20)")
     v = s3["mean_crack_speed_over_rayleigh"]
     check(0 < v < 0.35, f"mean crack speed {v:.3f} c_R (paper: below 0.35 c_R)")

@@ -662,4 +662,11 @@ TEST(Simd, RecordsRoundTrip)
       EXPECT_EQ(out[f][l], 100. * l + f) << "field " << f << " lane " << l;
   simd::store_records(back.data(), idx.data(), out);
   EXPECT_EQ(back, rec); // the records written, nothing else
+  // the angle pass's load of fields 0-3 and 7
+  simd::vdouble heads[5];
+  simd::load_record_heads(rec.data(), idx.data(), heads);
+  for (int h = 0; h < 5; ++h)
+    for (int l = 0; l < W; ++l)
+      EXPECT_EQ(heads[h][l], 100. * l + (h < 4 ? h : 7))
+        << "head " << h << " lane " << l;
 }

@@ -1,10 +1,10 @@
 // An allocator for the force loop's large arrays that asks Linux for
 // transparent huge pages (2 MiB) where the system leaves it to the program
 // (/sys/kernel/mm/transparent_hugepage/enabled = madvise, Debian's default).
-// The force loop reads node rows, records and positions at scattered
-// addresses and streams the per-cell arrays: with 4 KiB pages a step misses
-// the TLB thousands of times. Small arrays, and systems without madvise,
-// get ordinary memory.
+// The force loop reads node rows and records at scattered addresses and
+// streams the per-cell arrays: with 4 KiB pages a step misses the TLB
+// thousands of times. (The positions, which the caller owns, are not on it.)
+// Small arrays, and systems without madvise, get ordinary memory.
 #ifndef clbc_model_huge_page_allocator_h
 #define clbc_model_huge_page_allocator_h
 

@@ -190,10 +190,11 @@ namespace clbc::model::simd
   }
 
   /// Fields 0-3 of `width` records of 8 doubles (the record of lane l at
-  /// rec + idx[l]) into out[0..3]: with width 8, two records per register
-  /// (a 256-bit load and a masked 256-bit broadcast, no shuffle) and a 4 x 8
-  /// transposition (8 shuffles instead of the 21 that load_records() needs
-  /// for the same fields); otherwise load_records().
+  /// rec + idx[l]) into out[0..3] and field 7 into out[4]: with width 8, two
+  /// records per register (a 256-bit load and a masked 256-bit broadcast, no
+  /// shuffle), a 4 x 8 transposition and 3 shuffles for field 7 (11 shuffles,
+  /// where load_records() takes 21 for the same 5 fields); otherwise
+  /// load_records().
   inline void
   load_record_heads(const double *rec, const int *idx, vdouble (&out)[5])
   {

@@ -46,12 +46,6 @@ namespace clbc::model::simd
     return v;
   }
 
-  inline vdouble
-  broadcast(const double a)
-  {
-    return vdouble{} + a;
-  }
-
   /// width doubles from p (no alignment needed).
   inline vdouble
   load(const double *p)
@@ -199,14 +193,17 @@ namespace clbc::model::simd
   load_record_heads(const double *rec, const int *idx, vdouble (&out)[5])
   {
 #if defined(__AVX512F__) && CLBC_SIMD_WIDTH_CHOSEN == 8
-    // z[j] = record j (low half), record j + 4 (high half)
+    // z[j] = record j's 4 doubles from `field` (low half), record j + 4's
+    // (high half)
+    const auto pairs = [rec, idx](const int field, vdouble(&z)[4]) {
+      for (int j = 0; j < 4; ++j)
+        z[j] = (vdouble)_mm512_mask_broadcast_f64x4(
+          _mm512_castpd256_pd512(_mm256_loadu_pd(rec + idx[j] + field)),
+          0xf0,
+          _mm256_loadu_pd(rec + idx[j + 4] + field));
+    };
     vdouble z[4];
-    for (int j = 0; j < 4; ++j)
-      z[j] =
-        (vdouble)_mm512_mask_broadcast_f64x4(_mm512_castpd256_pd512(
-                                               _mm256_loadu_pd(rec + idx[j])),
-                                             0xf0,
-                                             _mm256_loadu_pd(rec + idx[j + 4]));
+    pairs(0, z);
     // t0 = (r0f0 r1f0 r0f2 r1f2 | r4f0 r5f0 r4f2 r5f2), t1 the same with
     // f1, f3; t2, t3 for records 2, 3, 6, 7
     const vdouble t0 =
@@ -223,11 +220,7 @@ namespace clbc::model::simd
     out[3] = __builtin_shufflevector(t1, t3, 2, 3, 10, 11, 6, 7, 14, 15);
     // field 7 from the upper halves
     vdouble y[4];
-    for (int j = 0; j < 4; ++j)
-      y[j] = (vdouble)_mm512_mask_broadcast_f64x4(
-        _mm512_castpd256_pd512(_mm256_loadu_pd(rec + idx[j] + 4)),
-        0xf0,
-        _mm256_loadu_pd(rec + idx[j + 4] + 4));
+    pairs(4, y);
     const vdouble u =
       __builtin_shufflevector(y[0], y[1], 3, 11, 7, 15, 3, 11, 7, 15);
     const vdouble v =

@@ -97,6 +97,10 @@ EndIf
 If (notch_width <= 0 || support_width <= 0 || load_patch_width <= 0)
   Error("beam.geo: notch_width, support_width and load_patch_width must be > 0");
 EndIf
+If (notch_round_tip != 0 && notch_round_tip != 1)
+  Error("beam.geo: notch_round_tip must be 0 (flat tip) or 1 (round tip), got %g",
+        notch_round_tip);
+EndIf
 If (x_notch - notch_width / 2 <= x_left_support + support_width / 2 ||
     x_notch + notch_width / 2 >= x_right_support - support_width / 2)
   Error("beam.geo: gamma = %g puts the notch (x = %g) on or outside a support",

@@ -166,6 +166,12 @@ CASES = {
                           GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = garbage.msh"), [], ["garbage.msh"]),
     "broken_geo_file": ({"broken.geo": "Box(1) = {0, 0, 0, 1, 1;\n"},
                         GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = broken.geo"), [], ["broken.geo"]),
+    "beam_geo_bad_round_tip": ({"beam.prm": Source("parameters/beam_case_III.prm"),
+                                "beam.geo": Source("parameters/beam.geo")}, None,
+                               ["beam.prm", "--set", "Mesh/Geometry parameters=gamma = 0.5; notch_width = 0.5e-3; "
+                                "coarse_factor = 4; load_patch_width = 5e-3; support_width = 2e-3; notch_round_tip = 2",
+                                "--set", "Time/End time=1e-6"],
+                               ["beam.geo", "notch_round_tip must be 0 (flat tip) or 1 (round tip), got 2"]),
     "degenerate_cell": ({"flat.msh": DEGENERATE},
                         GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = flat.msh"), [],
                         ["flat.msh", "1 of 2 cells", "degenerate", "Degenerate cell tolerance"]),

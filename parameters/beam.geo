@@ -21,7 +21,9 @@
 //   fine_band_halfwidth    cells are fine within this distance of the
 //                          crack path / notch (m)                     10e-3
 //   grading_distance       distance over which they grow to coarse (m) 20e-3
-//   notch_tip_size         cell size at the notch tip face (m)  min(notch_width, h)
+//   notch_tip_size         cell size at the notch tip face (m)        h
+//                          (the mesh size; the start time depends on
+//                          it, doc/validation/beam.md)
 //   notch_round_tip        1: the notch ends in a half cylinder of
 //                          radius notch_width/2 (tip still at notch
 //                          depth), 0: a flat tip face                  0
@@ -34,12 +36,13 @@
 // range) after the caller's settings: a caller that sets them AFTER opening
 // the file (Min = Max = h) would get a uniform mesh instead.
 //
-// Gmsh 4.8.4, 1 thread, coarse_factor 4, notch_width 1e-3 (the .prm files'
+// Gmsh 4.8.4, 1 thread, coarse_factor 4, notch_width 0.5e-3 (the .prm files'
 // choice; doc/cookbooks/beam.md has the table):
-//   characteristic_length 2.5e-3:  5,217 nodes,  23,356 tets,  1 s
-//   characteristic_length 1.15e-3: 39,494 nodes, 207,682 tets, 10 s  (paper: 37,462 / 210,653)
-// The notch tip cells are about notch_width in size whatever h is, and they
-// bound the explicit stable time step (doc/cookbooks/beam.md).
+//   characteristic_length 2.5e-3:   4,962 nodes,  22,246 tets,  1 s
+//   characteristic_length 1.15e-3: 39,555 nodes, 207,961 tets,  6 s  (paper: 37,462 / 210,653)
+// notch_tip_size = notch_width instead (the default before 2026-12-14) puts
+// cells of the notch width at the tip: they start the crack sooner and bound
+// the explicit stable time step below the paper's 0.05 us.
 //
 // The strips (support and load patch) span the whole thickness and split the
 // bottom and top faces, so mesh nodes lie on their edges and a node-set box
@@ -67,10 +70,7 @@ If (!Exists(support_width))         support_width         = 2e-3; EndIf
 If (!Exists(fine_band_halfwidth))   fine_band_halfwidth   = 10e-3; EndIf
 If (!Exists(grading_distance))      grading_distance      = 20e-3; EndIf
 If (!Exists(notch_round_tip))       notch_round_tip       = 0;    EndIf
-If (!Exists(notch_tip_size))
-  notch_tip_size = (notch_width < characteristic_length) ? notch_width
-                                                          : characteristic_length;
-EndIf
+If (!Exists(notch_tip_size))         notch_tip_size        = characteristic_length; EndIf
 If (!Exists(refine_midspan))
   refine_midspan = (gamma >= 0.7) ? 1 : 0;
 EndIf
@@ -94,8 +94,8 @@ If (h <= 0 || coarse_factor < 1)
   Error("beam.geo: need characteristic_length > 0 and coarse_factor >= 1 (got %g, %g)",
         h, coarse_factor);
 EndIf
-If (notch_width <= 0 || support_width <= 0 || load_patch_width <= 0)
-  Error("beam.geo: notch_width, support_width and load_patch_width must be > 0");
+If (notch_width <= 0 || support_width <= 0 || load_patch_width <= 0 || notch_tip_size <= 0)
+  Error("beam.geo: notch_width, support_width, load_patch_width and notch_tip_size must be > 0");
 EndIf
 If (notch_round_tip != 0 && notch_round_tip != 1)
   Error("beam.geo: notch_round_tip must be 0 (flat tip) or 1 (round tip), got %g",
@@ -231,9 +231,11 @@ Field[6].SizeMax = h_far;
 Field[6].DistMin = 0;
 Field[6].DistMax = grading_distance;
 
-// The notch tip face is only notch_width wide: cells of size h there would be
-// flat (q ~ 0.1; 2 notch_width still gives q ~ 0.2). notch_tip_size
-// (default min(notch_width, h)) at the tip face, growing to h over 2 h.
+// notch_tip_size (default h) at the tip face, growing to h over 2 h. The
+// face is only notch_width wide, so its cells have one edge of about that
+// length whatever the size: Gmsh keeps them shapely (min quality 0.19 at
+// h = 2.5 mm, 0.21 at 1.15 mm with the 0.5 mm notch, as with the tip cells
+// at the notch width).
 Field[7] = Distance;
 Field[7].SurfacesList = {notch_tip()};
 Field[7].NumPointsPerCurve = 40;
@@ -270,7 +272,7 @@ Background Field = 9;
 Mesh.CharacteristicLengthFromPoints = 0;
 Mesh.CharacteristicLengthFromCurvature = 0;
 Mesh.CharacteristicLengthExtendFromBoundary = 0;
-Mesh.CharacteristicLengthMin = notch_tip_size;
+Mesh.CharacteristicLengthMin = (notch_tip_size < h) ? notch_tip_size : h;
 Mesh.CharacteristicLengthMax = h_far;
 
 // Linear tetrahedra, Delaunay, optimised.

@@ -114,6 +114,7 @@ clbc_add_python_test(check.stopped_run_energy checks/check_stopped_run_energy.py
 clbc_add_python_test(check.checkpoint_restart checks/check_checkpoint_restart.py)
 clbc_add_python_test(check.study_driver checks/check_study.py)
 clbc_add_python_test(check.beam_impact checks/check_beam_impact.py)
+clbc_add_python_test(check.beam_initiation checks/check_beam_initiation.py)
 clbc_add_python_test(check.slab_branching checks/check_slab_branching.py)
 clbc_add_python_test(check.mirror_mist_hackle checks/check_mirror_mist_hackle.py)
 

@@ -1,11 +1,15 @@
 """The notched beam under impact of the paper's Section 7.1
 (parameters/beam_case_{I,II,III}.prm, doc/validation/beam.md) on the prm
-files' own coarse mesh (h = 2.5 mm, 25,818 cells, notch-tip cells 0.5 mm),
-2 ranks. The statements checked are the paper's, with bounds from the set-up:
+files' own coarse mesh (h = 2.5 mm everywhere on the crack path, the notch
+tip included; 22,246 cells), 2 ranks. The statements checked are the paper's,
+with bounds from the set-up (the start time itself at the paper's mesh size:
+check_beam_initiation.py):
 
 1. Case III to 600 us (the prm as it is):
-   - the crack starts at the notch tip: within 2 tip cells (1 mm) of the tip
-     face's centre line x = 63.5 mm, y = 19.05 mm;
+   - the crack starts at the notch tip: the first over-stretched cell touches
+     the tip face (0.5 mm wide at x = 63.5 mm, y = 19.05 mm), so its facet is
+     within the cell's longest edge of it, 2 h (the cells at the tip face
+     have edges up to 1.9 h here, 2.0 h at h = 1.15 mm);
    - it runs towards the load point (mixed mode), not straight up (mode I):
      whenever the tip is 10 mm or more above the notch, its direction from
      the notch tip is nearer the line to the load point (48.4 degrees from
@@ -13,8 +17,9 @@ files' own coarse mesh (h = 2.5 mm, 25,818 cells, notch-tip cells 0.5 mm),
      the horizontal half of that angle (24.2); it gets 20 mm above the notch
      by 600 us; and the tip is the crack's (no facet far from it): between
      two rows of crack.csv it moves at most c_R dt plus 3 fine cells (7.5 mm;
-     the coarse mesh's largest jump is 4.6-4.8 mm, a facet appearing a cell
-     ahead), so a facet appearing elsewhere, e.g. under the load patch, fails;
+     the coarse mesh's largest jump is about 5 mm, a facet appearing a cell
+     or two ahead), so a facet appearing elsewhere, e.g. under the load
+     patch, fails;
    - the mean apparent crack speed is below the paper's 0.35 c_R;
    - the energy balance holds through the fracture (the lattice is
      conservative: cut bonds store their energy, none is lost): residual
@@ -22,9 +27,9 @@ files' own coarse mesh (h = 2.5 mm, 25,818 cells, notch-tip cells 0.5 mm),
      (measured: 4e-5; a lost or doubled term of the balance is of the order of
      the kinetic or strain energy, 0.2-0.8 of the work).
 2. The paper's ordering of the start times (only initiation is needed, so
-   each run stops at 330 us): a larger eps_t starts later (Case I before
-   Case II, same E) and a larger E earlier (Case II before Case III, same
-   eps_t and r0).
+   Cases I and II stop at Case III's start time: one that has not started
+   by then fails): a larger eps_t starts later (Case I before Case II, same
+   E) and a larger E earlier (Case II before Case III, same eps_t and r0).
 """
 import math
 import os
@@ -37,14 +42,15 @@ from dynamics import read_series
 args = arguments()
 notch_tip = (0.0635, 0.01905)
 load_point = (0.1143, 0.0762)
-tip_cell = 0.5e-3
+notch_width = 0.5e-3
+h = 2.5e-3  # the prm's Mesh/Characteristic length
 quiet = ["Output/Write VTU=false"]
 
 s3 = run(args, "parameters/beam_case_III.prm", quiet, "case_III", ranks=2)
 check(s3["crack_initiated"], "Case III: the crack starts by 600 us")
 if s3["crack_initiated"]:
     x, y, _ = s3["crack_initiation_position"]
-    check(abs(x - notch_tip[0]) <= 2 * tip_cell and abs(y - notch_tip[1]) <= 2 * tip_cell,
+    check(abs(x - notch_tip[0]) <= notch_width / 2 + 2 * h and abs(y - notch_tip[1]) <= 2 * h,
           f"Case III starts at the notch tip: ({x * 1e3:.2f}, {y * 1e3:.2f}) mm, the tip at (63.5, 19.05) mm")
 
     c = read_series(os.path.join(args.work, "case_III"), "crack.csv")
@@ -62,7 +68,7 @@ if s3["crack_initiated"]:
     ok = np.isfinite(c["tip_x"]) & np.isfinite(c["tip_y"])
     t, tx, ty = c["time"][ok], c["tip_x"][ok], c["tip_y"][ok]
     jump = (np.hypot(np.diff(tx), np.diff(ty)) - c_r * np.diff(t)) if len(t) > 1 else np.zeros(1)
-    check(jump.max() <= 3 * 2.5e-3,
+    check(jump.max() <= 3 * h,
           f"the tip moves continuously: at most {jump.max() * 1e3:.1f} mm beyond c_R dt between rows (<= 7.5)")
     check(np.nanmax(rise) >= 20e-3, f"the tip rises {np.nanmax(rise) * 1e3:.1f} mm above the notch by 600 us (>= 20)")
     v = s3["mean_crack_speed_over_rayleigh"]
@@ -71,8 +77,9 @@ if s3["crack_initiated"]:
     check(r < 1e-3, f"energy balance residual {r:.2e} of the external work (< 1e-3)")
 
 start = {"III": s3["crack_initiation_time"] if s3["crack_initiated"] else math.inf}
+end = min(start["III"], 600e-6)
 for case in ("I", "II"):
-    s = run(args, f"parameters/beam_case_{case}.prm", quiet + ["Time/End time=330e-6"],
+    s = run(args, f"parameters/beam_case_{case}.prm", quiet + [f"Time/End time={end:.6e}"],
             f"case_{case}", ranks=2)
     start[case] = s["crack_initiation_time"] if s["crack_initiated"] else math.inf
 print("start times (us): " + ", ".join(f"{k} {v * 1e6:.1f}" for k, v in start.items()))

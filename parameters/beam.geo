@@ -38,7 +38,7 @@
 //
 // Gmsh 4.8.4, 1 thread, coarse_factor 4, notch_width 0.5e-3 (the .prm files'
 // choice; doc/cookbooks/beam.md has the table):
-//   characteristic_length 2.5e-3:   4,962 nodes,  22,246 tets,  1 s
+//   characteristic_length 2.5e-3:   4,962 nodes,  22,246 tets,  0.5 s
 //   characteristic_length 1.15e-3: 39,555 nodes, 207,961 tets,  6 s  (paper: 37,462 / 210,653)
 // notch_tip_size = notch_width instead (the default before 2026-12-14) puts
 // cells of the notch width at the tip: they start the crack sooner and bound
@@ -233,9 +233,9 @@ Field[6].DistMax = grading_distance;
 
 // notch_tip_size (default h) at the tip face, growing to h over 2 h. The
 // face is only notch_width wide, so its cells have one edge of about that
-// length whatever the size: Gmsh keeps them shapely (min quality 0.19 at
-// h = 2.5 mm, 0.21 at 1.15 mm with the 0.5 mm notch, as with the tip cells
-// at the notch width).
+// length whatever the size and the others up to about 2 h: often the
+// worst cells of the mesh, still no slivers (min quality 0.19 at h = 2.5 mm,
+// 0.21 at 1.15 mm with the 0.5 mm notch).
 Field[7] = Distance;
 Field[7].SurfacesList = {notch_tip()};
 Field[7].NumPointsPerCurve = 40;

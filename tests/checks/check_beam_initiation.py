@@ -2,17 +2,19 @@
 paper's mesh size: parameters/beam_case_III.prm with Mesh/Characteristic
 length = 1.15 mm (207,961 cells; the paper: 210,653), 2 ranks, run to 440 us.
 
-- The first over-stretched cell appears by 440 us and not before 330 us, the
+- The first over-stretched cells appear by 440 us and not before 330 us, the
   issue's window about the paper's 363 us (measured: 367.0 us). The start
   time depends on the cells at the notch tip, which are of the mesh size h
   here (doc/validation/beam.md has the study: 462, 422, 398 and 367 us at
   h = 2.5, 2, 1.5 and 1.15 mm; 322 us with 0.5 mm cells at the tip).
-- It appears at the notch tip: that cell touches the tip face (0.5 mm wide
-  at x = 63.5 mm, y = 19.05 mm), so its facet is within the cell's longest
-  edge of it, 2 h (the cells at the tip face have edges up to 2.0 h).
-- The paper's dt = 0.05 us is within 0.9 of the stable estimate at the start
-  (doc/cookbooks/beam.md: the paper ran this mesh at 0.05 us, which cells of
-  the notch width at the tip would not allow).
+- They appear at the notch tip: crack_initiation_position, the centroid of
+  the facets found at the first check, lies within 3 h of the tip face
+  (0.5 mm wide at x = 63.5 mm, y = 19.05 mm): those cells touch the face,
+  cells there have edges up to 2 h (measured: 2.0 h), and 3 h leaves room for
+  a few of them; the supports and the load patch are 50 mm or more away.
+- The paper's dt = 0.05 us is within 0.9 of clbc's stable estimate at the
+  start (doc/cookbooks/beam.md; with cells of the notch width at the tip it
+  is not: 0.9 x 0.048 us).
 """
 from common import arguments, run, check, finish
 
@@ -30,7 +32,7 @@ if s["crack_initiated"]:
     t = s["crack_initiation_time"]
     check(330e-6 <= t <= 440e-6, f"it starts at {t * 1e6:.1f} us, within 330-440 us (paper: 363)")
     x, y, _ = s["crack_initiation_position"]
-    check(abs(x - notch_tip[0]) <= notch_width / 2 + 2 * h and abs(y - notch_tip[1]) <= 2 * h,
+    check(abs(x - notch_tip[0]) <= notch_width / 2 + 3 * h and abs(y - notch_tip[1]) <= 3 * h,
           f"at the notch tip: ({x * 1e3:.2f}, {y * 1e3:.2f}) mm, the tip at (63.5, 19.05) mm")
 dt0 = s["stable_time_step_initial"]
 check(0.9 * dt0 >= 0.05e-6,

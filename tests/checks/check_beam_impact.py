@@ -23,9 +23,10 @@ check_beam_initiation.py):
      2.5 mm and the 1.15 mm mesh alike), so the direction is judged from
      20 mm on, a third of the way to the top face. And the tip is the
      crack's (no facet far from it): between two rows of crack.csv it moves
-     at most c_R dt plus 3 fine cells (7.5 mm; the coarse mesh's largest jump
-     is 6.8 mm, facets appearing a cell or two ahead), so a facet appearing
-     elsewhere, e.g. under the load patch, fails;
+     at most c_R dt plus 4 h (10 mm): a new facet may appear up to two cells
+     ahead of the front, and cells have edges up to 2 h (the largest jump
+     measured is 6.8 mm), so a facet appearing elsewhere, e.g. under the
+     load patch, fails;
    - the mean apparent crack speed is below the paper's 0.35 c_R;
    - the energy balance holds through the fracture (the lattice is
      conservative: cut bonds store their energy, none is lost): residual
@@ -74,8 +75,9 @@ if s3["crack_initiated"]:
     ok = np.isfinite(c["tip_x"]) & np.isfinite(c["tip_y"])
     t, tx, ty = c["time"][ok], c["tip_x"][ok], c["tip_y"][ok]
     jump = (np.hypot(np.diff(tx), np.diff(ty)) - c_r * np.diff(t)) if len(t) > 1 else np.zeros(1)
-    check(jump.max() <= 3 * h,
-          f"the tip moves continuously: at most {jump.max() * 1e3:.1f} mm beyond c_R dt between rows (<= 7.5)")
+    check(jump.max() <= 4 * h,
+          f"the tip moves continuously: at most {jump.max() * 1e3:.1f} mm beyond c_R dt between rows "
+          f"(<= {4 * h * 1e3:.1f})")
     check(np.nanmax(rise) >= 20e-3, f"the tip rises {np.nanmax(rise) * 1e3:.1f} mm above the notch by 600 us (>= 20)")
     v = s3["mean_crack_speed_over_rayleigh"]
     check(0 < v < 0.35, f"mean crack speed {v:.3f} c_R (paper: below 0.35 c_R)")

@@ -6,13 +6,8 @@ with bounds from the set-up (the start time itself at the paper's mesh size:
 check_beam_initiation.py):
 
 1. Case III to 600 us (the prm as it is):
-   - the crack starts at the notch tip: crack_initiation_position, the
-     centroid of the facets found at the first check, lies within 3 h of the
-     tip face (0.5 mm wide at x = 63.5 mm, y = 19.05 mm). The first cells to
-     over-stretch touch the face, and cells there have edges up to 2 h
-     (measured: 1.9 h here, 2.0 h at h = 1.15 mm); 3 h leaves room for a few
-     such cells in the first check, and the other places a crack could start
-     (the supports, the load patch) are 50 mm or more away;
+   - the crack starts at the notch tip, within 3 h of the tip face
+     (beam.check_starts_at_notch_tip says why 3 h);
    - it runs towards the load point (mixed mode), not straight up (mode I):
      it gets 20 mm above the notch by 600 us, and whenever the tip is 20 mm
      or more above it, its direction from the notch tip is nearer the line
@@ -45,29 +40,25 @@ import numpy as np
 
 from common import arguments, run, check, finish
 from dynamics import read_series
+from beam import LOAD_POINT, NOTCH_TIP, check_starts_at_notch_tip
 
 args = arguments()
-notch_tip = (0.0635, 0.01905)
-load_point = (0.1143, 0.0762)
-notch_width = 0.5e-3
 h = 2.5e-3  # the prm's Mesh/Characteristic length
 quiet = ["Output/Write VTU=false"]
 
 s3 = run(args, "parameters/beam_case_III.prm", quiet, "case_III", ranks=2)
 check(s3["crack_initiated"], "Case III: the crack starts by 600 us")
 if s3["crack_initiated"]:
-    x, y, _ = s3["crack_initiation_position"]
-    check(abs(x - notch_tip[0]) <= notch_width / 2 + 3 * h and abs(y - notch_tip[1]) <= 3 * h,
-          f"Case III starts at the notch tip: ({x * 1e3:.2f}, {y * 1e3:.2f}) mm, the tip at (63.5, 19.05) mm")
+    check_starts_at_notch_tip(s3, h)
 
     c = read_series(os.path.join(args.work, "case_III"), "crack.csv")
     c_r = s3["rayleigh_wave_speed"]
-    to_load = math.degrees(math.atan2(load_point[1] - notch_tip[1], load_point[0] - notch_tip[0]))
+    to_load = math.degrees(math.atan2(LOAD_POINT[1] - NOTCH_TIP[1], LOAD_POINT[0] - NOTCH_TIP[0]))
     upper, lower = (to_load + 90) / 2, to_load / 2
-    rise = c["tip_y"] - notch_tip[1]
+    rise = c["tip_y"] - NOTCH_TIP[1]
     far = rise >= 20e-3
     angles = [math.degrees(math.atan2(dy, dx))
-              for dx, dy in zip(c["tip_x"][far] - notch_tip[0], rise[far])]
+              for dx, dy in zip(c["tip_x"][far] - NOTCH_TIP[0], rise[far])]
     check(len(angles) > 0 and all(lower < a < upper for a in angles),
           f"the tip, once 20 mm above the notch, heads for the load point: {len(angles)} rows, "
           f"directions {min(angles, default=float('nan')):.1f}-{max(angles, default=float('nan')):.1f} "

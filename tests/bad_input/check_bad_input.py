@@ -149,6 +149,17 @@ TIMEOUTS = {"summary_not_writable": 60, "regression_file_not_writable": 60}
 
 # name: (files to write {name: text; a name ending in '/' is made a directory},
 #        prm text or None, extra args, expected fragments of stderr)
+def beam_geo_case(variable, message):
+    """beam_case_III.prm with one bad beam.geo variable added to its
+    Geometry parameters: Gmsh's Error() must name beam.geo and the rule."""
+    return ({"beam.prm": Source("parameters/beam_case_III.prm"), "beam.geo": Source("parameters/beam.geo")},
+            None,
+            ["beam.prm", "--set", "Mesh/Geometry parameters=gamma = 0.5; notch_width = 0.5e-3; "
+             "coarse_factor = 4; load_patch_width = 5e-3; support_width = 2e-3; " + variable,
+             "--set", "Time/End time=1e-6"],
+            ["beam.geo", message])
+
+
 CASES = {
     "unknown_entry": ({}, GOOD + "subsection Material\n  set Youngs modulus = 1e9\nend\n", [],
                       ["Youngs modulus", "Line <9>", "input.prm"]),
@@ -166,12 +177,9 @@ CASES = {
                           GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = garbage.msh"), [], ["garbage.msh"]),
     "broken_geo_file": ({"broken.geo": "Box(1) = {0, 0, 0, 1, 1;\n"},
                         GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = broken.geo"), [], ["broken.geo"]),
-    "beam_geo_bad_round_tip": ({"beam.prm": Source("parameters/beam_case_III.prm"),
-                                "beam.geo": Source("parameters/beam.geo")}, None,
-                               ["beam.prm", "--set", "Mesh/Geometry parameters=gamma = 0.5; notch_width = 0.5e-3; "
-                                "coarse_factor = 4; load_patch_width = 5e-3; support_width = 2e-3; notch_round_tip = 2",
-                                "--set", "Time/End time=1e-6"],
-                               ["beam.geo", "notch_round_tip must be 0 (flat tip) or 1 (round tip), got 2"]),
+    "beam_geo_bad_round_tip": beam_geo_case("notch_round_tip = 2",
+                                            "notch_round_tip must be 0 (flat tip) or 1 (round tip), got 2"),
+    "beam_geo_bad_notch_tip_size": beam_geo_case("notch_tip_size = 0", "notch_tip_size must be > 0"),
     "degenerate_cell": ({"flat.msh": DEGENERATE},
                         GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = flat.msh"), [],
                         ["flat.msh", "1 of 2 cells", "degenerate", "Degenerate cell tolerance"]),

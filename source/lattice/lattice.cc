@@ -3,6 +3,8 @@
 #include <deal.II/base/mpi.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <cstdint>
 #include <map>
 
@@ -237,6 +239,14 @@ namespace clbc::lattice
     return compute_energy ?
              Utilities::MPI::sum(energy, dof_layout.communicator()) :
              0.;
+  }
+
+  double
+  Lattice::take_watch_margin()
+  {
+    const double m       = scratch.watch_margin;
+    scratch.watch_margin = std::numeric_limits<double>::infinity();
+    return m;
   }
 
   DistributedVector

@@ -7,6 +7,8 @@
 #include <clbc/problems/checkpoint.h>
 #include <clbc/problems/dynamic_fracture.h>
 #include <clbc/solvers/explicit_solver.h>
+#include <clbc/solvers/stability_watch.h>
+#include <clbc/model/stable_time_step.h>
 
 #include <deal.II/base/mpi.h>
 
@@ -165,6 +167,24 @@ namespace clbc::problems
       }
     else
       dt = start_time_step(solver, tp, log, initial, n_steps_total);
+    // the stable-step watch, its sensitivity the largest of the potentials'
+    double sensitivity = 0.;
+    std::visit(
+      [&](const auto &pots) {
+        for (const auto &p : pots)
+          sensitivity = std::max(sensitivity, model::compression_sensitivity(p));
+      },
+      sim.lattice->potentials());
+    solvers::StabilityWatch watch(tp, sensitivity, prm.output.verbosity, log);
+    if (restarting)
+      watch.start(solver,
+                  solvers::WatchState{restored.run.dt,
+                                      restored.run.dt_nominal,
+                                      restored.run.min_dt,
+                                      restored.run.n_reductions,
+                                      restored.run.warned_dt});
+    else
+      watch.start(solver, initial, dt);
     const double n_cells = sim.mesh_info.n_cells;
     log << "  time step " << dt << " s (stable estimate " << initial.dt
         << " s), " << n_steps_total << " steps to " << tp.end_time << " s"
@@ -347,14 +367,11 @@ namespace clbc::problems
     const unsigned int check  = prm.fracture.check_interval;
     const unsigned int vtu_steps =
       prm.output.output_time_interval > 0. ? 0 : prm.output.vtu_interval;
-    const double dt_nominal       = restarting ? restored.run.dt_nominal : dt;
-    double       min_dt           = restarting ? restored.run.min_dt : dt;
-    unsigned int n_reductions     = restored.run.n_reductions;
+    const double dt_nominal       = watch.state().dt_nominal;
     double       next_output_time = restarting ? restored.run.next_output_time :
                                                  prm.output.output_time_interval;
     std::string  stop_reason;
     unsigned int last_series_step         = restored.run.last_series_step;
-    bool         warned_dt                = restored.run.warned_dt;
     double       fracture_s               = 0.;
     output_time                           = 0.; // of the loop only
     const auto         loop_start         = Clock::now();
@@ -378,11 +395,14 @@ namespace clbc::problems
     auto            write_checkpoint = [&]() {
       const auto     t0 = Clock::now();
       CheckpointData d;
+      // the trip lengths from this state, as the restart will set them
+      watch.rearm(solver);
+      const auto &w = watch.state();
       d.solver  = solver.state();
       d.tracker = tracker.state();
-      d.run     = {dt,
-                   dt_nominal,
-                   min_dt,
+      d.run     = {w.dt,
+                   w.dt_nominal,
+                   w.min_dt,
                    initial.dt,
                    K0,
                    U0,
@@ -391,11 +411,11 @@ namespace clbc::problems
                    max_work,
                    last_crack_row_area,
                    next_output_time,
-                   n_reductions,
+                   w.n_reductions,
                    n_outputs,
                    last_output_step,
                    last_series_step,
-                   warned_dt};
+                   w.warned_dt};
       for (const io::CsvSeries *c : {&energy_csv, &crack_csv, &probe_csv})
         d.series.push_back({c->column_names(), c->all_rows()});
       if (vtu) // (a background write finished: its step recorded)
@@ -416,75 +436,42 @@ namespace clbc::problems
     while (solver.time() < t_end * (1. - 1e-12))
       {
         // the last step ends exactly at the end time
+        const double dt        = watch.time_step();
         const double remaining = t_end - solver.time();
         const bool   last      = remaining <= dt * (1. + 1e-9);
-        solver.set_time_step(last ? remaining : dt);
         const unsigned int next = solver.step_number() + 1;
         const bool is_series = next % series == 0 || last;
         const bool is_output =
           last || (prm.output.write_vtu && (vtu_steps > 0 ?
                      next % vtu_steps == 0 :
-                     solver.time() + solver.time_step() >=
+                     solver.time() + (last ? remaining : dt) >=
                        next_output_time * (1. - 1e-12)));
+        solver.keep_state();
+        solver.set_time_step(last ? remaining : dt);
         solver.step(is_series || is_output);
         const unsigned int step = solver.step_number();
         const double       t    = solver.time();
 
         if (!solver.state_is_finite())
           {
-            stop_reason = "a force became NaN or infinite at step " +
+            solver.roll_back();
+            stop_reason = "a force, velocity or the external work became NaN "
+                          "or infinite at step " +
                           std::to_string(step) + ", t = " +
                           fixed_format("%.6e", t) +
-                          " s: the state of that step is not written; reduce "
-                          "'Time/Time step'";
+                          " s: the state of that step is not written (the last "
+                          "state is step " +
+                          std::to_string(solver.step_number()) +
+                          "); reduce 'Time/Time step'";
             break;
           }
-        if (step % tp.check_interval == 0)
+        const solvers::StepVerdict verdict = watch.check(solver);
+        if (verdict == solvers::StepVerdict::retry)
+          continue;
+        if (verdict == solvers::StepVerdict::stop)
           {
-            const auto s = solver.stable_time_step();
-            std::ostringstream where;
-            where << "set by the cell at " << describe_point(s.worst_cell)
-                  << ", material id " << s.worst_material;
-            if (dt > s.dt && !tp.allow_unstable)
-              {
-                if (!tp.adapt || !(s.dt > 1e-6 * dt_nominal))
-                  {
-                    stop_reason =
-                      "at step " + std::to_string(step) + ", t = " +
-                      fixed_format("%.6e", t) + " s, the stable time step fell to " +
-                      fixed_format("%.4e", s.dt) + " s (time step " +
-                      fixed_format("%.4e", dt) + " s), " + where.str() +
-                      " (bonds stiffen steeply in compression); stopped before "
-                      "the state can blow up" +
-                      (tp.adapt ? std::string(": the step would have to shrink "
-                                              "a millionfold") :
-                                  std::string("; reduce 'Time/Time step' or "
-                                              "set 'Time/Adapt time step'"));
-                    break;
-                  }
-                const double reduced = tp.safety_factor * s.dt;
-                if (n_reductions == 0 || prm.output.verbosity >= 2)
-                  log << "  step " << step << ", t = " << t
-                    << " s: the stable time step fell to " << s.dt << " s, "
-                    << where.str() << "; time step " << dt << " -> " << reduced
-                    << " s" << (n_reductions == 0 && prm.output.verbosity < 2 ?
-                                  " (further changes: Output/Verbosity = 2)" :
-                                  "")
-                    << std::endl;
-                dt = reduced;
-                ++n_reductions;
-                min_dt = std::min(min_dt, dt);
-              }
-            else if (dt < dt_nominal && tp.safety_factor * s.dt > 1.5 * dt)
-              dt = std::min(dt_nominal, 0.8 * tp.safety_factor * s.dt);
-            else if (dt > 0.97 * s.dt && !warned_dt)
-              {
-                log << "  warning: at step " << step << ", t = " << t
-                    << " s, the time step " << dt
-                    << " s is within 3 % of the stable estimate " << s.dt
-                    << " s, " << where.str() << std::endl;
-                warned_dt = true;
-              }
+            stop_reason = watch.stop_reason();
+            break;
           }
         if (step % check == 0 || is_series || is_output)
           {
@@ -538,7 +525,7 @@ namespace clbc::problems
                 << std::setw(12) << std::setprecision(4) << rate * n_cells
                 << "   " << std::setw(14) << std::setprecision(4)
                 << tracker.area() << "   " << std::setprecision(3) << eta
-                << " s" << (dt < dt_nominal ? "  (dt " + fixed_format("%.3g", dt) + " s)" : std::string())
+                << " s" << (watch.time_step() < dt_nominal ? "  (dt " + fixed_format("%.3g", watch.time_step()) + " s)" : std::string())
                 << std::endl;
             const auto t0 = Clock::now();
             energy_csv.write(comm);
@@ -630,8 +617,13 @@ namespace clbc::problems
     const double       n_ranks = Utilities::MPI::n_mpi_processes(comm);
     const auto        &tm      = solver.timings();
     results["time_step"]                 = dt_nominal;
-    results["min_time_step"]             = min_dt;
-    results["n_time_step_reductions"]    = n_reductions;
+    results["min_time_step"]             = watch.state().min_dt;
+    results["final_time_step"]           = watch.time_step();
+    results["n_time_step_reductions"]    = watch.state().n_reductions;
+    results["n_stability_checks"]        = watch.n_full_checks;
+    results["n_stability_trips"]         = watch.n_trips;
+    results["n_steps_rolled_back"]       = watch.n_rollbacks;
+    results["n_stability_backstop_finds"] = watch.n_backstop_finds;
     results["stable_time_step_initial"]  = initial.dt;
     results["n_time_steps"]              = steps;
     results["end_time"]                  = tp.end_time;

@@ -144,12 +144,15 @@ namespace clbc::solvers
         work_force[k] = F;
         work_u[k]     = ul;
       }
-    double                   sum      = 0.;
+    // a sum is finite only if every term is: accelerations, velocities (v
+    // of the half step, finite if the whole step's are) and the work
+    double                   sum      = work_local;
     const std::vector<bool> &held_dof = loads.is_prescribed();
+    const double *const      vv       = v.begin();
     for (unsigned int l = 0; l < n_owned; ++l)
       {
         a[l] = held_dof[l] ? 0. : fl[l] * inv_mass[l];
-        sum += a[l];
+        sum += a[l] + vv[l];
       }
     for (unsigned int k = held.size(); k < work_dofs.size(); ++k)
       {
@@ -157,9 +160,39 @@ namespace clbc::solvers
         a[l] += work_force[k] * inv_mass[l];
         sum += a[l];
       }
-    // one collective flag per step: every rank stops at the same step
-    finite = Utilities::MPI::min(std::isfinite(sum) ? 1 : 0,
-                                 lat.layout().communicator()) == 1;
+    // One collective per step, a minimum of two: the finite flag (every rank
+    // stops at the same step) and the stability watch's margin (NaN as
+    // -inf: a minimum would drop it).
+    const double m  = lat.take_watch_margin();
+    double       r[2] = {std::isfinite(sum) ? 1. : 0.,
+                         std::isnan(m) ? -std::numeric_limits<double>::infinity() : m};
+    MPI_Allreduce(MPI_IN_PLACE, r, 2, MPI_DOUBLE, MPI_MIN, lat.layout().communicator());
+    finite = r[0] == 1.;
+    margin = r[1];
+  }
+
+  void
+  ExplicitSolver::keep_state()
+  {
+    ScopedTimer timer{time_spent.update};
+    kept.u.assign(u.begin(), u.begin() + n_owned);
+    kept.v.assign(v.begin(), v.begin() + n_owned);
+    kept.a            = a;
+    kept.work_u       = work_u;
+    kept.work_force   = work_force;
+    kept.work_local   = work_local;
+    kept.energy_local = energy_local;
+    kept.dt           = dt;
+    kept.t            = t;
+    kept.n_steps      = n_steps;
+  }
+
+  void
+  ExplicitSolver::roll_back()
+  {
+    AssertThrow(kept.u.size() == n_owned,
+                ExcMessage("ExplicitSolver::roll_back without keep_state"));
+    set_state(kept);
   }
 
   void
@@ -264,36 +297,48 @@ namespace clbc::solvers
     return Utilities::MPI::sum(work_local, lat.layout().communicator());
   }
 
+  double
+  ExplicitSolver::cell_omega2(const unsigned int c) const
+  {
+    const auto &A = lat.arrays();
+    double      xc[12], il[6];
+    A.gather_cell(c, x.data(), xc, il);
+    const double bound = std::visit(
+      [&](const auto &pots) {
+        return model::cell_stiffness_bound(pots[A.cell_group[c]],
+                                           xc,
+                                           il,
+                                           &A.cell_c0[12 * c],
+                                           A.cell_a[c],
+                                           A.cell_b[c]);
+      },
+      lat.potentials());
+    const double w = bound / lat.cell_particle_mass()[c];
+    return std::isnan(w) ? std::numeric_limits<double>::infinity() : w;
+  }
+
   StableStep
   ExplicitSolver::stable_time_step()
   {
-    ScopedTimer  timer{time_spent.stability};
-    const auto  &A     = lat.arrays();
+    ScopedTimer        timer{time_spent.stability};
+    const unsigned int n_cells = lat.arrays().n_cells();
+    cell_w2.resize(n_cells);
     double       w2    = 0.;
     unsigned int worst = 0;
-    std::visit(
-      [&](const auto &pots) {
-        for (unsigned int c = 0; c < A.n_cells(); ++c)
-          {
-            double xc[12], il[6];
-            A.gather_cell(c, x.data(), xc, il);
-            const double bound =
-              model::cell_stiffness_bound(pots[A.cell_group[c]],
-                                          xc,
-                                          il,
-                                          &A.cell_c0[12 * c],
-                                          A.cell_a[c],
-                                          A.cell_b[c]);
-            const double w = bound / lat.cell_particle_mass()[c];
-            if (!(w <= w2)) // NaN or larger
-              {
-                w2 =
-                  std::isnan(w) ? std::numeric_limits<double>::infinity() : w;
-                worst = c;
-              }
-          }
-      },
-      lat.potentials());
+    for (unsigned int c = 0; c < n_cells; ++c)
+      {
+        cell_w2[c] = cell_omega2(c);
+        if (!(cell_w2[c] <= w2)) // NaN or larger
+          w2 = cell_w2[c], worst = c;
+      }
+    return reduce_stable_step(w2, worst);
+  }
+
+  StableStep
+  ExplicitSolver::reduce_stable_step(const double       w2,
+                                     const unsigned int worst) const
+  {
+    const auto  &A = lat.arrays();
     StableStep   s;
     const double local_dt =
       w2 > 0. ? 2. / std::sqrt(w2) : std::numeric_limits<double>::max();
@@ -314,5 +359,112 @@ namespace clbc::solvers
     s.worst_cell     = Point<3>(where[0], where[1], where[2]);
     s.worst_material = static_cast<unsigned int>(where[3]);
     return s;
+  }
+
+  namespace
+  {
+    double
+    edge_rt(const model::TetLattice &A, const double *x, const unsigned int e)
+    {
+      const double *x0 = x + A.edge_offset[0][e], *x1 = x + A.edge_offset[1][e];
+      const double  d0 = x1[0] - x0[0], d1 = x1[1] - x0[1], d2 = x1[2] - x0[2];
+      return std::sqrt(d0 * d0 + d1 * d1 + d2 * d2) * A.edge_inv_l0[e];
+    }
+
+    // ln(allowed / w2) / S: how far an edge may move while the bound of its
+    // cells (at most w2 now) stays below the allowed one; 0 where it is not
+    // below
+    double
+    window_halfwidth(const double allowed, const double w2, const double S)
+    {
+      return w2 < allowed ? std::log(allowed / w2) / S : 0.;
+    }
+  } // namespace
+
+  void
+  ExplicitSolver::arm_watch(const double omega2_allowed, const double S)
+  {
+    ScopedTimer timer{time_spent.stability};
+    if (!(omega2_allowed > 0.))
+      {
+        lat.disarm_watch();
+        return;
+      }
+    const auto        &A       = lat.arrays();
+    const unsigned int n_cells = A.n_cells();
+    AssertThrow(cell_w2.size() == n_cells,
+                ExcMessage("arm_watch() needs the bounds of stable_time_step()"));
+    edge_w2.assign(A.n_edges(), 0.);
+    for (unsigned int c = 0; c < n_cells; ++c)
+      for (int k = 0; k < 6; ++k)
+        {
+          double &w = edge_w2[A.cell_edges[6 * c + k]];
+          w         = std::max(w, cell_w2[c]);
+        }
+    lat.arm_watch();
+    for (unsigned int e = 0; e < A.n_edges(); ++e)
+      {
+        const double rt = edge_rt(A, x.data(), e);
+        const double d  = window_halfwidth(omega2_allowed, edge_w2[e], S);
+        lat.set_watch_window(e, rt - d, rt + d);
+      }
+    edge_out.assign(A.n_edges(), 0);
+    checked.reserve(n_cells);
+  }
+
+  StableStep
+  ExplicitSolver::recheck_watch(const double omega2_allowed, const double S)
+  {
+    ScopedTimer        timer{time_spent.stability};
+    const auto        &A       = lat.arrays();
+    const unsigned int n_cells = A.n_cells();
+    double             w2      = 0.;
+    unsigned int       worst   = 0;
+    if (lat.watch_armed())
+      {
+        // the edges out of their windows (NaN: out)
+        for (unsigned int e = 0; e < A.n_edges(); ++e)
+          {
+            const double rt = edge_rt(A, x.data(), e);
+            edge_out[e] =
+              !(rt >= lat.watch_window_lo(e) && rt <= lat.watch_window_hi(e));
+          }
+        // every cell holding one: a new bound; the largest per edge only
+        // grows (the cells not checked keep theirs)
+        checked.clear();
+        for (unsigned int c = 0; c < n_cells; ++c)
+          {
+            const int *ce = &A.cell_edges[6 * c];
+            if (edge_out[ce[0]] | edge_out[ce[1]] | edge_out[ce[2]] |
+                edge_out[ce[3]] | edge_out[ce[4]] | edge_out[ce[5]])
+              {
+                cell_w2[c] = cell_omega2(c);
+                checked.push_back(c);
+                if (!(cell_w2[c] <= w2))
+                  w2 = cell_w2[c], worst = c;
+                for (int k = 0; k < 6; ++k)
+                  edge_w2[ce[k]] = std::max(edge_w2[ce[k]], cell_w2[c]);
+              }
+          }
+        cells_rechecked += checked.size();
+        // Windows: an edge that left its window had all its cells checked
+        // now, so its window is centred on it again; the other edges of the
+        // checked cells keep what their other cells' checks allowed,
+        // narrowed to what the new check allows.
+        for (const unsigned int c : checked)
+          for (int k = 0; k < 6; ++k)
+            {
+              const unsigned int e  = A.cell_edges[6 * c + k];
+              const double       rt = edge_rt(A, x.data(), e);
+              const double d = window_halfwidth(omega2_allowed, edge_w2[e], S);
+              if (edge_out[e] == 1)
+                lat.set_watch_window(e, rt - d, rt + d);
+              else
+                lat.set_watch_window(e,
+                                     std::max(lat.watch_window_lo(e), rt - d),
+                                     std::min(lat.watch_window_hi(e), rt + d));
+            }
+      }
+    return reduce_stable_step(w2, worst);
   }
 } // namespace clbc::solvers

@@ -640,6 +640,50 @@ TEST(ForceLoop, StagedEvaluationMatchesOneStage)
     }
 }
 
+// The stability watch's margin from the edge passes (width-wide and the
+// scalar tail): min over edges of delta - |rt - rt_ref| against a plain loop,
+// forces unchanged by the watch, NaN kept, +inf when disarmed.
+TEST(ForceLoop, WatchMarginMatchesPlainLoop)
+{
+  const std::vector<NonlinearSW> pots{NonlinearSW({12., 6., 1.0114, 0.8})};
+  Case s = make_case(pots, {50e9}, {0.2}, std::numeric_limits<double>::infinity());
+  TetLattice        &lat = s.lat;
+  const std::vector<double> x0 = deformed(s.X, -2e-4, 1e-4, 1e-7);
+  const std::vector<double> x1 = deformed(s.X, -3e-4, 2e-4, 3e-7);
+  const auto rt_of = [&](const std::vector<double> &x, const unsigned e) {
+    double L2 = 0.;
+    for (int k = 0; k < 3; ++k)
+      {
+        const double d = x[lat.edge_offset[1][e] + k] - x[lat.edge_offset[0][e] + k];
+        L2 += d * d;
+      }
+    return std::sqrt(L2) * lat.edge_inv_l0[e];
+  };
+  std::vector<double> f0(x0.size(), 0.), f1(x0.size(), 0.);
+  EdgeScratch         scratch;
+  add_internal_forces<NonlinearSW, false>(pots.data(), lat, x1.data(), f0.data(), scratch);
+  EXPECT_EQ(scratch.watch_margin, std::numeric_limits<double>::infinity());
+
+  lat.edge_watch_rt.resize(lat.n_edges());
+  for (unsigned e = 0; e < lat.n_edges(); ++e)
+    lat.edge_watch_rt[e] = rt_of(x0, e);
+  lat.watch_delta = 1e-4;
+  double expected = std::numeric_limits<double>::infinity();
+  for (unsigned e = 0; e < lat.n_edges(); ++e)
+    expected = std::min(expected, lat.watch_delta - std::abs(rt_of(x1, e) - lat.edge_watch_rt[e]));
+  ASSERT_GT(lat.n_edges() % simd::width, 0u) << "the case must have a scalar tail";
+  add_internal_forces<NonlinearSW, false>(pots.data(), lat, x1.data(), f1.data(), scratch);
+  EXPECT_NEAR(scratch.watch_margin, expected, 1e-15);
+  EXPECT_LT(scratch.watch_margin, lat.watch_delta);
+  EXPECT_EQ(f0, f1);
+
+  std::vector<double> xn = x1;
+  xn[3 * s.cells[7] + 1] = std::numeric_limits<double>::quiet_NaN();
+  scratch.watch_margin = std::numeric_limits<double>::infinity();
+  add_internal_forces<NonlinearSW, false>(pots.data(), lat, xn.data(), f1.data(), scratch);
+  EXPECT_TRUE(std::isnan(scratch.watch_margin));
+}
+
 TEST(Simd, RecordsRoundTrip)
 {
   // load_records() and store_records() at this build's width: lane l's

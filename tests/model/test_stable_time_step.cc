@@ -670,3 +670,80 @@ TEST(StableTimeStep, CentralDifferencesOnOneFreeCell)
       EXPECT_GT(run(1.02 * dt_exact, 500), 1e-9);
     }
 }
+
+// The stability watch's claim (solvers/stability_watch.h): from a state
+// whose bound was checked, as long as no bond's reduced length has moved by
+// more than delta, the cell's bound has grown at most by exp(S delta), S =
+// compression_sensitivity(). Random cells, base states from 1 % compression
+// to past the cut-off, random moves of the particles from 1e-6 to 2e-3 of the
+// cell size.
+TEST(StableTimeStep, CompressionSensitivityBoundsTheGrowth)
+{
+  for (const double nu : {0.05, 0.2, 0.25, 0.3})
+    {
+      const NonlinearSW pot({12., 6., 1.0114, 0.8});
+      const double      S = compression_sensitivity(pot);
+      // G^2 = exp(2 gamma / (rt - r0) ...): 2 gamma / (r0 - 1)^2 = 1.2e4 at rest
+      EXPECT_GT(S, 1.2e4);
+      double worst = 0.; // largest ln(growth) / (S delta) seen
+      std::mt19937 rng(41);
+      for (const auto &shape : reference_shapes())
+        {
+          const Cell   c      = make_cell(pot, shape.first, shape.second.data(), nu);
+          for (const auto &st : states(0.0114))
+            {
+              double x0[12];
+              deform(c.X, st.H, st.noise, st.seed, x0);
+              const double b0 = bound(pot, c, x0);
+              if (!(b0 > 0.) || !std::isfinite(b0))
+                continue;
+              double rt0[6];
+              for (int e = 0; e < 6; ++e)
+                {
+                  const int i = internal::tet_edge_vertices[e][0],
+                            j = internal::tet_edge_vertices[e][1];
+                  double    L2 = 0.;
+                  for (int k = 0; k < 3; ++k)
+                    L2 += (x0[3 * j + k] - x0[3 * i + k]) *
+                          (x0[3 * j + k] - x0[3 * i + k]);
+                  rt0[e] = std::sqrt(L2) * c.inv_l0[e];
+                }
+              for (const double move : {1e-6, 1e-5, 1e-4, 5e-4, 2e-3})
+                for (int trial = 0; trial < 20; ++trial)
+                  {
+                    std::uniform_real_distribution<double> u(-move * 1e-3,
+                                                             move * 1e-3);
+                    double x[12];
+                    for (int k = 0; k < 12; ++k)
+                      x[k] = x0[k] + u(rng);
+                    // delta: the largest move of a bond's rt
+                    double delta = 0.;
+                    for (int e = 0; e < 6; ++e)
+                      {
+                        const int i = internal::tet_edge_vertices[e][0],
+                                  j = internal::tet_edge_vertices[e][1];
+                        double    L2 = 0.;
+                        for (int k = 0; k < 3; ++k)
+                          L2 += (x[3 * j + k] - x[3 * i + k]) *
+                                (x[3 * j + k] - x[3 * i + k]);
+                        delta = std::max(delta,
+                                         std::abs(rt0[e] - std::sqrt(L2) *
+                                                             c.inv_l0[e]));
+                      }
+                    const double growth = bound(pot, c, x) / b0;
+                    if (growth <= 1.)
+                      continue;
+                    worst = std::max(worst, std::log(growth) / (S * delta));
+                    EXPECT_LE(std::log(growth), S * delta)
+                      << shape.first << ", " << st.name << ", nu " << nu
+                      << ", move " << move << ", delta " << delta;
+                  }
+            }
+        }
+      std::printf("  nu = %.2f: S = %.4g, largest ln(growth) / (S delta) "
+                  "%.3f\n",
+                  nu,
+                  S,
+                  worst);
+    }
+}

@@ -138,6 +138,50 @@ namespace clbc::lattice
     DistributedVector
     lumped_mass() const;
 
+    /// The stability watch's per-edge windows of rt = L / l0
+    /// (model::TetLattice::edge_watch_lo, edge_watch_hi; solvers::
+    /// StabilityWatch): the force passes keep the smallest margin of an edge
+    /// to its window. disarm_watch() empties them.
+    void
+    arm_watch()
+    {
+      lat.edge_watch_lo.resize(lat.n_edges());
+      lat.edge_watch_hi.resize(lat.n_edges());
+    }
+    void
+    disarm_watch()
+    {
+      lat.edge_watch_lo.clear();
+      lat.edge_watch_hi.clear();
+    }
+    bool
+    watch_armed() const
+    {
+      return !lat.edge_watch_lo.empty();
+    }
+    void
+    set_watch_window(const unsigned int edge, const double lo, const double hi)
+    {
+      lat.edge_watch_lo[edge] = lo;
+      lat.edge_watch_hi[edge] = hi;
+    }
+    double
+    watch_window_lo(const unsigned int edge) const
+    {
+      return lat.edge_watch_lo[edge];
+    }
+    double
+    watch_window_hi(const unsigned int edge) const
+    {
+      return lat.edge_watch_hi[edge];
+    }
+
+    /// The smallest margin of an edge to its window over the edges evaluated
+    /// since the last call (this rank; +inf if none or disarmed, NaN if a
+    /// length was NaN), and a reset.
+    double
+    take_watch_margin();
+
   private:
     const DofLayout               &dof_layout;
     Potentials                     pots;

@@ -31,6 +31,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -55,6 +56,12 @@ namespace clbc::model
     hot_vector<int>           edge_offset[2];
     hot_vector<double>        edge_inv_l0; ///< 1 / reference length
     std::vector<double>       edge_a; ///< sum of its group's holding cells' a
+    /// The stability watch (solvers::StabilityWatch): per edge the window
+    /// [lo, hi] of reduced lengths rt = L / l0 within which the cells holding
+    /// it need no new full stiffness bound; empty: no watch. The edge passes
+    /// keep min over their edges of min(rt - lo, hi - rt) in
+    /// EdgeScratch::watch_margin (NaN once an rt is NaN).
+    hot_vector<double> edge_watch_lo, edge_watch_hi;
     std::vector<unsigned int> group_edge_begin; ///< n_groups() + 1 offsets
     /// Per group: its edges with a ghost node (see build()) are the last,
     /// [group_edge_split[g], group_edge_begin[g + 1]).
@@ -261,6 +268,11 @@ namespace clbc::model
       double v[4];
     };
     hot_vector<NodeForce> node_force;
+
+    /// min of min(rt - edge_watch_lo, edge_watch_hi - rt) (TetLattice) over
+    /// the edges evaluated since it was last reset (+inf), NaN if an rt was
+    /// NaN.
+    double watch_margin = std::numeric_limits<double>::infinity();
 
     void
     resize(const unsigned int n_record_slots, const unsigned int n_nodes)
@@ -491,6 +503,12 @@ namespace clbc::model
       const int *const o1    = lat.edge_offset[1].data() + e0;
       const double *const il = lat.edge_inv_l0.data() + e0;
       EdgeScratch::Block &B  = scratch.soa;
+      const bool          watch = !lat.edge_watch_lo.empty();
+      const double *const watch_lo = watch ? lat.edge_watch_lo.data() + e0 : nullptr;
+      const double *const watch_hi = watch ? lat.edge_watch_hi.data() + e0 : nullptr;
+      vdouble             margin;
+      for (int l = 0; l < static_cast<int>(W); ++l)
+        margin[l] = std::numeric_limits<double>::infinity();
       // Pass 1: geometry, simd::width edges at a time (positions gathered,
       // one vector square root), the rest one by one.
       unsigned int j = 0;
@@ -506,7 +524,16 @@ namespace clbc::model
           simd::store(B.d1 + j, d1);
           simd::store(B.d2 + j, d2);
           simd::store(B.L2 + j, L2);
-          simd::store(B.rt + j, simd::sqrt(L2) * simd::load(il + j));
+          const vdouble rt = simd::sqrt(L2) * simd::load(il + j);
+          simd::store(B.rt + j, rt);
+          if (watch)
+            {
+              // NaN sticks: a lane once NaN keeps it
+              const vdouble lo = rt - simd::load(watch_lo + j);
+              const vdouble hi = simd::load(watch_hi + j) - rt;
+              const vdouble m  = lo < hi ? lo : hi;
+              margin = ((m < margin) | (m != m)) ? m : margin;
+            }
         }
       for (; j < n; ++j)
         {
@@ -516,6 +543,24 @@ namespace clbc::model
           B.d2[j] = x1[2] - x0[2];
           B.L2[j] = B.d0[j] * B.d0[j] + B.d1[j] * B.d1[j] + B.d2[j] * B.d2[j];
           B.rt[j] = std::sqrt(B.L2[j]) * il[j];
+        }
+      if (watch)
+        {
+          double m = scratch.watch_margin;
+          for (int l = 0; l < static_cast<int>(W); ++l)
+            if (margin[l] < m || margin[l] != margin[l])
+              m = margin[l];
+          for (unsigned int k = j - (n % W); k < n; ++k)
+            {
+              const double d =
+                std::min(B.rt[k] - watch_lo[k], watch_hi[k] - B.rt[k]);
+              if (d < m || d != d)
+                m = d;
+            }
+          // once NaN, the margin stays NaN until reset
+          scratch.watch_margin = scratch.watch_margin != scratch.watch_margin ?
+                                   scratch.watch_margin :
+                                   m;
         }
       // Pass 2: the potential's exponentials, vectorised.
       potential.edge_terms_batch(B.rt, n, B.dP, B.G, B.dG);

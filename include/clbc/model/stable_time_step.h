@@ -442,6 +442,45 @@ namespace clbc::model
     return std::max(rho_P, rho_Q);
   }
 
+  /// The stability watch's sensitivity S of a potential (1 per unit rt): an
+  /// estimate from above of |d ln(cell_stiffness_bound) / d rt| for a bond
+  /// near its reference length. The bound is made of the radial factors
+  /// P'', G^2, G dG, dG^2 and G d2G (and |P'| / rt, zero at rest, small
+  /// beside P''); each behaves like exp(c / (rt - r0)) times powers, whose
+  /// log-slope c / (r0 - rt)^2 falls in compression and rises in tension
+  /// (where the factors themselves fall). Taken: the steepest log-slope of
+  /// the factors at rest and at 0.1 % and 1 % compression, tripled for what
+  /// the cosines add as the angles change with the lengths (F'(c) dG, zero
+  /// at rest). Checked against the bound itself on random cells and states
+  /// (tests/model/test_stable_time_step.cc), not proven. At least 10: with
+  /// constant curvature only the cosines' geometry changes the bound.
+  template <class Potential>
+  double
+  compression_sensitivity(const Potential &potential)
+  {
+    const internal::BondCurvatureEvaluator<Potential> eval(potential);
+    const auto factors = [&](const double rt, double f[5]) {
+      const internal::BondCurvature b = eval(rt);
+      f[0] = std::abs(b.d2P);
+      f[1] = b.G * b.G;
+      f[2] = b.G * std::abs(b.dG);
+      f[3] = b.dG * b.dG;
+      f[4] = b.G * std::abs(b.d2G);
+    };
+    double       S = 10.;
+    const double h = 1e-7;
+    for (const double rt : {1., 0.999, 0.99})
+      {
+        double f[5], g[5];
+        factors(rt, f);
+        factors(rt - h, g);
+        for (int k = 0; k < 5; ++k)
+          if (f[k] > 0. && g[k] > 0.)
+            S = std::max(S, 3. * std::abs(std::log(g[k] / f[k])) / h);
+      }
+    return S;
+  }
+
   /// dt_crit = 2 / omega with omega^2 = stiffness_bound / cell_mass, for the
   /// bound of one cell and the mass it lumps to each of its particles
   /// (rho V / 4: the cell's own share, not the assembled nodal mass, which the

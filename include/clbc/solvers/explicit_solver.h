@@ -15,6 +15,7 @@
 
 #include <deal.II/base/point.h>
 
+#include <limits>
 #include <vector>
 
 namespace clbc::solvers
@@ -126,8 +127,9 @@ namespace clbc::solvers
     double
     external_work() const;
 
-    /// False when a force of the last step was NaN or infinite on any rank
-    /// (collective, checked every step).
+    /// False when an acceleration, velocity or the external work of the last
+    /// step was NaN or infinite on any rank (checked every step, in the
+    /// step's one collective).
     bool
     state_is_finite() const
     {
@@ -138,6 +140,45 @@ namespace clbc::solvers
     /// with omega_max^2 <= max over cells of (stiffness bound / particle mass).
     StableStep
     stable_time_step();
+
+    /// Saves the current state in buffers of the solver (no allocation
+    /// after the first call), for roll_back().
+    void
+    keep_state();
+    /// Returns to the state of the last keep_state() (its time step
+    /// included).
+    void
+    roll_back();
+
+    /// Arms the stability watch's per-step test from the cell bounds of the
+    /// last stable_time_step() (at the current state): each edge's window is
+    /// its current rt +- delta, delta = ln(omega2_allowed / omega2 of its
+    /// cells) / S, so that (by S) no cell's bound can pass omega2_allowed
+    /// (1/s^2) while its edges stay in their windows. omega2_allowed <= 0
+    /// disarms.
+    void
+    arm_watch(double omega2_allowed, double sensitivity);
+    /// After a step that tripped the test: the bounds of the cells holding an
+    /// edge out of its window (this rank's cells; collective), their
+    /// windows set again from the current state (those of their other edges
+    /// narrowed to what both the old and the new check allow). Returns the
+    /// step of the cells checked (+inf if none on any rank), with where.
+    StableStep
+    recheck_watch(double omega2_allowed, double sensitivity);
+    /// Cells whose bound recheck_watch() evaluated, over all calls (this
+    /// rank).
+    unsigned long long
+    n_cells_rechecked() const
+    {
+      return cells_rechecked;
+    }
+    /// The smallest margin of a bond to its window over all ranks at the
+    /// last step (< 0: tripped; NaN: a length was not finite; +inf: disarmed).
+    double
+    watch_margin() const
+    {
+      return margin;
+    }
 
     ExplicitState
     state() const;
@@ -174,6 +215,22 @@ namespace clbc::solvers
     double                    t       = 0.;
     unsigned int              n_steps = 0;
     bool                      finite  = true;
+    double                    margin  = std::numeric_limits<double>::infinity();
+    ExplicitState             kept; // keep_state()
+    // the stability watch: each cell's omega^2 bound at its last check, the
+    // largest per edge, and the edges found out of their windows
+    std::vector<double>        cell_w2, edge_w2;
+    std::vector<unsigned char> edge_out;
+    std::vector<unsigned int>  checked; // recheck_watch()'s cells
+    unsigned long long         cells_rechecked = 0;
+    /// The bound of a cell at the current positions over its particle mass
+    /// (1/s^2; +inf for NaN).
+    double
+    cell_omega2(unsigned int c) const;
+    /// The smallest step over all ranks from the local largest omega^2 (w2
+    /// at cell `worst`), with where.
+    StableStep
+    reduce_stable_step(double w2, unsigned int worst) const;
     ExplicitTimings           time_spent;
   };
 } // namespace clbc::solvers

@@ -1,0 +1,155 @@
+#include <clbc/solvers/stability_watch.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace clbc::solvers
+{
+  namespace
+  {
+    std::string
+    format(const char *f, const double v)
+    {
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), f, v);
+      return buf;
+    }
+
+    std::string
+    where(const StableStep &b)
+    {
+      std::ostringstream m;
+      m << "set by the cell at (" << b.worst_cell[0] << ", " << b.worst_cell[1]
+        << ", " << b.worst_cell[2] << ") m, material id " << b.worst_material;
+      return m.str();
+    }
+  } // namespace
+
+  StabilityWatch::StabilityWatch(const TimeParameters       &time,
+                                 const double                sensitivity,
+                                 const unsigned int          verbosity,
+                                 dealii::ConditionalOStream &log)
+    : tp(time)
+    , sensitivity(sensitivity)
+    , verbosity(verbosity)
+    , log(log)
+  {}
+
+  void
+  StabilityWatch::start(ExplicitSolver   &solver,
+                        const StableStep &initial,
+                        const double      dt)
+  {
+    s            = WatchState();
+    s.dt         = dt;
+    s.dt_nominal = dt;
+    s.min_dt     = dt;
+    (void)initial; // its cell bounds are the solver's
+    arm(solver);
+  }
+
+  void
+  StabilityWatch::start(ExplicitSolver &solver, const WatchState &restored)
+  {
+    s = restored;
+    rearm(solver);
+  }
+
+  void
+  StabilityWatch::rearm(ExplicitSolver &solver)
+  {
+    ++n_full_checks;
+    solver.stable_time_step();
+    arm(solver);
+  }
+
+  void
+  StabilityWatch::arm(ExplicitSolver &solver)
+  {
+    // the cells' bounds may grow up to omega^2 = (2 / dt)^2
+    solver.arm_watch(tp.allow_unstable ? -1. : 4. / (s.dt * s.dt), sensitivity);
+  }
+
+  StepVerdict
+  StabilityWatch::check(ExplicitSolver &solver)
+  {
+    const double       margin   = solver.watch_margin();
+    const unsigned int step     = solver.step_number();
+    const bool         tripped  = !(margin >= 0.);
+    const bool         periodic = step % tp.check_interval == 0;
+    if (!tripped && !periodic)
+      return StepVerdict::keep;
+    // a trip: the cells of the edges that left their windows; the periodic
+    // backstop: all cells
+    const double     dt_used = solver.time_step();
+    StableStep       b;
+    if (periodic)
+      {
+        ++n_full_checks;
+        b = solver.stable_time_step();
+      }
+    else
+      b = solver.recheck_watch(4. / (dt_used * dt_used), sensitivity);
+    n_trips += tripped;
+    const double     t       = solver.time();
+    if (!(dt_used <= b.dt) && !tp.allow_unstable)
+      {
+        n_backstop_finds += !tripped;
+        solver.roll_back();
+        if (tp.adapt && b.dt > 1e-6 * s.dt_nominal)
+          {
+            // the windows from the state returned to, for the shorter step
+            s.dt = std::min(tp.safety_factor * b.dt, dt_used);
+            rearm(solver);
+          }
+        if (!tp.adapt || !(b.dt > 1e-6 * s.dt_nominal))
+          {
+            reason =
+              "at step " + std::to_string(step) + ", t = " +
+              format("%.6e", t) + " s, the stable time step fell to " +
+              format("%.4e", b.dt) + " s (time step " + format("%.4e", dt_used) +
+              " s), " + where(b) +
+              " (bonds stiffen steeply in compression); the state of step " +
+              std::to_string(solver.step_number()) +
+              ", the last stable one, is kept" +
+              (tp.adapt ? std::string(": the step would have to shrink "
+                                      "a millionfold") :
+                          std::string("; reduce 'Time/Time step' or "
+                                      "set 'Time/Adapt time step'"));
+            return StepVerdict::stop;
+          }
+        const double reduced = tp.safety_factor * b.dt;
+        if (s.n_reductions == 0 || verbosity >= 2)
+          log << "  step " << step << ", t = " << t
+              << " s: the stable time step fell to " << b.dt << " s, "
+              << where(b) << "; the step is taken again from step "
+              << solver.step_number() << " with time step " << reduced << " s"
+              << (s.n_reductions == 0 && verbosity < 2 ?
+                    " (further changes: Output/Verbosity = 2)" :
+                    "")
+              << std::endl;
+        s.dt = std::min(reduced, dt_used);
+        ++s.n_reductions;
+        ++n_rollbacks;
+        s.min_dt = std::min(s.min_dt, s.dt);
+        return StepVerdict::retry;
+      }
+    // the step is kept; the time step grows back at periodic checks only
+    if (periodic && s.dt < s.dt_nominal &&
+        tp.safety_factor * b.dt > 1.5 * s.dt)
+      s.dt = std::min(s.dt_nominal, 0.8 * tp.safety_factor * b.dt);
+    else if (dt_used > 0.97 * b.dt && !s.warned_dt)
+      {
+        log << "  warning: at step " << step << ", t = " << t
+            << " s, the time step " << dt_used
+            << " s is within 3 % of the stable estimate " << b.dt << " s, "
+            << where(b) << std::endl;
+        s.warned_dt = true;
+      }
+    if (periodic)
+      arm(solver);
+    return StepVerdict::keep;
+  }
+} // namespace clbc::solvers

@@ -382,6 +382,30 @@ namespace clbc::solvers
   } // namespace
 
   void
+  ExplicitSolver::set_cell_window(const unsigned int c,
+                                  const double       omega2_allowed,
+                                  const double       S)
+  {
+    lat.arrays().cell_stretches(c, x.data(), &cell_rt0[6 * c]);
+    cell_delta[c] = window_halfwidth(omega2_allowed, cell_w2[c], S);
+  }
+
+  void
+  ExplicitSolver::set_edge_window(const unsigned int e)
+  {
+    // the intersection of its (local) cells' windows
+    double lo = -std::numeric_limits<double>::infinity(), hi = -lo;
+    for (unsigned int k = edge_cell_begin[e]; k < edge_cell_begin[e + 1]; ++k)
+      {
+        const unsigned int c  = edge_cells[k] / 6;
+        const double       r0 = cell_rt0[edge_cells[k]];
+        lo                    = std::max(lo, r0 - cell_delta[c]);
+        hi                    = std::min(hi, r0 + cell_delta[c]);
+      }
+    lat.set_watch_window(e, lo, hi);
+  }
+
+  void
   ExplicitSolver::arm_watch(const double omega2_allowed, const double S)
   {
     ScopedTimer timer{time_spent.stability};
@@ -394,22 +418,30 @@ namespace clbc::solvers
     const unsigned int n_cells = A.n_cells();
     AssertThrow(cell_w2.size() == n_cells,
                 ExcMessage("arm_watch() needs the bounds of stable_time_step()"));
-    edge_w2.assign(A.n_edges(), 0.);
+    if (edge_cell_begin.empty())
+      {
+        // each edge's cell-edges (6 c + k), built once
+        edge_cell_begin.assign(A.n_edges() + 1, 0);
+        for (unsigned int i = 0; i < 6 * n_cells; ++i)
+          ++edge_cell_begin[A.cell_edges[i] + 1];
+        for (unsigned int e = 0; e < A.n_edges(); ++e)
+          edge_cell_begin[e + 1] += edge_cell_begin[e];
+        edge_cells.resize(6 * n_cells);
+        std::vector<unsigned int> next(edge_cell_begin.begin(),
+                                       edge_cell_begin.end() - 1);
+        for (unsigned int i = 0; i < 6 * n_cells; ++i)
+          edge_cells[next[A.cell_edges[i]]++] = i;
+        cell_rt0.resize(6 * n_cells);
+        cell_delta.resize(n_cells);
+        cell_seen.assign(n_cells, 0);
+        checked.reserve(n_cells);
+        seen.reserve(n_cells);
+      }
     for (unsigned int c = 0; c < n_cells; ++c)
-      for (int k = 0; k < 6; ++k)
-        {
-          double &w = edge_w2[A.cell_edges[6 * c + k]];
-          w         = std::max(w, cell_w2[c]);
-        }
+      set_cell_window(c, omega2_allowed, S);
     lat.arm_watch();
     for (unsigned int e = 0; e < A.n_edges(); ++e)
-      {
-        const double rt = edge_rt(A, x.data(), e);
-        const double d  = window_halfwidth(omega2_allowed, edge_w2[e], S);
-        lat.set_watch_window(e, rt - d, rt + d);
-      }
-    edge_out.assign(A.n_edges(), 0);
-    checked.reserve(n_cells);
+      set_edge_window(e);
   }
 
   StableStep
@@ -417,53 +449,53 @@ namespace clbc::solvers
   {
     ScopedTimer        timer{time_spent.stability};
     const auto        &A       = lat.arrays();
-    const unsigned int n_cells = A.n_cells();
     double             w2      = 0.;
     unsigned int       worst   = 0;
     if (lat.watch_armed())
       {
-        // the edges out of their windows (NaN: out)
+        // the edges out of their windows (NaN: out), then the cells of
+        // those edges that left their own window: each gets a new bound and
+        // a window about its current lengths. A cell decides by its own
+        // window, so the cells checked do not depend on the partition.
+        checked.clear();
+        seen.clear();
         for (unsigned int e = 0; e < A.n_edges(); ++e)
           {
             const double rt = edge_rt(A, x.data(), e);
-            edge_out[e] =
-              !(rt >= lat.watch_window_lo(e) && rt <= lat.watch_window_hi(e));
-          }
-        // every cell holding one: a new bound; the largest per edge only
-        // grows (the cells not checked keep theirs)
-        checked.clear();
-        for (unsigned int c = 0; c < n_cells; ++c)
-          {
-            const int *ce = &A.cell_edges[6 * c];
-            if (edge_out[ce[0]] | edge_out[ce[1]] | edge_out[ce[2]] |
-                edge_out[ce[3]] | edge_out[ce[4]] | edge_out[ce[5]])
+            if (rt >= lat.watch_window_lo(e) && rt <= lat.watch_window_hi(e))
+              continue;
+            for (unsigned int k = edge_cell_begin[e];
+                 k < edge_cell_begin[e + 1];
+                 ++k)
               {
-                cell_w2[c] = cell_omega2(c);
-                checked.push_back(c);
-                if (!(cell_w2[c] <= w2))
-                  w2 = cell_w2[c], worst = c;
-                for (int k = 0; k < 6; ++k)
-                  edge_w2[ce[k]] = std::max(edge_w2[ce[k]], cell_w2[c]);
+                const unsigned int c = edge_cells[k] / 6;
+                if (cell_seen[c] != 0)
+                  continue;
+                cell_seen[c] = 1;
+                seen.push_back(c);
+                double rt_c[6];
+                A.cell_stretches(c, x.data(), rt_c);
+                bool out = false;
+                for (int j = 0; j < 6; ++j)
+                  out |= !(std::abs(rt_c[j] - cell_rt0[6 * c + j]) <=
+                           cell_delta[c]);
+                if (out)
+                  checked.push_back(c);
               }
           }
         cells_rechecked += checked.size();
-        // Windows: an edge that left its window had all its cells checked
-        // now, so its window is centred on it again; the other edges of the
-        // checked cells keep what their other cells' checks allowed,
-        // narrowed to what the new check allows.
         for (const unsigned int c : checked)
-          for (int k = 0; k < 6; ++k)
-            {
-              const unsigned int e  = A.cell_edges[6 * c + k];
-              const double       rt = edge_rt(A, x.data(), e);
-              const double d = window_halfwidth(omega2_allowed, edge_w2[e], S);
-              if (edge_out[e] == 1)
-                lat.set_watch_window(e, rt - d, rt + d);
-              else
-                lat.set_watch_window(e,
-                                     std::max(lat.watch_window_lo(e), rt - d),
-                                     std::min(lat.watch_window_hi(e), rt + d));
-            }
+          {
+            cell_w2[c] = cell_omega2(c);
+            if (!(cell_w2[c] <= w2))
+              w2 = cell_w2[c], worst = c;
+            set_cell_window(c, omega2_allowed, S);
+          }
+        for (const unsigned int c : checked)
+          for (int j = 0; j < 6; ++j)
+            set_edge_window(A.cell_edges[6 * c + j]);
+        for (const unsigned int c : seen)
+          cell_seen[c] = 0;
       }
     return reduce_stable_step(w2, worst);
   }

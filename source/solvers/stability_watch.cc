@@ -25,6 +25,19 @@ namespace clbc::solvers
         << ", " << b.worst_cell[2] << ") m, material id " << b.worst_material;
       return m.str();
     }
+
+    // A step the bound allows, rounded down to 3 significant digits: the
+    // bound differs between partitions in its last bits (positions summed in
+    // another order), a step of 3 digits does not, but for bounds within
+    // 1e-16 of a rounding point.
+    double
+    round_down(const double dt)
+    {
+      if (!(dt > 0.) || !std::isfinite(dt))
+        return dt;
+      const double scale = std::pow(10., std::floor(std::log10(dt)) - 2.);
+      return std::floor(dt / scale * (1. + 1e-14)) * scale;
+    }
   } // namespace
 
   StabilityWatch::StabilityWatch(const TimeParameters       &time,
@@ -101,7 +114,7 @@ namespace clbc::solvers
         if (tp.adapt && b.dt > 1e-6 * s.dt_nominal)
           {
             // the windows from the state returned to, for the shorter step
-            s.dt = std::min(tp.safety_factor * b.dt, dt_used);
+            s.dt = std::min(round_down(tp.safety_factor * b.dt), dt_used);
             rearm(solver);
           }
         if (!tp.adapt || !(b.dt > 1e-6 * s.dt_nominal))
@@ -120,7 +133,7 @@ namespace clbc::solvers
                                       "set 'Time/Adapt time step'"));
             return StepVerdict::stop;
           }
-        const double reduced = tp.safety_factor * b.dt;
+        const double reduced = round_down(tp.safety_factor * b.dt);
         if (s.n_reductions == 0 || verbosity >= 2)
           log << "  step " << step << ", t = " << t
               << " s: the stable time step fell to " << b.dt << " s, "
@@ -139,7 +152,7 @@ namespace clbc::solvers
     // the step is kept; the time step grows back at periodic checks only
     if (periodic && s.dt < s.dt_nominal &&
         tp.safety_factor * b.dt > 1.5 * s.dt)
-      s.dt = std::min(s.dt_nominal, 0.8 * tp.safety_factor * b.dt);
+      s.dt = std::min(s.dt_nominal, round_down(0.8 * tp.safety_factor * b.dt));
     else if (dt_used > 0.97 * b.dt && !s.warned_dt)
       {
         log << "  warning: at step " << step << ", t = " << t

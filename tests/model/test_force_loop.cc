@@ -641,7 +641,8 @@ TEST(ForceLoop, StagedEvaluationMatchesOneStage)
 }
 
 // The stability watch's margin from the edge passes (width-wide and the
-// scalar tail): min over edges of delta - |rt - rt_ref| against a plain loop,
+// scalar tail): min over edges of the distance of rt to its window [lo, hi]
+// against a plain loop,
 // forces unchanged by the watch, NaN kept, +inf when disarmed.
 TEST(ForceLoop, WatchMarginMatchesPlainLoop)
 {
@@ -664,17 +665,24 @@ TEST(ForceLoop, WatchMarginMatchesPlainLoop)
   add_internal_forces<NonlinearSW, false>(pots.data(), lat, x1.data(), f0.data(), scratch);
   EXPECT_EQ(scratch.watch_margin, std::numeric_limits<double>::infinity());
 
-  lat.edge_watch_rt.resize(lat.n_edges());
+  // windows of half-width 1e-4 about the rt of x0
+  lat.edge_watch_lo.resize(lat.n_edges());
+  lat.edge_watch_hi.resize(lat.n_edges());
+  const double d = 1e-4;
   for (unsigned e = 0; e < lat.n_edges(); ++e)
-    lat.edge_watch_rt[e] = rt_of(x0, e);
-  lat.watch_delta = 1e-4;
+    {
+      lat.edge_watch_lo[e] = rt_of(x0, e) - d;
+      lat.edge_watch_hi[e] = rt_of(x0, e) + d;
+    }
   double expected = std::numeric_limits<double>::infinity();
   for (unsigned e = 0; e < lat.n_edges(); ++e)
-    expected = std::min(expected, lat.watch_delta - std::abs(rt_of(x1, e) - lat.edge_watch_rt[e]));
+    expected = std::min({expected,
+                         rt_of(x1, e) - lat.edge_watch_lo[e],
+                         lat.edge_watch_hi[e] - rt_of(x1, e)});
   ASSERT_GT(lat.n_edges() % simd::width, 0u) << "the case must have a scalar tail";
   add_internal_forces<NonlinearSW, false>(pots.data(), lat, x1.data(), f1.data(), scratch);
   EXPECT_NEAR(scratch.watch_margin, expected, 1e-15);
-  EXPECT_LT(scratch.watch_margin, lat.watch_delta);
+  EXPECT_LT(scratch.watch_margin, d);
   EXPECT_EQ(f0, f1);
 
   std::vector<double> xn = x1;

@@ -151,18 +151,17 @@ namespace clbc::solvers
     roll_back();
 
     /// Arms the stability watch's per-step test from the cell bounds of the
-    /// last stable_time_step() (at the current state): each edge's window is
-    /// its current rt +- delta, delta = ln(omega2_allowed / omega2 of its
-    /// cells) / S, so that (by S) no cell's bound can pass omega2_allowed
-    /// (1/s^2) while its edges stay in their windows. omega2_allowed <= 0
-    /// disarms.
+    /// last stable_time_step() (at the current state): each cell's window is
+    /// its edges' current rt +- delta, delta = ln(omega2_allowed / its
+    /// omega2) / S, so that (by S) its bound cannot pass omega2_allowed
+    /// (1/s^2) while its edges stay in the window; an edge's window is the
+    /// intersection of its cells'. omega2_allowed <= 0 disarms.
     void
     arm_watch(double omega2_allowed, double sensitivity);
-    /// After a step that tripped the test: the bounds of the cells holding an
-    /// edge out of its window (this rank's cells; collective), their
-    /// windows set again from the current state (those of their other edges
-    /// narrowed to what both the old and the new check allow). Returns the
-    /// step of the cells checked (+inf if none on any rank), with where.
+    /// After a step that tripped the test: the bounds of the cells that left
+    /// their window (this rank's cells; collective), their windows set again
+    /// about the current state. Returns the step of the cells checked (+inf
+    /// if none on any rank), with where.
     StableStep
     recheck_watch(double omega2_allowed, double sensitivity);
     /// Cells whose bound recheck_watch() evaluated, over all calls (this
@@ -217,16 +216,25 @@ namespace clbc::solvers
     bool                      finite  = true;
     double                    margin  = std::numeric_limits<double>::infinity();
     ExplicitState             kept; // keep_state()
-    // the stability watch: each cell's omega^2 bound at its last check, the
-    // largest per edge, and the edges found out of their windows
-    std::vector<double>        cell_w2, edge_w2;
-    std::vector<unsigned char> edge_out;
-    std::vector<unsigned int>  checked; // recheck_watch()'s cells
+    // The stability watch: each cell's omega^2 bound at its last check, the
+    // rt of its 6 edges then and the half-width of its window; each edge's
+    // cell-edges (6 c + k) as offsets, and the cells seen and checked in a
+    // recheck.
+    std::vector<double>        cell_w2, cell_rt0, cell_delta;
+    std::vector<unsigned int>  edge_cell_begin, edge_cells;
+    std::vector<unsigned char> cell_seen;
+    std::vector<unsigned int>  seen, checked;
     unsigned long long         cells_rechecked = 0;
     /// The bound of a cell at the current positions over its particle mass
     /// (1/s^2; +inf for NaN).
     double
     cell_omega2(unsigned int c) const;
+    /// Cell c's window from the current positions and its cell_w2; edge e's
+    /// window, the intersection of its cells'.
+    void
+    set_cell_window(unsigned int c, double omega2_allowed, double sensitivity);
+    void
+    set_edge_window(unsigned int e);
     /// The smallest step over all ranks from the local largest omega^2 (w2
     /// at cell `worst`), with where.
     StableStep

@@ -95,6 +95,14 @@ foreach(case ${CLBC_BAD_CHECKPOINT_CASES})
   clbc_add_python_test(bad_input.${case} bad_input/check_bad_checkpoint.py --case ${case})
 endforeach()
 
+# an error on one rank alone ends the job (cases listed in the script)
+execute_process(COMMAND ${CLBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/check_rank_local_error.py --list
+  OUTPUT_VARIABLE CLBC_RANK_LOCAL_CASES OUTPUT_STRIP_TRAILING_WHITESPACE)
+string(REPLACE "\n" ";" CLBC_RANK_LOCAL_CASES "${CLBC_RANK_LOCAL_CASES}")
+foreach(case ${CLBC_RANK_LOCAL_CASES})
+  clbc_add_python_test(bad_input.${case} bad_input/check_rank_local_error.py --case ${case})
+endforeach()
+
 # doc/parameters.md is generated from the declarations: it must be current.
 add_test(NAME doc.parameter_reference_is_current
   COMMAND ${CLBC_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/make_parameter_reference.py

@@ -6,6 +6,7 @@
 #include <clbc/problems/dynamic_fracture.h>
 #include <clbc/problems/simulation.h>
 #include <clbc/problems/uniaxial_test.h>
+#include <clbc/utilities/agreed_error.h>
 #include <clbc/version.h>
 
 #include <deal.II/base/conditional_ostream.h>
@@ -15,6 +16,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -66,6 +68,21 @@ namespace clbc::app
             "--set \"" + text + "\": " + message_of(e) +
             " (clbc --print-parameters lists every entry)");
         }
+    }
+
+    // Test hook (tests/bad_input/check_rank_local_error.py): with
+    // CLBC_TEST_FAIL_ON_RANK=r, rank r throws a std::logic_error of its own
+    // after the set-up of the mesh, while the other ranks go on into the
+    // collective calls of the run: the path of an error on one rank only.
+    void
+    test_hook_fail_on_rank(const MPI_Comm comm)
+    {
+      const char *rank = std::getenv("CLBC_TEST_FAIL_ON_RANK");
+      if (rank != nullptr &&
+          std::to_string(Utilities::MPI::this_mpi_process(comm)) == rank)
+        throw std::logic_error("CLBC_TEST_FAIL_ON_RANK: a test's error on "
+                               "rank " +
+                               std::string(rank) + " alone");
     }
 
     std::string
@@ -126,7 +143,10 @@ namespace clbc::app
         return 0;
       }
 
-    // Input: file, then overrides, then validation of every entry.
+    // Input: file, then overrides, then validation of every entry. Every
+    // rank reads it: the ranks agree on the outcome (a file that one node
+    // cannot read would part them).
+    std::string input_error;
     try
       {
         std::string prm_directory;
@@ -145,11 +165,18 @@ namespace clbc::app
       }
     catch (const std::exception &e)
       {
+        input_error = message_of(e);
+        if (input_error.empty())
+          input_error = "unknown error";
+      }
+    input_error = agreed_error(comm, input_error);
+    if (!input_error.empty())
+      {
         if (root)
           std::cerr << "clbc: error in the input"
                     << (cl.input_file.empty() ? std::string() :
                                                 " '" + cl.input_file + "'")
-                    << ": " << message_of(e) << std::endl;
+                    << ": " << input_error << std::endl;
         return 1;
       }
 
@@ -181,6 +208,7 @@ namespace clbc::app
       }
 
     ConditionalOStream log(std::cout, root && prm.output.verbosity > 0);
+    const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
     io::Json           summary;
     summary["program"] = "clbc";
     summary["version"] = CLBC_VERSION;
@@ -206,11 +234,42 @@ namespace clbc::app
       summary["peak_memory_MiB_all_ranks"] =
         Utilities::MPI::sum(static_cast<double>(mem.VmHWM), comm) / 1024.;
       io::on_root(comm, [&]() {
-        io::write_file_atomically(prm.output.directory + "/summary.json",
-                                  [&](std::ostream &o) {
-                                    o << summary.dump(2) << "\n";
-                                  });
+        io::write_summary_file(prm.output.directory + "/summary.json", summary);
       });
+    };
+    // The summary of a failed run, from this rank alone (no collective: the
+    // ranks may have got here for different reasons); a value that is not
+    // finite becomes null, the error names it.
+    auto write_failed_summary = [&](const std::string &error) {
+      summary["status"] = "failed";
+      summary["error"]  = error;
+      summary["wall_time_s"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+          .count();
+      io::null_non_finite(summary);
+      try
+        {
+          if (std::filesystem::is_directory(prm.output.directory))
+            io::write_summary_file(prm.output.directory + "/summary.json",
+                                   summary);
+        }
+      catch (...)
+        {}
+    };
+
+    // An error on this rank alone (not an AgreedError): the other ranks may
+    // be waiting in a collective call this rank will never make, and would
+    // wait for ever. Say so, record it from this rank, end the whole job.
+    auto end_job = [&](const std::string &error) {
+      const std::string rank =
+        "rank " + std::to_string(Utilities::MPI::this_mpi_process(comm)) +
+        " of " + std::to_string(n_ranks);
+      std::cerr << "clbc: error on " << rank << " alone: " << error
+                << "\nclbc: the other ranks cannot learn of it: ending the job "
+                   "(MPI_Abort)"
+                << std::endl;
+      write_failed_summary(rank + ": " + error);
+      MPI_Abort(comm, 1);
     };
 
     int exit_code = 0;
@@ -232,6 +291,7 @@ namespace clbc::app
             << std::endl;
 
         problems::Simulation      sim(prm, comm, log);
+        test_hook_fail_on_rank(comm);
         problems::RegressionLines regression;
         sim.describe(summary);
         io::Json   &results = summary; // key results at the top level, for scripts
@@ -287,36 +347,34 @@ namespace clbc::app
     catch (const std::exception &e)
       {
         // No collective here: the ranks may have got here for different
-        // reasons. Rank 0 records the failure if it can; a refused
+        // reasons. An error every rank throws alike (AgreedError) ends the
+        // run cleanly: rank 0 records the failure if it can; a refused
         // checkpoint leaves the directory (and its summary.json) alone.
+        if (n_ranks > 1 && dynamic_cast<const AgreedError *>(&e) == nullptr)
+          end_job(message_of(e));
         const bool refused =
           dynamic_cast<const problems::CheckpointError *>(&e) != nullptr;
-        if (root && refused)
+        if (root)
           std::cerr << "clbc: error: " << message_of(e) << std::endl;
-        else if (root)
-          {
-            std::cerr << "clbc: error: " << message_of(e) << std::endl;
-            summary["status"] = "failed";
-            summary["error"]  = message_of(e);
-            summary["wall_time_s"] =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                            t0)
-                .count();
-            try
-              {
-                if (std::filesystem::is_directory(prm.output.directory))
-                  io::write_file_atomically(
-                    prm.output.directory + "/summary.json",
-                    [&](std::ostream &o) { o << summary.dump(2) << "\n"; });
-              }
-            catch (...)
-              {}
-          }
+        if (root && !refused)
+          write_failed_summary(message_of(e));
         const bool input_error =
           dynamic_cast<const std::invalid_argument *>(&e) != nullptr;
         return input_error ?
                  1 :
                  (dynamic_cast<const std::runtime_error *>(&e) ? 1 : 2);
+      }
+    catch (...)
+      {
+        if (n_ranks > 1)
+          end_job("an exception of unknown type");
+        if (root)
+          {
+            std::cerr << "clbc: error: an exception of unknown type"
+                      << std::endl;
+            write_failed_summary("an exception of unknown type");
+          }
+        return 2;
       }
     return exit_code;
   }

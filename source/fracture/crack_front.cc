@@ -1,5 +1,6 @@
 #include <clbc/fracture/crack_front.h>
 #include <clbc/fracture/crack_tracker.h>
+#include <clbc/utilities/agreed_error.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/symmetric_tensor.h>
@@ -47,7 +48,7 @@ namespace clbc::fracture
     // the same test on every rank (the global DoF count), so that all throw
     if (layout.dof_handler().n_dofs() >
         std::numeric_limits<std::uint32_t>::max())
-      throw std::runtime_error(
+      throw Agreed<std::runtime_error>(
         "the crack front's bond keys need fewer than 2^32 degrees of freedom");
     node_id.resize(layout.n_nodes());
     for (unsigned int i = 0; i < layout.n_nodes(); ++i)

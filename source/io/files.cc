@@ -1,4 +1,5 @@
 #include <clbc/io/files.h>
+#include <clbc/utilities/agreed_error.h>
 
 #include <deal.II/base/mpi.h>
 
@@ -55,7 +56,7 @@ namespace clbc::io
         }
     error = dealii::Utilities::MPI::broadcast(comm, error, 0);
     if (!error.empty())
-      throw std::runtime_error(error);
+      throw Agreed<std::runtime_error>(error);
   }
 
   void

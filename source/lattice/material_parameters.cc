@@ -1,5 +1,6 @@
 #include <clbc/io/parameter_parsing.h>
 #include <clbc/lattice/material_parameters.h>
+#include <clbc/utilities/agreed_error.h>
 
 #include <deal.II/base/utilities.h>
 
@@ -208,7 +209,7 @@ namespace clbc::lattice
       }
     for (const auto &[id, c] : per_id)
       if (group_of.count(id) == 0)
-        throw std::invalid_argument(
+        throw Agreed<std::invalid_argument>(
           "entry 'Material/Per material id' lists material id " +
           std::to_string(id) + ", but no cell of the mesh has it");
     if (unlisted.size() > 1)
@@ -216,7 +217,7 @@ namespace clbc::lattice
         std::string ids;
         for (const auto id : unlisted)
           ids += (ids.empty() ? "" : ", ") + std::to_string(id);
-        throw std::invalid_argument(
+        throw Agreed<std::invalid_argument>(
           "the mesh has cells of material ids " + ids +
           " and none of them is listed in 'Material/Per material id': give "
           "each material its constants there (at most one id may take the "

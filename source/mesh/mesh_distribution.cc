@@ -1,4 +1,5 @@
 #include <clbc/mesh/mesh_distribution.h>
+#include <clbc/utilities/agreed_error.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/grid/cell_id.h>
@@ -284,7 +285,7 @@ namespace clbc::mesh
     // every rank, served or not, learns of a failure before the collective
     // create_triangulation
     if (Utilities::MPI::max(error.empty() ? 0 : 1, comm) != 0)
-      throw std::runtime_error(
+      throw Agreed<std::runtime_error>(
         "distributing the mesh over the ranks: " +
         (error.empty() ? std::string("another rank failed (see rank 0)") :
                          error));

@@ -1,6 +1,7 @@
 #include <clbc/io/files.h>
 #include <clbc/io/hdf5_file.h>
 #include <clbc/problems/checkpoint.h>
+#include <clbc/utilities/agreed_error.h>
 #include <clbc/version.h>
 
 #include <deal.II/base/mpi.h>
@@ -533,7 +534,8 @@ namespace clbc::problems
         }
     });
     if (!error.empty()) // the other ranks' view of a failure rank 0 noted
-      throw std::runtime_error("writing checkpoint '" + path + "' failed");
+      throw Agreed<std::runtime_error>("writing checkpoint '" + path +
+                                       "' failed");
 
     // the newest `keep` of the steps up to this one (files of later steps
     // are an abandoned continuation: overwritten when the run gets there)

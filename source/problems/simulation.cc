@@ -1,6 +1,7 @@
 #include <clbc/io/files.h>
 #include <clbc/mesh/mesh_distribution.h>
 #include <clbc/problems/simulation.h>
+#include <clbc/utilities/agreed_error.h>
 #include <clbc/utilities/memory_usage.h>
 
 #include <deal.II/base/mpi.h>
@@ -82,7 +83,7 @@ namespace clbc::problems
     std::sort(d.begin(), d.end());
     d.erase(std::unique(d.begin(), d.end()), d.end());
     if (Utilities::MPI::sum(d.size(), comm) == 0)
-      throw std::runtime_error(
+      throw Agreed<std::runtime_error>(
         "entry '" + entry + "': the mesh has no boundary face with id " +
         std::to_string(boundary_id) +
         " (the built-in box and 'Mesh/Boundary ids = bounding box' "
@@ -97,8 +98,9 @@ namespace clbc::problems
   {
     const auto *box = prm.mesh.node_set(name);
     if (box == nullptr)
-      throw std::invalid_argument("entry '" + entry + "': no node set '" +
-                                  name + "' in 'Mesh/Node sets'");
+      throw Agreed<std::invalid_argument>("entry '" + entry +
+                                          "': no node set '" + name +
+                                          "' in 'Mesh/Node sets'");
     const double tol = 1e-6 * mesh_info.lower.distance(mesh_info.upper);
     std::vector<global_dof_index> d;
     for (const auto &cell : layout->dof_handler().active_cell_iterators())
@@ -121,7 +123,7 @@ namespace clbc::problems
           << box->lower << " to " << box->upper
           << " m in 'Mesh/Node sets') selects no mesh vertex; the mesh spans "
           << mesh_info.lower << " to " << mesh_info.upper << " m";
-        throw std::invalid_argument(m.str());
+        throw Agreed<std::invalid_argument>(m.str());
       }
     return d;
   }
@@ -173,7 +175,7 @@ namespace clbc::problems
           << "); the nearest is " << global_nearest << " m away";
         if (nearest == global_nearest)
           m << " at (" << nearest_point << ")";
-        throw std::runtime_error(m.str());
+        throw Agreed<std::runtime_error>(m.str());
       }
     return d;
   }

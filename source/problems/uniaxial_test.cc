@@ -1,15 +1,15 @@
-#include <clbc/io/files.h>
 #include <clbc/io/field_output.h>
+#include <clbc/io/files.h>
 #include <clbc/problems/uniaxial_test.h>
 #include <clbc/solvers/static_solver.h>
+#include <clbc/utilities/agreed_error.h>
 
 #include <deal.II/base/mpi.h>
 
 #include <algorithm>
-#include <iterator>
-
 #include <cstdio>
 #include <iomanip>
+#include <iterator>
 #include <sstream>
 
 namespace clbc::problems
@@ -60,10 +60,11 @@ namespace clbc::problems
                             d.loaded.end(),
                             std::back_inserter(both));
       if (Utilities::MPI::sum(both.size(), sim.comm) > 0)
-        throw std::invalid_argument(
+        throw Agreed<std::invalid_argument>(
           "entries 'Boundary conditions/Fixed' or 'Pinned points' and "
-          "'Loaded boundary' = " + std::to_string(bc.loaded_boundary) +
-          ": " + std::to_string(Utilities::MPI::sum(both.size(), sim.comm)) +
+          "'Loaded boundary' = " +
+          std::to_string(bc.loaded_boundary) + ": " +
+          std::to_string(Utilities::MPI::sum(both.size(), sim.comm)) +
           " degree(s) of freedom along " +
           std::string(1, char('x' + bc.loaded_component)) +
           " are both fixed and loaded; a degree of freedom takes one "
@@ -91,7 +92,7 @@ namespace clbc::problems
             << " m^3. The apparent constants and the nominal stress are "
                "defined for a box-shaped specimen (length, cross-section and "
                "lateral faces from the bounding box)";
-          throw std::invalid_argument(m.str());
+          throw Agreed<std::invalid_argument>(m.str());
         }
       const unsigned int k   = bc.loaded_component;
       const double       tol = 1e-8 * info.lower.distance(info.upper);
@@ -115,12 +116,12 @@ namespace clbc::problems
       on_upper  = Utilities::MPI::sum(on_upper, sim.comm);
       on_lower  = Utilities::MPI::sum(on_lower, sim.comm);
       if (off_plane > 0 || (on_upper > 0 && on_lower > 0))
-        throw std::invalid_argument(
+        throw Agreed<std::invalid_argument>(
           "entry 'Boundary conditions/Loaded boundary' = " +
           std::to_string(bc.loaded_boundary) +
           ": the loaded boundary must be a face of the specimen's bounding "
-          "box normal to 'Loaded component' = " + std::string(1, char('x' + k)) +
-          "; " + std::to_string(off_plane) +
+          "box normal to 'Loaded component' = " +
+          std::string(1, char('x' + k)) + "; " + std::to_string(off_plane) +
           " of its face vertices lie off the planes " +
           std::string(1, char('x' + k)) + " = min or max");
       return true;
@@ -194,7 +195,7 @@ namespace clbc::problems
           u,
           [](double, const lattice::Vector &) { return true; },
           stats))
-      throw std::runtime_error(
+      throw Agreed<std::runtime_error>(
         "the calibration check did not converge; see the Newton report above "
         "(Solver/Max Newton iterations, Solver/Linear solver)");
 

@@ -16,7 +16,7 @@ namespace clbc::io
                         const std::function<void(std::ostream &)> &writer);
 
   /// Runs `fn` on rank 0 only and makes its failure everyone's: all ranks
-  /// throw std::runtime_error with rank 0's message, so no rank is left
+  /// throw Agreed<std::runtime_error> with rank 0's message, so no rank is left
   /// waiting in a collective call after an I/O error on rank 0.
   void
   on_root(MPI_Comm comm, const std::function<void()> &fn);

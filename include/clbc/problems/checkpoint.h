@@ -17,6 +17,7 @@
 #include <clbc/loads/dynamic_loads.h>
 #include <clbc/problems/simulation.h>
 #include <clbc/solvers/explicit_solver.h>
+#include <clbc/utilities/agreed_error.h>
 
 #include <cstdint>
 #include <stdexcept>
@@ -26,10 +27,11 @@
 namespace clbc::problems
 {
   /// A checkpoint refused on reading (missing, damaged, foreign, of another
-  /// mesh or input); the message names the file.
-  struct CheckpointError : std::invalid_argument
+  /// mesh or input); the message names the file. The ranks decide on a
+  /// refusal together: every rank throws it alike.
+  struct CheckpointError : Agreed<std::invalid_argument>
   {
-    using std::invalid_argument::invalid_argument;
+    using Agreed<std::invalid_argument>::Agreed;
   };
 
   /// The run loop's own state (dynamic_fracture.cc).

@@ -1,7 +1,12 @@
 #include <clbc/loads/dynamic_loads.h>
+#include <clbc/utilities/agreed_error.h>
 
 #include <deal.II/base/mpi.h>
 
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -20,6 +25,32 @@ namespace clbc::loads
                     std::map<std::string, double>(),
                     true);
       return f;
+    }
+
+    // Whether a muParser expression names x, y or z (else its value is the
+    // same at every point).
+    bool
+    depends_on_position(const std::string &expression)
+    {
+      const auto is_name = [](const char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+      };
+      for (std::size_t i = 0; i < expression.size();)
+        {
+          if (!is_name(expression[i]))
+            {
+              ++i;
+              continue;
+            }
+          std::size_t j = i;
+          while (j < expression.size() && is_name(expression[j]))
+            ++j;
+          const std::string name = expression.substr(i, j - i);
+          if (name == "x" || name == "y" || name == "z")
+            return true;
+          i = j;
+        }
+      return false;
     }
   } // namespace
 
@@ -50,10 +81,15 @@ namespace clbc::loads
             }
         }
 
-    // prescribed DoFs: each held by one item only
+    // prescribed DoFs: each held by one item only. The duplicate check is
+    // rank-local (each DoF has one owner), so a rank that finds one notes it
+    // and goes on through every item: dofs_of() is collective, and a rank
+    // that stopped early would leave the others in it. The outcome is
+    // agreed after the last item.
     held_mask.assign(n_owned, false);
     std::vector<std::string> held_by(n_owned);
-    unsigned int             n_held    = 0;
+    unsigned int             n_held = 0;
+    std::string              error;
     auto                     add_items = [&](const std::vector<LoadItem> &items,
                          const bool                   velocity,
                          const std::string           &entry) {
@@ -61,6 +97,9 @@ namespace clbc::loads
         {
           const unsigned int index = functions.size();
           functions.push_back(make_function(item.expression, 1));
+          function_expression.push_back(item.expression);
+          function_entry.push_back(entry);
+          function_item.push_back(item.text);
           for (const auto c : item.components)
             for (const auto d : dofs_of(item.target, c, entry))
               {
@@ -69,13 +108,17 @@ namespace clbc::loads
                 const unsigned int l = part.global_to_local(d);
                 if (held_mask[l])
                   {
-                    std::ostringstream m;
-                    m << "entry '" << entry << "' item '" << item.text
-                      << "': the degree of freedom " << char('x' + c)
-                      << " of the vertex at (" << owned_position[l]
-                      << ") is already prescribed by '" << held_by[l]
-                      << "'; a degree of freedom takes one condition";
-                    throw std::invalid_argument(m.str());
+                    if (error.empty())
+                      {
+                        std::ostringstream m;
+                        m << "entry '" << entry << "' item '" << item.text
+                          << "': the degree of freedom " << char('x' + c)
+                          << " of the vertex at (" << owned_position[l]
+                          << ") is already prescribed by '" << held_by[l]
+                          << "'; a degree of freedom takes one condition";
+                        error = m.str();
+                      }
+                    continue;
                   }
                 held_mask[l] = true;
                 held_by[l]   = item.text;
@@ -84,23 +127,11 @@ namespace clbc::loads
               }
         }
     };
-    // The duplicate check is rank-local (each DoF has one owner), but its
-    // outcome must be everyone's.
-    std::string error;
-    try
-      {
-        add_items(prm.prescribed_displacement,
-                  false,
-                  "Loads/Prescribed displacement");
-        add_items(prm.prescribed_velocity, true, "Loads/Prescribed velocity");
-      }
-    catch (const std::invalid_argument &e)
-      {
-        error = e.what();
-      }
-    for (const auto &e : Utilities::MPI::all_gather(comm, error))
-      if (!e.empty())
-        throw std::invalid_argument(e);
+    add_items(prm.prescribed_displacement,
+              false,
+              "Loads/Prescribed displacement");
+    add_items(prm.prescribed_velocity, true, "Loads/Prescribed velocity");
+    throw_if_any<std::invalid_argument>(comm, error);
     n_prescribed_global = Utilities::MPI::sum(n_held, comm);
 
     // tractions: a third of each boundary triangle's area to each vertex
@@ -108,6 +139,9 @@ namespace clbc::loads
       {
         const unsigned int index = functions.size();
         functions.push_back(make_function(item.expression, 1));
+        function_expression.push_back(item.expression);
+        function_entry.push_back("Loads/Traction");
+        function_item.push_back(item.text);
         DistributedVector area = layout.make_distributed_vector();
         for (const auto &cell : layout.dof_handler().active_cell_iterators())
           if (cell->is_locally_owned())
@@ -122,8 +156,8 @@ namespace clbc::loads
                 }
         area.compress(VectorOperation::add);
         spread_over_layers(area, prm.traction_layers);
-        if (!(area.l1_norm() > 0.))
-          throw std::invalid_argument(
+        if (!(area.l1_norm() > 0.)) // (a global norm: every rank alike)
+          throw Agreed<std::invalid_argument>(
             "entry 'Loads/Traction' item '" + item.text +
             "': the mesh has no boundary face with id " +
             std::to_string(item.target.boundary_id) +
@@ -143,6 +177,94 @@ namespace clbc::loads
     n_traction_global =
       Utilities::MPI::sum(static_cast<unsigned int>(tractions.size()), comm);
     v0 = make_function(prm.initial_velocity, 3);
+    check_finite(prm.end_time, prm.initial_velocity, comm);
+  }
+
+  void
+  DynamicLoads::check_finite(const double       end_time,
+                             const std::string &initial_velocity,
+                             const MPI_Comm     comm) const
+  {
+    // Each load function at its targets' positions on this rank (one point
+    // if it names none of x, y, z) and at M + 1 equally spaced times over
+    // [0, end time], M = 2^16 / (number of points), at least 16: at most
+    // max(2^16, 17 x points) evaluations per item, about as many as 4 steps
+    // take. The earliest failure on any rank is the message of all.
+    std::vector<std::vector<Point<3>>> points(functions.size());
+    for (const auto &p : held)
+      points[p.item].push_back(p.position);
+    for (const auto &d : tractions)
+      points[d.item].push_back(d.position);
+    std::string error;
+    double      first_time = std::numeric_limits<double>::infinity();
+    for (unsigned int item = 0; item < functions.size(); ++item)
+      {
+        auto &x = points[item];
+        if (!depends_on_position(function_expression[item]))
+          x.assign(1, Point<3>());
+        const auto less = [](const Point<3> &a, const Point<3> &b) {
+          return std::lexicographical_compare(a.begin_raw(),
+                                              a.end_raw(),
+                                              b.begin_raw(),
+                                              b.end_raw());
+        };
+        std::sort(x.begin(), x.end(), less);
+        x.erase(std::unique(x.begin(), x.end()), x.end());
+        if (x.empty())
+          continue;
+        const unsigned int M =
+          std::max<std::size_t>(16, (std::size_t(1) << 16) / x.size());
+        for (unsigned int k = 0; k <= M; ++k)
+          {
+            const double t = k == M ? end_time : end_time * k / M;
+            if (!(t < first_time))
+              break;
+            functions[item]->set_time(t);
+            for (const auto &p : x)
+              {
+                const double g = functions[item]->value(p);
+                if (!std::isfinite(g))
+                  {
+                    std::ostringstream m;
+                    m << "entry '" << function_entry[item] << "' item '"
+                      << function_item[item] << "': the expression is "
+                      << (std::isnan(g) ? "NaN" : "infinite") << " at t = " << t
+                      << " s";
+                    if (depends_on_position(function_expression[item]))
+                      m << " at (" << p << ") m";
+                    m << ", a time the run reaches ('Time/End time' = "
+                      << end_time << " s); a load must be finite from t = 0 on";
+                    error      = m.str();
+                    first_time = t;
+                    break;
+                  }
+              }
+          }
+      }
+    // the initial velocity at t = 0: at every owned vertex (its x DoF; a
+    // vertex's DoFs have one owner), or once if it names none of x, y, z
+    const bool     everywhere = depends_on_position(initial_velocity);
+    Vector<double> w(3);
+    for (unsigned int l = 0; l < owned_position.size() && error.empty(); ++l)
+      if (owned_component[l] == 0)
+        {
+          const Point<3> p = everywhere ? owned_position[l] : Point<3>();
+          v0->vector_value(p, w);
+          for (unsigned int c = 0; c < 3 && error.empty(); ++c)
+            if (!std::isfinite(w(c)))
+              {
+                std::ostringstream m;
+                m << "entry 'Loads/Initial velocity' = '" << initial_velocity
+                  << "': its " << char('x' + c) << " component is "
+                  << (std::isnan(w(c)) ? "NaN" : "infinite") << " at (" << p
+                  << ") m; the initial velocity must be finite";
+                error      = m.str();
+                first_time = 0.;
+              }
+          if (!everywhere)
+            break;
+        }
+    throw_if_any<std::invalid_argument>(comm, error, first_time);
   }
 
   void
@@ -196,8 +318,23 @@ namespace clbc::loads
                       const Point<3>    &p,
                       const double       t) const
   {
-    functions[item]->set_time(t);
-    return functions[item]->value(p);
+    // A load is given from t = 0 on; the central differences of the first
+    // step ask for g(-dt) (a displacement's v(0) and a(0)) and h(-dt/2) (a
+    // velocity's a(0)). The quadratic through g(0), g(s), g(2s) at -s
+    // stands in for g(-s): then v(0) = (g(dt) - g(-dt)) / 2dt is the
+    // one-sided (-3 g(0) + 4 g(dt) - g(2dt)) / 2dt (second order), a(0) the
+    // one-sided (g(0) - 2 g(dt) + g(2dt)) / dt^2, a(0) of a velocity item
+    // (-3 h(0) + 4 h(dt/2) - h(dt)) / dt, and the first half step still
+    // moves a displacement item exactly to g(dt): v(0) + dt/2 a(0) =
+    // (g(dt) - g(0)) / dt. Nothing is evaluated before t = 0 (a ramp
+    // sqrt(t / T) gave NaN there).
+    const auto at = [&](const double time) {
+      functions[item]->set_time(time);
+      return functions[item]->value(p);
+    };
+    if (t < 0.)
+      return 3. * at(0.) - 3. * at(-t) + at(-2. * t);
+    return at(t);
   }
 
   void

@@ -70,6 +70,7 @@ namespace clbc::problems
     problem.parse_parameters(prm);
     output.parse_parameters(prm);
     checkpoint.parse_parameters(prm);
+    loads.end_time = time.end_time;
     if (problem.type != "dynamic fracture")
       {
         const double d = boundary_conditions.prescribed_displacement;

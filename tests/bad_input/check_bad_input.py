@@ -142,10 +142,26 @@ INTERIOR_SURFACE = msh_tagged(TWO_TETS, [(2, 22, (1, 2, 3)), (2, 21, (2, 3, 4)),
 DYNAMIC_MSH = DYNAMIC.replace("Box subdivisions = 2, 2, 2", "Input file = {}").replace(
     "Prescribed velocity = 5: z: 0.01", "Prescribed velocity =")
 
+# A bar of 8 x 2 x 2 boxes along x: 2 ranks split it across x, so the
+# vertices at x = 0 ('left') belong to one rank alone, as do those at x > 0.8.
+# 'left' prescribed twice is found by that rank only, and the item after it
+# ('bottom') makes every rank call the collective look-up of its DoFs again:
+# a rank that stopped at the doubled item would leave the other in it.
+ONE_RANK_ALONE = DYNAMIC.replace("Box subdivisions = 2, 2, 2", "Box subdivisions = 8, 2, 2").replace(
+    "Node sets = bottom: 0, 0, 0, 1, 1, 0", "Node sets = bottom: 0, 0, 0, 1, 1, 0; left: 0, 0, 0, 0, 1, 1")
+
+
+def one_rank_alone(section, **entries):
+    return ONE_RANK_ALONE + f"subsection {section}\n" + "".join(
+        f"  set {k.replace('_', ' ')} = {v}\n" for k, v in entries.items()) + "end\n"
+
+
 # Output files that cannot be written: rank 0 writes them, every rank must
 # end (the driver once left rank 0 alone in a collective from its catch
 # block when summary.json failed). A short timeout: a hang fails the case.
-TIMEOUTS = {"summary_not_writable": 60, "regression_file_not_writable": 60}
+TIMEOUTS = {"summary_not_writable": 60, "regression_file_not_writable": 60,
+            "dynamic_dof_prescribed_twice_on_one_rank": 60, "dynamic_load_not_finite_on_one_rank": 60,
+            "dynamic_load_not_finite_later": 60}
 
 # name: (files to write {name: text; a name ending in '/' is made a directory},
 #        prm text or None, extra args, expected fragments of stderr)
@@ -264,6 +280,21 @@ CASES = {
                                                ["Time/Time step", "Time/End time"]),
     "dynamic_dof_prescribed_twice": ({}, dynamic("Loads", Prescribed_displacement="bottom: z: 0; 4: z: 0"), [],
                                      ["Loads/Prescribed displacement", "4: z: 0", "already prescribed", "bottom: z: 0"]),
+    "dynamic_dof_prescribed_twice_on_one_rank": ({}, one_rank_alone(
+        "Loads", Prescribed_displacement="left: x: 0; left: x: 0; bottom: z: 0"), [],
+        ["Loads/Prescribed displacement", "'left: x: 0'", "already prescribed by 'left: x: 0'"]),
+    # a load that is NaN from some time on, and one NaN at the points of one
+    # rank only (x > 0.8, at every time)
+    "dynamic_load_not_finite_later": ({}, dynamic("Loads", Prescribed_velocity="5: z: 0.01 * sqrt(2e-4 - t)"), [],
+                                      ["Loads/Prescribed velocity", "5: z: 0.01 * sqrt(2e-4 - t)", "NaN",
+                                       "t = 0.0002", "Time/End time"]),
+    "dynamic_load_not_finite_on_one_rank": ({}, one_rank_alone("Loads", Prescribed_velocity="5: z: 0.01 * sqrt(0.8 - x)"),
+                                            [], ["Loads/Prescribed velocity", "5: z: 0.01 * sqrt(0.8 - x)", "NaN",
+                                                 "t = 0 s at (", "Time/End time"]),
+    "dynamic_traction_not_finite": ({}, dynamic("Loads", Traction="5: x: 1e6 * log(t)"), [],
+                                    ["Loads/Traction", "5: x: 1e6 * log(t)", "infinite at t = 0 s"]),
+    "dynamic_initial_velocity_not_finite": ({}, dynamic("Loads", Initial_velocity="0; 0; log(z - 0.5)"), [],
+                                            ["Loads/Initial velocity", "z component"]),
     "dynamic_malformed_expression": ({}, dynamic("Loads", Prescribed_velocity="5: z: 0.01 * (t +"), [],
                                      ["Loads/Prescribed velocity", "muParser"]),
     "dynamic_traction_on_node_set": ({}, dynamic("Loads", Traction="bottom: z: 1e6"), [],
@@ -280,7 +311,9 @@ ACCEPTED = {"graded_mesh_accepted": check_graded}
 # output, and its errors must end every rank (no hang in a collective call).
 MPI_CASES = ["degenerate_cell", "broken_geo_file", "pinned_point_off_mesh", "output_directory_not_creatable",
              "missing_boundary_id", "summary_not_writable", "regression_file_not_writable",
-             "dynamic_dof_prescribed_twice", "dynamic_node_set_selects_nothing", "hdf5_file_not_writable"]
+             "dynamic_dof_prescribed_twice", "dynamic_node_set_selects_nothing", "hdf5_file_not_writable",
+             "dynamic_dof_prescribed_twice_on_one_rank", "dynamic_load_not_finite_on_one_rank",
+             "dynamic_load_not_finite_later"]
 for name in MPI_CASES:
     CASES[name + "_2_ranks"] = CASES[name]
 

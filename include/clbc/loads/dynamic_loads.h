@@ -25,7 +25,9 @@ namespace clbc::loads
   public:
     /// Maps each item of `prm` onto DoFs. `dofs_of(target, component,
     /// entry)` returns the locally relevant DoFs of a target (throwing naming
-    /// the entry if no rank has any). Throws if a DoF is prescribed twice.
+    /// the entry if no rank has any). Throws on every rank alike if a DoF is
+    /// prescribed twice, or if a load is NaN or infinite at a time in
+    /// [0, 'Time/End time'] at one of its targets (check_finite()).
     DynamicLoads(
       const LoadParameters     &prm,
       const lattice::DofLayout &layout,
@@ -104,8 +106,17 @@ namespace clbc::loads
     unsigned int n_prescribed_global = 0, n_traction_global = 0;
 
   private:
+    /// The load function `item` at p and t; before t = 0 (the first step's
+    /// central differences) a one-sided stand-in from t >= 0 (see the .cc).
     double
     value(unsigned int item, const dealii::Point<3> &p, double t) const;
+    /// Collective: throws Agreed<std::invalid_argument> naming the entry,
+    /// item, time and point if a load function is not finite at a sample of
+    /// [0, end_time] at its targets, or the initial velocity at t = 0.
+    void
+    check_finite(double             end_time,
+                 const std::string &initial_velocity,
+                 MPI_Comm           comm) const;
     /// 'Loads/Traction layers': n passes of nodal shares to the vertices of
     /// each node's cells, by cell volume; the sum of the shares is kept.
     void
@@ -113,6 +124,8 @@ namespace clbc::loads
 
     const lattice::DofLayout                               &layout;
     std::vector<std::unique_ptr<dealii::FunctionParser<3>>> functions;
+    // per function: its expression, entry path and item text, for messages
+    std::vector<std::string> function_expression, function_entry, function_item;
     std::vector<Prescribed>                                 held;
     std::vector<bool>                                       held_mask;
     std::vector<TractionDof>                                tractions;

@@ -71,6 +71,9 @@ namespace clbc::loads
     std::vector<LoadItem> traction;                // Pa, boundary ids only
     unsigned int          traction_layers;  // cell layers it spreads over
     std::string           initial_velocity; // "vx; vy; vz"
+    /// 'Time/End time' (s), set by problems::Parameters: the loads must be
+    /// finite on [0, end_time]
+    double end_time = 0.;
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);

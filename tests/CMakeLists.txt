@@ -58,6 +58,8 @@ target_compile_definitions(clbc_mesh_tests PRIVATE CLBC_SOURCE_DIR="${CMAKE_SOUR
 clbc_add_mpi_gtest(fracture.crack_front clbc_fracture_tests 300 fracture/test_crack_front.cc)
 # the spreading of tractions over cell layers
 clbc_add_mpi_gtest(loads.traction_layers clbc_load_tests 300 loads/test_traction_layers.cc)
+# nothing non-finite written where a value is defined (CSV, summary.json)
+clbc_add_mpi_gtest(io.finite_output clbc_io_tests 60 io/test_finite_output.cc)
 
 function(clbc_add_python_test name script)
   add_test(NAME ${name}

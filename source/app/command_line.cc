@@ -28,7 +28,7 @@ namespace clbc::app
            "Results go to Output/Directory: summary.json, CSV series, VTU/PVTU/PVD files.\n"
            "Run in parallel with: mpirun -np N clbc input.prm\n"
            "Exit codes: 0 completed, 1 bad input or set-up failure, 2 the run stopped\n"
-           "early, 3 stopped by SIGTERM/SIGINT after writing a checkpoint.\n";
+           "early, 3 stopped by SIGTERM/SIGINT/SIGUSR1 after writing a checkpoint.\n";
   }
 
   CommandLine

@@ -20,8 +20,8 @@ namespace clbc::io
       "velocities, accelerations, time, time step, crack bookkeeping, the CSV "
       "rows and VTU and XDMF records so far) to checkpoint_<step>.h5 in "
       "'Output/Directory' every this many time steps; 0: off. 'clbc --restart "
-      "FILE input.prm' continues from such a file. SIGTERM or SIGINT always "
-      "write one at the next step and end the run (exit code 3).");
+      "FILE input.prm' continues from such a file. SIGTERM, SIGINT or SIGUSR1 "
+      "always write one at the next step and end the run (exit code 3).");
     prm.declare_entry(
       "Every wall seconds",
       "0",

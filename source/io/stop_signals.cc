@@ -9,16 +9,15 @@ namespace clbc::io
     extern "C" void
     on_stop_signal(const int signal)
     {
-      if (pending != 0)
-        {
-          // asked twice: stop now (both calls are async-signal-safe)
-          std::signal(signal, SIG_DFL);
-          std::raise(signal);
-          return;
-        }
-      pending = signal;
+      // the first one counts; repeats change nothing (async-signal-safe)
+      if (pending == 0)
+        pending = signal;
     }
   } // namespace
+
+  const int StopSignals::signals[StopSignals::n_signals] = {SIGTERM,
+                                                            SIGINT,
+                                                            SIGUSR1};
 
   StopSignals::StopSignals()
   {
@@ -27,14 +26,17 @@ namespace clbc::io
     a.sa_handler       = on_stop_signal;
     sigemptyset(&a.sa_mask);
     a.sa_flags = SA_RESTART; // system calls (MPI, file writes) go on
-    sigaction(SIGTERM, &a, &previous_term);
-    sigaction(SIGINT, &a, &previous_int);
+    for (int k = 0; k < n_signals; ++k)
+      sigaction(signals[k], &a, &previous[k]);
   }
 
   StopSignals::~StopSignals()
   {
-    sigaction(SIGTERM, &previous_term, nullptr);
-    sigaction(SIGINT, &previous_int, nullptr);
+    struct sigaction ignore = {};
+    ignore.sa_handler       = SIG_IGN;
+    sigemptyset(&ignore.sa_mask);
+    for (int k = 0; k < n_signals; ++k)
+      sigaction(signals[k], pending != 0 ? &ignore : &previous[k], nullptr);
   }
 
   int
@@ -48,6 +50,7 @@ namespace clbc::io
   {
     return signal == SIGTERM ? "SIGTERM" :
            signal == SIGINT  ? "SIGINT" :
+           signal == SIGUSR1 ? "SIGUSR1" :
                                "a signal";
   }
 } // namespace clbc::io

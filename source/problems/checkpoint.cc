@@ -7,7 +7,9 @@
 #include <deal.II/base/mpi.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
 #include <filesystem>
@@ -16,6 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <regex>
+#include <thread>
 #include <unistd.h>
 
 namespace clbc::problems
@@ -196,7 +199,7 @@ namespace clbc::problems
     {
       return "checkpoint '" + path + "' " + why +
              " (clbc writes checkpoint_<step>.h5 files with 'Checkpoint/Every "
-             "steps', 'Every wall seconds' or on SIGTERM/SIGINT)";
+             "steps', 'Every wall seconds' or on SIGTERM/SIGINT/SIGUSR1)";
     }
 
     // The header checks every reader makes first; "" if fine.
@@ -507,8 +510,20 @@ namespace clbc::problems
         }
       error = f.close();
     }
+    // Test hook (tests/checks/check_stop_signals.py): with
+    // CLBC_TEST_CHECKPOINT_DELAY_S=s every rank waits s seconds here, with
+    // the file written but not yet under its name: a slow write of a large
+    // checkpoint, for signals to arrive during it.
+    static const double test_delay_s = []() {
+      const char *s = std::getenv("CLBC_TEST_CHECKPOINT_DELAY_S");
+      return s != nullptr ? std::atof(s) : 0.;
+    }();
+    if (test_delay_s > 0.)
+      std::this_thread::sleep_for(std::chrono::duration<double>(test_delay_s));
 
-    // complete on disk (fsync), then under its name; else gone
+    // complete on disk (fsync), then under its name, the name itself on
+    // disk (fsync of the directory: a crash right after the rename would
+    // otherwise lose the new name on some file systems); else gone
     io::on_root(comm, [&]() {
       if (error.empty())
         {
@@ -524,6 +539,22 @@ namespace clbc::problems
           std::filesystem::rename(tmp, path, ec);
           if (ec)
             error = "cannot rename '" + tmp + "': " + ec.message();
+        }
+      if (error.empty())
+        {
+          const int fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY);
+          // (EINVAL: a file system that does not sync directories)
+          if (fd < 0 || (::fsync(fd) != 0 && errno != EINVAL))
+            {
+              const std::string why = std::strerror(errno);
+              if (fd >= 0)
+                ::close(fd);
+              throw std::runtime_error(
+                "writing checkpoint '" + path +
+                "': it is written, but the directory cannot be synced (" + why +
+                "): it may not survive a crash of this machine");
+            }
+          ::close(fd);
         }
       if (!error.empty())
         {

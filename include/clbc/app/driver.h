@@ -26,8 +26,9 @@ namespace clbc::app
   usage();
 
   /// Runs the program; returns the process exit code (0 success, 1 bad input
-  /// or set-up failure, 2 the computation failed, 3 stopped by SIGTERM or
-  /// SIGINT after writing a checkpoint).
+  /// or set-up failure, 2 the computation failed, 3 stopped by SIGTERM,
+  /// SIGINT or SIGUSR1 after writing a checkpoint). On several ranks, an
+  /// exception that is not an AgreedError ends the job with MPI_Abort.
   int
   run(int argc, char **argv);
 } // namespace clbc::app

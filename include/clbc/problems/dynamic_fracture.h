@@ -20,7 +20,7 @@ namespace clbc::problems
   };
 
   /// Returns false when the run stopped before the end time (instability,
-  /// non-finite forces, energy growth, or SIGTERM/SIGINT: then
+  /// non-finite forces, energy growth, or SIGTERM/SIGINT/SIGUSR1: then
   /// results["interrupted"] is true and a checkpoint was written);
   /// results["stop_reason"] says why. Checkpoints as 'Checkpoint' asks.
   bool

@@ -25,6 +25,7 @@ import os
 import re
 import signal
 import subprocess
+import threading
 import time
 
 from common import arguments, check, fail, finish
@@ -87,6 +88,10 @@ def interrupted(label, ranks, directory, first, repeat=None, to_mpirun=False, de
         env["CLBC_TEST_CHECKPOINT_DELAY_S"] = str(delay)
     p = subprocess.Popen(command(ranks, directory), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                          cwd=args.work, env=env, start_new_session=True)
+    # a run that hangs before its first progress line would block the read
+    # below: the watchdog kills it
+    watchdog = threading.Timer(TIMEOUT, lambda: os.killpg(p.pid, signal.SIGKILL))
+    watchdog.start()
     start, pids, repeated = time.time(), [], False
     for line in p.stdout:
         if PROGRESS.match(line):
@@ -103,6 +108,7 @@ def interrupted(label, ranks, directory, first, repeat=None, to_mpirun=False, de
                 break
             time.sleep(0.02)
     out, err = wait(p, label)
+    watchdog.cancel()
     check(len(pids) == (1 if to_mpirun else ranks), f"{label}: {signal.Signals(first).name} sent to {pids}")
     if repeat:
         check(repeated, f"{label}: {signal.Signals(repeat).name} repeated to every rank during the checkpoint write")

@@ -58,6 +58,8 @@ target_compile_definitions(clbc_mesh_tests PRIVATE CLBC_SOURCE_DIR="${CMAKE_SOUR
 clbc_add_mpi_gtest(fracture.crack_front clbc_fracture_tests 300 fracture/test_crack_front.cc)
 # the spreading of tractions over cell layers
 clbc_add_mpi_gtest(loads.traction_layers clbc_load_tests 300 loads/test_traction_layers.cc)
+# nothing non-finite written where a value is defined (CSV, summary.json)
+clbc_add_mpi_gtest(io.finite_output clbc_io_tests 60 io/test_finite_output.cc)
 
 function(clbc_add_python_test name script)
   add_test(NAME ${name}
@@ -95,6 +97,14 @@ foreach(case ${CLBC_BAD_CHECKPOINT_CASES})
   clbc_add_python_test(bad_input.${case} bad_input/check_bad_checkpoint.py --case ${case})
 endforeach()
 
+# an error on one rank alone ends the job (cases listed in the script)
+execute_process(COMMAND ${CLBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/check_rank_local_error.py --list
+  OUTPUT_VARIABLE CLBC_RANK_LOCAL_CASES OUTPUT_STRIP_TRAILING_WHITESPACE)
+string(REPLACE "\n" ";" CLBC_RANK_LOCAL_CASES "${CLBC_RANK_LOCAL_CASES}")
+foreach(case ${CLBC_RANK_LOCAL_CASES})
+  clbc_add_python_test(bad_input.${case} bad_input/check_rank_local_error.py --case ${case})
+endforeach()
+
 # doc/parameters.md is generated from the declarations: it must be current.
 add_test(NAME doc.parameter_reference_is_current
   COMMAND ${CLBC_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/make_parameter_reference.py
@@ -113,6 +123,8 @@ clbc_add_python_test(check.series_precision checks/check_series_precision.py)
 clbc_add_python_test(check.stopped_run_energy checks/check_stopped_run_energy.py)
 clbc_add_python_test(check.block_collision checks/check_block_collision.py)
 clbc_add_python_test(check.checkpoint_restart checks/check_checkpoint_restart.py)
+clbc_add_python_test(check.stop_signals checks/check_stop_signals.py)
+clbc_add_python_test(check.load_start checks/check_load_start.py)
 clbc_add_python_test(check.study_driver checks/check_study.py)
 clbc_add_python_test(check.beam_impact checks/check_beam_impact.py)
 clbc_add_python_test(check.beam_initiation checks/check_beam_initiation.py)

@@ -23,9 +23,13 @@ if [ "${#missing[@]}" -gt 0 ]; then
     exit 1
   fi
   export DEBIAN_FRONTEND=noninteractive
+  # the log goes under the build directory: a file in the source tree would
+  # make the checkout dirty, and the program report its revision as -dirty
+  mkdir -p "$build"
+  apt_log="$build/apt.log"
   apt-get update -qq
-  apt-get install -y -qq --no-install-recommends "${missing[@]}" > "$here/.apt.log" 2>&1 ||
-    { tail -20 "$here/.apt.log"; echo "error: apt-get install failed (log: $here/.apt.log)" >&2; exit 1; }
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" > "$apt_log" 2>&1 ||
+    { tail -20 "$apt_log"; echo "error: apt-get install failed (log: $apt_log)" >&2; exit 1; }
 fi
 
 # mpirun as root (CI runs as root)

@@ -22,9 +22,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_custom_target(clbc_version ALL
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
           -DOUTPUT=${CMAKE_BINARY_DIR}/include/clbc/version.h
+          -DDIFF_OUTPUT=${CMAKE_BINARY_DIR}/include/clbc/source_diff.h
           -DPROJECT_VERSION=${PROJECT_VERSION}
           -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/include/clbc/version.h
+             ${CMAKE_BINARY_DIR}/include/clbc/source_diff.h
   COMMENT "git revision")
 
 # deal.II empties CMAKE_CXX_FLAGS_RELEASE and brings its own flags only to the
@@ -67,6 +69,9 @@ add_dependencies(clbc_lib clbc_version)
 deal_ii_setup_target(clbc_lib)
 # the force loop and the cell kernel are instantiated here: give them -O3
 set_source_files_properties(source/lattice/lattice.cc PROPERTIES COMPILE_OPTIONS "-O3")
+# the build type in the build string a checkpoint records
+set_source_files_properties(source/utilities/build_info.cc PROPERTIES
+  COMPILE_DEFINITIONS "CLBC_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
 
 add_executable(clbc applications/clbc/main.cc)
 target_link_libraries(clbc clbc_lib)

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
 #include <filesystem>
@@ -25,8 +26,11 @@ namespace clbc::problems
   {
     // The layout written below; bump on any change of it. 2: the output
     // series' XDMF records beside the VTU ones (n_output_series, xdmf/<k>).
-    constexpr std::uint64_t format_version = 3;
-    const std::string       format_name    = "clbc checkpoint";
+    // 4: the writer's build (written_by/*). Format 3 is read too: it lacks
+    // only that record.
+    constexpr std::uint64_t format_version          = 4;
+    constexpr std::uint64_t previous_format_version = 3;
+    const std::string       format_name             = "clbc checkpoint";
 
     // 64-bit FNV-1a: fingerprints, not cryptography.
     struct Fnv
@@ -216,9 +220,10 @@ namespace clbc::problems
       const auto version = f.read_uint64("format_version");
       if (!f.error().empty())
         return not_a_checkpoint(path, "is damaged: " + f.error());
-      if (version != format_version)
+      if (version != format_version && version != previous_format_version)
         return "checkpoint '" + path + "' is of format version " +
-               std::to_string(version) + "; this clbc reads version " +
+               std::to_string(version) + "; this clbc reads versions " +
+               std::to_string(previous_format_version) + " and " +
                std::to_string(format_version);
       const std::string stored = f.read_string("input/parameters");
       if (!f.error().empty())
@@ -377,6 +382,13 @@ namespace clbc::problems
       f.write("format_version", format_version);
       f.write("program_version",
               std::string(CLBC_VERSION " (" CLBC_GIT_REVISION ")"));
+      auto build = utilities::this_build();
+      if (const char *hook = std::getenv(test_build_variable))
+        build.build = hook;
+      f.write("written_by/version", build.version);
+      f.write("written_by/git_revision", build.git_revision);
+      f.write("written_by/source_diff", build.source_diff);
+      f.write("written_by/build", build.build);
       f.write("input/parameters", parameters);
       f.write("mesh_fingerprint", mesh_fingerprint);
       f.write("n_cells", std::uint64_t(sim.mesh_info.n_cells));
@@ -752,10 +764,45 @@ namespace clbc::problems
     if (s.n_steps != f.read_uint64("step") || !(s.dt > 0.))
       f.fail("its step and time step do not agree");
 
+    // the writer: of format 3 the version and revision from program_version
+    // ("0.1.0 (292ef07)"), the build unknown
+    auto &w = data.written_by;
+    if (f.read_uint64("format_version") == previous_format_version)
+      {
+        const std::string p = f.read_string("program_version");
+        const auto        b = p.find(" (");
+        w.version           = p.substr(0, b);
+        if (b != std::string::npos && p.back() == ')')
+          w.git_revision = p.substr(b + 2, p.size() - b - 3);
+      }
+    else
+      {
+        w.version      = f.read_string("written_by/version");
+        w.git_revision = f.read_string("written_by/git_revision");
+        w.source_diff  = f.read_string("written_by/source_diff");
+        w.build        = f.read_string("written_by/build");
+      }
+    const auto here = utilities::this_build();
+    data.same_build = !w.build.empty() && w == here;
+
     const std::string e = f.close();
     if (!e.empty())
       throw CheckpointError(
         not_a_checkpoint(path, "is damaged or incomplete: " + e));
+    if (w.build.empty())
+      sim.log << "  warning: checkpoint '" << path << "' was written by "
+              << w.describe()
+              << ", in format 3, which does not record the build: the run "
+                 "continues, but cannot be told bit-identical to one "
+                 "straight through"
+              << std::endl;
+    else if (!data.same_build)
+      sim.log << "  warning: checkpoint '" << path
+              << "' was written by another build, " << w.describe()
+              << "; this is " << here.describe()
+              << ": the run continues, but is no longer bit-identical to one "
+                 "straight through"
+              << std::endl;
     return data;
   }
 

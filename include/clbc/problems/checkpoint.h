@@ -8,7 +8,9 @@
 // same ranks (the same partition) thus continues bit for bit; one on other
 // ranks gets every value back exactly, and only the order of later sums
 // changes (round-off). The file also holds a fingerprint of the mesh and the
-// input (io::restart_relevant_parameters), refused when they differ.
+// input (io::restart_relevant_parameters), refused when they differ, and the
+// program that wrote it (utilities::BuildInfo): a restart by another build
+// goes on, with a warning that it is no longer bit-identical.
 #ifndef clbc_problems_checkpoint_h
 #define clbc_problems_checkpoint_h
 
@@ -17,6 +19,7 @@
 #include <clbc/loads/dynamic_loads.h>
 #include <clbc/problems/simulation.h>
 #include <clbc/solvers/explicit_solver.h>
+#include <clbc/utilities/build_info.h>
 
 #include <cstdint>
 #include <stdexcept>
@@ -59,7 +62,20 @@ namespace clbc::problems
     std::vector<SeriesRows>        series;  // energy, crack, probes
     std::vector<io::OutputRecords> outputs; // field, crack surface; rank
                                             // 0's; empty without output
+
+    /// Set by read(): the program that wrote the checkpoint (of a format 3
+    /// file, which predates the record, the version and revision alone and
+    /// an empty build), and whether it is this one (false for format 3:
+    /// unknown). Only then does a restart on the same partition continue
+    /// bit for bit.
+    utilities::BuildInfo written_by;
+    bool                 same_build = false;
   };
+
+  /// Test hook: when this environment variable is set, write() records its
+  /// value as the build string instead of this program's, so that a test can
+  /// take the restart path of a checkpoint of another build.
+  constexpr const char *test_build_variable = "CLBC_TEST_CHECKPOINT_BUILD";
 
   class DynamicCheckpoint
   {
@@ -83,7 +99,9 @@ namespace clbc::problems
 
     /// Reads a checkpoint of this mesh and input (collective); throws
     /// CheckpointError naming the file. `same_partition` tells whether it
-    /// was written on these ranks with this partition (bit-for-bit restart).
+    /// was written on these ranks with this partition (bit-for-bit restart
+    /// if also `same_build`). Of another build (or one not recorded) it
+    /// prints a warning to the log.
     CheckpointData
     read(const std::string &path, bool &same_partition) const;
 
@@ -103,7 +121,8 @@ namespace clbc::problems
   checkpoint_file_name(const std::string &directory, unsigned int step);
 
   /// Refuses (CheckpointError on every rank) a checkpoint that is missing,
-  /// not an HDF5 file, not a clbc checkpoint, of another format version,
+  /// not an HDF5 file, not a clbc checkpoint, of a format version it does
+  /// not read (this one's or the previous, 3),
   /// written with other input `parameters` or at a time after `end_time`;
   /// cheap, before the mesh is set up.
   void

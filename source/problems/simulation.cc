@@ -7,6 +7,7 @@
 #include <deal.II/base/timer.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <sstream>
@@ -193,13 +194,13 @@ namespace clbc::problems
   void
   Simulation::describe(io::Json &s) const
   {
-    s["n_cells"]      = mesh_info.n_cells;
-    s["n_vertices"]   = mesh_info.n_vertices;
-    s["n_dofs"]       = static_cast<double>(layout->dof_handler().n_dofs());
-    s["n_ranks"]      = Utilities::MPI::n_mpi_processes(comm);
+    s["n_cells"]    = mesh_info.n_cells;
+    s["n_vertices"] = mesh_info.n_vertices;
+    // counts and ids as JSON integers (14886, not 14886.0)
+    s["n_dofs"]  = static_cast<std::uint64_t>(layout->dof_handler().n_dofs());
+    s["n_ranks"] = Utilities::MPI::n_mpi_processes(comm);
     s["mesh_source"]  = mesh_info.source;
     s["mesh_volume"]  = mesh_info.total_volume;
-    s["material_ids"] = std::vector<double>(mesh_info.material_ids.begin(),
-                                            mesh_info.material_ids.end());
+    s["material_ids"] = mesh_info.material_ids;
   }
 } // namespace clbc::problems

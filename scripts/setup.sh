@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Sets up clbc on a fresh Debian 12 machine and builds it (Release), then
 #   scripts/setup.sh          runs the main job (built-in defaults)
-#   scripts/setup.sh --test   runs the whole test suite (ctest)
+#   scripts/setup.sh --test   runs the test suite (ctest, without the
+#                             paper-size runs of the label 'validation')
+#   scripts/setup.sh --validation  runs those (before a release)
 #   scripts/setup.sh --build  only builds
 # Installs the Debian packages it needs when they are missing (needs root).
 set -euo pipefail
@@ -44,8 +46,11 @@ cmake --build "$build" -j "$(nproc)"
 case "$mode" in
   --build) ;;
   --test)
-    echo "== running the test suite"
-    cd "$build" && ctest -j "$(nproc)" --output-on-failure --timeout 900 ;;
+    echo "== running the test suite (without the label 'validation')"
+    cd "$build" && ctest -j "$(nproc)" --output-on-failure --timeout 900 -LE validation ;;
+  --validation)
+    echo "== running the validation runs at the paper's sizes (label 'validation')"
+    cd "$build" && ctest -j "$(nproc)" --output-on-failure -L validation ;;
   run|--run)
     # the main job: the paper's notched beam under impact (Case III) on the
     # coarse default mesh, on 2 MPI ranks, then its plots
@@ -60,5 +65,5 @@ case "$mode" in
     echo "   ParaView (or: xvfb-run -a pvbatch scripts/render_crack.py output/default)"
     exit "${status:-0}" ;;
   *)
-    echo "usage: scripts/setup.sh [--test|--build]" >&2; exit 2 ;;
+    echo "usage: scripts/setup.sh [--test|--validation|--build]" >&2; exit 2 ;;
 esac

@@ -5,6 +5,14 @@
 #                 produced by clbc itself (not validation: see check.*)
 #   check.*       physics checks of whole runs against independent values
 #   bad_input.*   one test per rejected input: message and non-zero exit
+#
+# Two suites. The default one (ctest -LE validation, what setup.sh --test
+# runs) is the regression suite: every test in it must pass on the slowest
+# machine CI gets (2 cores, AVX2 only, 3-4x slower than the machine the
+# figures in doc/ are from) under ctest -j2 within half its timeout. The
+# paper-size runs carry the label 'validation' (ctest -L validation, run
+# before a release: README); each has a smaller case in the default suite
+# that checks the same statement where one exists.
 
 find_package(GTest REQUIRED)
 file(GLOB CLBC_MODEL_TESTS CONFIGURE_DEPENDS model/*.cc)
@@ -69,6 +77,13 @@ function(clbc_add_python_test name script)
   clbc_private_tmpdir(${name})
 endfunction()
 
+# A paper-size run: label 'validation', out of the default suite; its
+# timeout for the slow machine (3-4x this one's time) under ctest -j2.
+function(clbc_add_validation_test name timeout script)
+  clbc_add_python_test(${name} ${script} ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS validation TIMEOUT ${timeout})
+endfunction()
+
 add_subdirectory(app)
 
 clbc_add_python_test(check.calibration_spec_mesh checks/check_calibration.py)
@@ -114,8 +129,12 @@ clbc_add_python_test(check.stopped_run_energy checks/check_stopped_run_energy.py
 clbc_add_python_test(check.checkpoint_restart checks/check_checkpoint_restart.py)
 clbc_add_python_test(check.study_driver checks/check_study.py)
 clbc_add_python_test(check.beam_impact checks/check_beam_impact.py)
-clbc_add_python_test(check.beam_initiation checks/check_beam_initiation.py)
-clbc_add_python_test(check.slab_branching checks/check_slab_branching.py)
+# the start window at the paper's mesh size (validation), and with the
+# paper's cells at the notch tip on the coarse mesh
+clbc_add_validation_test(check.beam_initiation 3600 checks/check_beam_initiation.py --mesh paper)
+clbc_add_python_test(check.beam_initiation_tip_cells checks/check_beam_initiation.py --mesh coarse)
+clbc_add_python_test(check.slab_branching checks/check_slab_branching.py --part paper)
+clbc_add_python_test(check.slab_traction_layers checks/check_slab_branching.py --part layers)
 clbc_add_python_test(check.mirror_mist_hackle checks/check_mirror_mist_hackle.py)
 
 # the LAMMPS data of the peer benchmark (benchmarks/peer; LAMMPS itself is not

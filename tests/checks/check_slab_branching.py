@@ -1,5 +1,7 @@
 """The branching slab of the paper's Section 7.3 (parameters/slab_H50_2.9MPa.prm,
-doc/validation/branching.md), two checks.
+doc/validation/branching.md), two checks, one ctest test each (--part paper:
+check.slab_branching, --part layers: check.slab_traction_layers; apart, each
+is within half its timeout on the slowest CI machine).
 
 1. At the paper's mesh size (the prm as it is: 0.82 mm, 147,642 cells,
    2 ranks) to 36 us: the crack starts at the notch tip (within 2 cell sizes
@@ -27,31 +29,33 @@ import numpy as np
 from common import arguments, run, check, finish
 from dynamics import read_series
 
-args = arguments()
+args = arguments(lambda p: p.add_argument("--part", choices=("paper", "layers"), required=True))
 prm = "parameters/slab_H50_2.9MPa.prm"
 
-s = run(args, prm, ["Time/End time=36e-6", "Output/Write VTU=false"], "paper_mesh", ranks=2)
-c_r = s["rayleigh_wave_speed"]
-h = 0.82e-3
-check(s["crack_initiated"], "the crack starts by 36 us")
-if s["crack_initiated"]:
-    x, y, _ = s["crack_initiation_position"]
-    t0 = s["crack_initiation_time"]
-    check(abs(x - 0.050) <= 2 * h and abs(y - 0.020) <= 2 * h,
-          f"it starts at the notch tip: ({x * 1e3:.2f}, {y * 1e3:.2f}) mm, the tip at (50, 20) mm")
-    check(abs(t0 - 21.5e-6) <= 0.2 * 21.5e-6,
-          f"at {t0 * 1e6:.2f} us, within 20 % of the paper's 21.5 us")
-    c = read_series(os.path.join(args.work, "paper_mesh"), "crack.csv")
-    end = c["time"][-1]
-    if s["first_branch_time"] is not None:
-        reach = s["first_branch_position"][0] - 0.050  # along the tip direction +x
-        passed = c["time"][np.isfinite(c["front_position"]) & (c["front_position"] >= reach)]
-        end = passed[0] if len(passed) else s["first_branch_time"]
-    m = (c["time"] >= t0) & (c["time"] <= end) & np.isfinite(c["front_position"])
-    v = np.polyfit(c["time"][m], c["front_position"][m], 1)[0] if m.sum() > 2 else float("nan")
-    check(0.4 <= v / c_r <= 0.57,
-          f"the front runs at {v:.0f} m/s = {v / c_r:.3f} c_R from the start to "
-          f"{end * 1e6:.1f} us, before the first branch (paper: 0.4-0.57 c_R)")
+
+def paper_mesh():
+    s = run(args, prm, ["Time/End time=36e-6", "Output/Write VTU=false"], "paper_mesh", ranks=2)
+    c_r = s["rayleigh_wave_speed"]
+    h = 0.82e-3
+    check(s["crack_initiated"], "the crack starts by 36 us")
+    if s["crack_initiated"]:
+        x, y, _ = s["crack_initiation_position"]
+        t0 = s["crack_initiation_time"]
+        check(abs(x - 0.050) <= 2 * h and abs(y - 0.020) <= 2 * h,
+              f"it starts at the notch tip: ({x * 1e3:.2f}, {y * 1e3:.2f}) mm, the tip at (50, 20) mm")
+        check(abs(t0 - 21.5e-6) <= 0.2 * 21.5e-6,
+              f"at {t0 * 1e6:.2f} us, within 20 % of the paper's 21.5 us")
+        c = read_series(os.path.join(args.work, "paper_mesh"), "crack.csv")
+        end = c["time"][-1]
+        if s["first_branch_time"] is not None:
+            reach = s["first_branch_position"][0] - 0.050  # along the tip direction +x
+            passed = c["time"][np.isfinite(c["front_position"]) & (c["front_position"] >= reach)]
+            end = passed[0] if len(passed) else s["first_branch_time"]
+        m = (c["time"] >= t0) & (c["time"] <= end) & np.isfinite(c["front_position"])
+        v = np.polyfit(c["time"][m], c["front_position"][m], 1)[0] if m.sum() > 2 else float("nan")
+        check(0.4 <= v / c_r <= 0.57,
+              f"the front runs at {v:.0f} m/s = {v / c_r:.3f} c_R from the start to "
+              f"{end * 1e6:.1f} us, before the first branch (paper: 0.4-0.57 c_R)")
 
 
 def facets_near_loaded_faces(directory):
@@ -69,17 +73,24 @@ def facets_near_loaded_faces(directory):
     return int(near.sum()), len(p)
 
 
-coarse = ["Mesh/Characteristic length=1.6e-3", "Time/End time=55e-6",
-          "Output/Write VTU=true", "Output/Output time interval=55e-6"]
-for layers, expect_none in ((2, True), (0, False)):
-    out = f"coarse_layers{layers}"
-    run(args, prm, coarse + [f"Loads/Traction layers={layers}"], out, ranks=2)
-    n_near, n_all = facets_near_loaded_faces(os.path.join(args.work, out))
-    if expect_none:
-        check(n_near == 0 and n_all > 0,
-              f"{layers} layers: {n_near} of {n_all} facet points within 4 mm of the loaded faces at 55 us (none)")
-    else:
-        check(n_near > 0,
-              f"{layers} layers: {n_near} of {n_all} facet points within 4 mm of the loaded faces at 55 us "
-              f"(some: the surface cells over-stretch under nodal forces)")
+def traction_layers():
+    coarse = ["Mesh/Characteristic length=1.6e-3", "Time/End time=55e-6",
+              "Output/Write VTU=true", "Output/Output time interval=55e-6"]
+    for layers, expect_none in ((2, True), (0, False)):
+        out = f"coarse_layers{layers}"
+        run(args, prm, coarse + [f"Loads/Traction layers={layers}"], out, ranks=2)
+        n_near, n_all = facets_near_loaded_faces(os.path.join(args.work, out))
+        if expect_none:
+            check(n_near == 0 and n_all > 0,
+                  f"{layers} layers: {n_near} of {n_all} facet points within 4 mm of the loaded faces at 55 us (none)")
+        else:
+            check(n_near > 0,
+                  f"{layers} layers: {n_near} of {n_all} facet points within 4 mm of the loaded faces at 55 us "
+                  f"(some: the surface cells over-stretch under nodal forces)")
+
+
+if args.part == "paper":
+    paper_mesh()
+else:
+    traction_layers()
 finish()

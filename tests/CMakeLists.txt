@@ -126,9 +126,14 @@ clbc_add_python_test(check.energy_balance checks/check_energy_balance.py)
 clbc_add_python_test(check.mpi_dynamics checks/check_mpi_dynamics.py)
 clbc_add_python_test(check.series_precision checks/check_series_precision.py)
 clbc_add_python_test(check.stopped_run_energy checks/check_stopped_run_energy.py)
-clbc_add_python_test(check.checkpoint_restart checks/check_checkpoint_restart.py)
+clbc_add_python_test(check.checkpoint_restart checks/check_checkpoint_restart.py --part bitwise)
+clbc_add_python_test(check.checkpoint_restart_ranks checks/check_checkpoint_restart.py --part ranks)
+clbc_add_python_test(check.checkpoint_restart_signals checks/check_checkpoint_restart.py --part signals)
 clbc_add_python_test(check.study_driver checks/check_study.py)
 clbc_add_python_test(check.beam_impact checks/check_beam_impact.py)
+# three runs of the coarse beam (about 30 s on an idle 2-core machine here,
+# doc/validation/beam.md): 900 s keeps the slow machine under -j2 at half
+set_tests_properties(check.beam_impact PROPERTIES TIMEOUT 900)
 # the start window at the paper's mesh size (validation), and with the
 # paper's cells at the notch tip on the coarse mesh
 clbc_add_validation_test(check.beam_initiation 3600 checks/check_beam_initiation.py --mesh paper)

@@ -361,6 +361,13 @@ def part_ranks():
         version = f["written_by/version"][()].tobytes().decode()
     check("simd width " in build and version, f"the checkpoint records its writer: {version}, {build}")
     check("warning: checkpoint" not in logs["restarted_1"], "a restart by the same build: no warning")
+    # summary.json: restart_same_build true/false/null, restart_written_by
+    same = restarts[1]
+    check(runs[1].get("restart_same_build", "absent") is None and runs[1].get("restart_written_by", "absent") is None,
+          "summary.json of a run from t = 0: restart_same_build and restart_written_by null")
+    check(same.get("restart_same_build") is True and build in (same.get("restart_written_by") or ""),
+          f"summary.json of a restart by the same build: restart_same_build true, written by "
+          f"'{same.get('restart_written_by')}'")
     clbc("hooked", BASE + [f"Checkpoint/Every steps={N}", "Checkpoint/Keep=5"], env={HOOK: "another build"})
     with h5py.File(checkpoint("hooked", N), "r") as f:
         hooked = f["written_by/build"][()].tobytes().decode()
@@ -370,6 +377,10 @@ def part_ranks():
     check(len(warned) == 1 and "another build" in warned[0] and "no longer bit-identical" in warned[0]
           and build in warned[0],
           f"another build: one warning naming both builds and that the run is no longer bit-identical: {warned}")
+    check(hooked_summary.get("restart_same_build") is False
+          and (hooked_summary.get("restart_written_by") or "").endswith(", another build"),
+          f"summary.json of a restart by another build: restart_same_build false, written by "
+          f"'{hooked_summary.get('restart_written_by')}'")
     same_outputs(os.path.join(args.work, "straight_1"), os.path.join(args.work, "restarted_hooked"),
                  "another build (the same program under the hook): it goes on", only_after=N)
     old_format = os.path.join(args.work, "format3.h5")
@@ -383,6 +394,10 @@ def part_ranks():
     check(len(warned) == 1 and "format 3" in warned[0] and "does not record the build" in warned[0]
           and version in warned[0],
           f"a format 3 checkpoint restarts, with a warning that its build is unknown: {warned}")
+    check(old_summary.get("restart_same_build") is False
+          and old_summary.get("restart_written_by") == f"clbc {version} ({old_revision})",
+          f"summary.json of a format 3 restart: restart_same_build false, written by "
+          f"'{old_summary.get('restart_written_by')}' (no build)")
     same_outputs(os.path.join(args.work, "straight_1"), os.path.join(args.work, "restarted_format3"),
                  "a format 3 checkpoint: it goes on", only_after=N)
 

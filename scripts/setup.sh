@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Sets up clbc on a fresh Debian 12 machine and builds it (Release), then
 #   scripts/setup.sh          runs the main job (built-in defaults)
-#   scripts/setup.sh --test   runs the whole test suite (ctest)
+#   scripts/setup.sh --test   runs the test suite (ctest, without the
+#                             paper-size runs of the label 'validation')
+#   scripts/setup.sh --validation  runs those (before a release)
 #   scripts/setup.sh --build  only builds
 # Installs the Debian packages it needs when they are missing (needs root).
 set -euo pipefail
@@ -23,9 +25,13 @@ if [ "${#missing[@]}" -gt 0 ]; then
     exit 1
   fi
   export DEBIAN_FRONTEND=noninteractive
+  # the log goes under the build directory: a file in the source tree would
+  # make the checkout dirty, and the program report its revision as -dirty
+  mkdir -p "$build"
+  apt_log="$build/apt.log"
   apt-get update -qq
-  apt-get install -y -qq --no-install-recommends "${missing[@]}" > "$here/.apt.log" 2>&1 ||
-    { tail -20 "$here/.apt.log"; echo "error: apt-get install failed (log: $here/.apt.log)" >&2; exit 1; }
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" > "$apt_log" 2>&1 ||
+    { tail -20 "$apt_log"; echo "error: apt-get install failed (log: $apt_log)" >&2; exit 1; }
 fi
 
 # mpirun as root (CI runs as root)
@@ -40,8 +46,11 @@ cmake --build "$build" -j "$(nproc)"
 case "$mode" in
   --build) ;;
   --test)
-    echo "== running the test suite"
-    cd "$build" && ctest -j "$(nproc)" --output-on-failure --timeout 900 ;;
+    echo "== running the test suite (without the label 'validation')"
+    cd "$build" && ctest -j "$(nproc)" --output-on-failure --timeout 900 -LE validation ;;
+  --validation)
+    echo "== running the validation runs at the paper's sizes (label 'validation')"
+    cd "$build" && ctest -j "$(nproc)" --output-on-failure -L validation ;;
   run|--run)
     # the main job: the paper's notched beam under impact (Case III) on the
     # coarse default mesh, on 2 MPI ranks, then its plots
@@ -56,5 +65,5 @@ case "$mode" in
     echo "   ParaView (or: xvfb-run -a pvbatch scripts/render_crack.py output/default)"
     exit "${status:-0}" ;;
   *)
-    echo "usage: scripts/setup.sh [--test|--build]" >&2; exit 2 ;;
+    echo "usage: scripts/setup.sh [--test|--validation|--build]" >&2; exit 2 ;;
 esac

@@ -425,6 +425,17 @@ namespace clbc::problems
       const auto &t = data.tracker;
       f.write_rows("cells/key", cell_keys, 1);
       f.write_rows("cells/first_time", t.first_time, 1);
+      // the stability watch's windows (format 4 on): written on every rank
+      // alike, armed or not
+      const auto &w     = data.watch;
+      const bool  armed = Utilities::MPI::max(w.w2.empty() ? 0 : 1, comm) == 1;
+      f.write("watch.armed", std::uint64_t(armed));
+      if (armed)
+        {
+          f.write_rows("cells/watch_w2", w.w2, 1);
+          f.write_rows("cells/watch_rt0", w.rt0, 6);
+          f.write_rows("cells/watch_delta", w.delta, 1);
+        }
       std::vector<std::uint64_t> facet_keys;
       std::vector<double>        facets(facet_width * t.facets.size());
       for (std::size_t k = 0; k < t.facets.size(); ++k)
@@ -485,7 +496,11 @@ namespace clbc::problems
              {"run.n_outputs", r.n_outputs},
              {"run.last_output_step", r.last_output_step},
              {"run.last_series_step", r.last_series_step},
-             {"run.warned_dt", r.warned_dt}})
+             {"run.warned_dt", r.warned_dt},
+             {"run.watch_full_checks", r.n_full_checks},
+             {"run.watch_trips", r.n_trips},
+             {"run.watch_rollbacks", r.n_rollbacks},
+             {"run.watch_backstop_finds", r.n_backstop_finds}})
         f.write(name, value);
 
       // the series so far; the VTU records live on rank 0
@@ -764,6 +779,24 @@ namespace clbc::problems
     r.last_output_step      = f.read_uint64("run.last_output_step");
     r.last_series_step      = f.read_uint64("run.last_series_step");
     r.warned_dt             = f.read_uint64("run.warned_dt") != 0;
+    if (f.read_uint64("format_version") != previous_format_version)
+      {
+        r.n_full_checks    = f.read_uint64("run.watch_full_checks");
+        r.n_trips          = f.read_uint64("run.watch_trips");
+        r.n_rollbacks      = f.read_uint64("run.watch_rollbacks");
+        r.n_backstop_finds = f.read_uint64("run.watch_backstop_finds");
+        if (f.read_uint64("watch.armed") != 0)
+          {
+            auto w = by_key(cell_keys,
+                            "cells/key",
+                            {"cells/watch_w2", "cells/watch_rt0", "cells/watch_delta"},
+                            "cells");
+            expect(w[0], cell_keys.size(), "cells/watch_w2");
+            expect(w[1], 6 * cell_keys.size(), "cells/watch_rt0");
+            expect(w[2], cell_keys.size(), "cells/watch_delta");
+            data.watch = {std::move(w[0]), std::move(w[1]), std::move(w[2])};
+          }
+      }
 
     const std::uint64_t n_series = f.read_uint64("n_series");
     for (std::uint64_t k = 0; k < n_series && k < 16 && f.error().empty(); ++k)

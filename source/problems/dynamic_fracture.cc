@@ -8,6 +8,7 @@
 #include <clbc/problems/dynamic_fracture.h>
 #include <clbc/solvers/explicit_solver.h>
 #include <clbc/solvers/stability_watch.h>
+#include <clbc/utilities/agreed_error.h>
 #include <clbc/model/stable_time_step.h>
 
 #include <deal.II/base/mpi.h>
@@ -82,7 +83,7 @@ namespace clbc::problems
             << " (material id " << initial.worst_material
             << "); choose a step at most that, or 0 for it";
           if (!tp.allow_unstable)
-            throw std::invalid_argument(
+            throw Agreed<std::invalid_argument>(
               m.str() +
               " ('Time/Limit to stable estimate' takes the estimate instead, "
               "'Time/Allow unstable time step' runs it anyway)");
@@ -136,16 +137,22 @@ namespace clbc::problems
         log << "  restart from " << restart.restart_file << " at step "
             << restored.solver.n_steps << ", t = " << restored.solver.t
             << " s ("
-            << (same_partition ? "the same partition: continues bit for bit" :
-                                 "another partition: continues to round-off")
+            << (!restored.same_build ?
+                  "another build: continues, no longer bit for bit" :
+                  same_partition ? "the same partition: continues bit for bit" :
+                                   "another partition: continues to round-off")
             << ")" << std::endl;
-        results["restarted_from"]    = restart.restart_file;
-        results["restarted_at_step"] = restored.solver.n_steps;
+        results["restarted_from"]     = restart.restart_file;
+        results["restarted_at_step"]  = restored.solver.n_steps;
+        results["restart_same_build"] = restored.same_build;
+        results["restart_written_by"] = restored.written_by.describe();
       }
     else
       {
-        results["restarted_from"]    = nullptr;
-        results["restarted_at_step"] = nullptr;
+        results["restarted_from"]     = nullptr;
+        results["restarted_at_step"]  = nullptr;
+        results["restart_same_build"] = nullptr;
+        results["restart_written_by"] = nullptr;
       }
 
     solvers::ExplicitSolver solver(*sim.lattice,
@@ -177,12 +184,21 @@ namespace clbc::problems
       sim.lattice->potentials());
     solvers::StabilityWatch watch(tp, sensitivity, prm.output.verbosity, log);
     if (restarting)
-      watch.start(solver,
-                  solvers::WatchState{restored.run.dt,
-                                      restored.run.dt_nominal,
-                                      restored.run.min_dt,
-                                      restored.run.n_reductions,
-                                      restored.run.warned_dt});
+      {
+        const auto &r = restored.run;
+        solver.set_watch_arrays(restored.watch);
+        watch.start(solver,
+                    solvers::WatchState{r.dt,
+                                        r.dt_nominal,
+                                        r.min_dt,
+                                        r.n_reductions,
+                                        r.warned_dt,
+                                        r.n_full_checks,
+                                        r.n_trips,
+                                        r.n_rollbacks,
+                                        r.n_backstop_finds},
+                    !restored.watch.w2.empty());
+      }
     else
       watch.start(solver, initial, dt);
     const double n_cells = sim.mesh_info.n_cells;
@@ -395,8 +411,6 @@ namespace clbc::problems
     auto            write_checkpoint = [&]() {
       const auto     t0 = Clock::now();
       CheckpointData d;
-      // the trip lengths from this state, as the restart will set them
-      watch.rearm(solver);
       const auto &w = watch.state();
       d.solver  = solver.state();
       d.tracker = tracker.state();
@@ -415,7 +429,12 @@ namespace clbc::problems
                    n_outputs,
                    last_output_step,
                    last_series_step,
-                   w.warned_dt};
+                   w.warned_dt,
+                   w.n_full_checks,
+                   w.n_trips,
+                   w.n_rollbacks,
+                   w.n_backstop_finds};
+      d.watch = solver.watch_arrays();
       for (const io::CsvSeries *c : {&energy_csv, &crack_csv, &probe_csv})
         d.series.push_back({c->column_names(), c->all_rows()});
       if (vtu) // (a background write finished: its step recorded)
@@ -429,8 +448,11 @@ namespace clbc::problems
             << last_checkpoint << " (" << seconds_since(t0) << " s)"
             << std::endl;
     };
-    log << "  SIGTERM or SIGINT to a clbc process (rank 0: pid " << ::getpid()
-        << ") writes a checkpoint at the next step and stops" << std::endl;
+    log << "  SIGTERM, SIGINT or SIGUSR1 to a clbc process (rank 0: pid "
+        << ::getpid()
+        << "), or SIGUSR1 to mpirun, writes a checkpoint at the next step and "
+           "stops (repeats are ignored)"
+        << std::endl;
 
     log << "  step        time (s)    steps/s   cell-steps/s   crack area (m^2)   ETA" << std::endl;
     while (solver.time() < t_end * (1. - 1e-12))
@@ -620,10 +642,10 @@ namespace clbc::problems
     results["min_time_step"]             = watch.state().min_dt;
     results["final_time_step"]           = watch.time_step();
     results["n_time_step_reductions"]    = watch.state().n_reductions;
-    results["n_stability_checks"]        = watch.n_full_checks;
-    results["n_stability_trips"]         = watch.n_trips;
-    results["n_steps_rolled_back"]       = watch.n_rollbacks;
-    results["n_stability_backstop_finds"] = watch.n_backstop_finds;
+    results["n_stability_checks"]        = watch.state().n_full_checks;
+    results["n_stability_trips"]         = watch.state().n_trips;
+    results["n_steps_rolled_back"]       = watch.state().n_rollbacks;
+    results["n_stability_backstop_finds"] = watch.state().n_backstop_finds;
     results["stable_time_step_initial"]  = initial.dt;
     results["n_time_steps"]              = steps;
     results["end_time"]                  = tp.end_time;
@@ -711,8 +733,17 @@ namespace clbc::problems
               std::string("not initiated"))
         << "; final crack area " << tracker.area() << " m^2, max speed "
         << tracker.max_speed() << " m/s (" << tracker.max_speed() / c_R
-        << " c_R); front speed up to " << tracker.max_front_speed() / c_R
-        << " c_R; "
+        << " c_R); "
+        << (tracker.max_front_speed() > c_R ?
+              // a front moves by whole cells between crack checks: over a
+              // few checks its estimate can pass c_R, which no crack does
+              "front speed not resolved (its estimate reached " +
+                fixed_format("%.3g", tracker.max_front_speed() / c_R) +
+                " c_R, above c_R: the front advances by whole cells between "
+                "crack checks, 'Fracture/Check interval')" :
+              "front speed up to " +
+                fixed_format("%.3g", tracker.max_front_speed() / c_R) + " c_R")
+        << "; "
         << (std::isnan(front.first_branch_time) ?
               std::string("no branch") :
               "first branch at t = " +

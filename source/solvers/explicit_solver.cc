@@ -418,6 +418,19 @@ namespace clbc::solvers
     const unsigned int n_cells = A.n_cells();
     AssertThrow(cell_w2.size() == n_cells,
                 ExcMessage("arm_watch() needs the bounds of stable_time_step()"));
+    prepare_watch();
+    for (unsigned int c = 0; c < n_cells; ++c)
+      set_cell_window(c, omega2_allowed, S);
+    lat.arm_watch();
+    for (unsigned int e = 0; e < A.n_edges(); ++e)
+      set_edge_window(e);
+  }
+
+  void
+  ExplicitSolver::prepare_watch()
+  {
+    const auto        &A       = lat.arrays();
+    const unsigned int n_cells = A.n_cells();
     if (edge_cell_begin.empty())
       {
         // each edge's cell-edges (6 c + k), built once
@@ -437,8 +450,34 @@ namespace clbc::solvers
         checked.reserve(n_cells);
         seen.reserve(n_cells);
       }
-    for (unsigned int c = 0; c < n_cells; ++c)
-      set_cell_window(c, omega2_allowed, S);
+  }
+
+  WatchArrays
+  ExplicitSolver::watch_arrays() const
+  {
+    if (!lat.watch_armed())
+      return {};
+    return {cell_w2, cell_rt0, cell_delta};
+  }
+
+  void
+  ExplicitSolver::set_watch_arrays(const WatchArrays &w)
+  {
+    const auto        &A       = lat.arrays();
+    const unsigned int n_cells = A.n_cells();
+    if (w.w2.empty())
+      {
+        lat.disarm_watch();
+        return;
+      }
+    AssertThrow(w.w2.size() == n_cells && w.rt0.size() == 6 * n_cells &&
+                  w.delta.size() == n_cells,
+                ExcMessage("ExplicitSolver::set_watch_arrays: of another "
+                           "lattice"));
+    prepare_watch();
+    cell_w2    = w.w2;
+    cell_rt0   = w.rt0;
+    cell_delta = w.delta;
     lat.arm_watch();
     for (unsigned int e = 0; e < A.n_edges(); ++e)
       set_edge_window(e);

@@ -64,16 +64,19 @@ namespace clbc::solvers
   }
 
   void
-  StabilityWatch::start(ExplicitSolver &solver, const WatchState &restored)
+  StabilityWatch::start(ExplicitSolver   &solver,
+                        const WatchState &restored,
+                        const bool        armed)
   {
     s = restored;
-    rearm(solver);
+    if (!armed && !tp.allow_unstable)
+      rearm(solver);
   }
 
   void
   StabilityWatch::rearm(ExplicitSolver &solver)
   {
-    ++n_full_checks;
+    ++s.n_full_checks;
     solver.stable_time_step();
     arm(solver);
   }
@@ -100,16 +103,16 @@ namespace clbc::solvers
     StableStep       b;
     if (periodic)
       {
-        ++n_full_checks;
+        ++s.n_full_checks;
         b = solver.stable_time_step();
       }
     else
       b = solver.recheck_watch(4. / (dt_used * dt_used), sensitivity);
-    n_trips += tripped;
+    s.n_trips += tripped;
     const double     t       = solver.time();
     if (!(dt_used <= b.dt) && !tp.allow_unstable)
       {
-        n_backstop_finds += !tripped;
+        s.n_backstop_finds += !tripped;
         solver.roll_back();
         if (tp.adapt && b.dt > 1e-6 * s.dt_nominal)
           {
@@ -145,7 +148,7 @@ namespace clbc::solvers
               << std::endl;
         s.dt = std::min(reduced, dt_used);
         ++s.n_reductions;
-        ++n_rollbacks;
+        ++s.n_rollbacks;
         s.min_dt = std::min(s.min_dt, s.dt);
         return StepVerdict::retry;
       }

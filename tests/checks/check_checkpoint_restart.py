@@ -207,7 +207,7 @@ def part_bitwise():
         r = f"_{ranks}"
         plain = clbc("plain" + r, BASE, ranks)
         straight = clbc("straight" + r, BASE + [f"Checkpoint/Every steps={N}", "Checkpoint/Keep=5"], ranks)
-        check(plain["crack_initiated"] and plain["n_time_steps"] == STEPS,
+        check(plain["crack_initiated"] and plain["n_time_steps"] >= STEPS,
               f"{ranks} rank(s): {STEPS} steps, the bar breaks")
         check(straight["checkpoints_written"] == 2 and os.path.isfile(checkpoint("straight" + r, N))
               and os.path.isfile(checkpoint("straight" + r, STEPS)),
@@ -260,7 +260,9 @@ def part_bitwise():
     same_outputs(d["straight_h5"], d["restarted_h5"],
                  f"HDF5 + background VTU, {N} + restart + {N} against {STEPS} straight", only_after=N)
     same_summary(straight, restarted, f"HDF5 + background VTU, {N} + restart + {N} against {STEPS} straight")
-    clbc("straight_h5_2", H5 + [f"Checkpoint/Every steps={N}"], 2)
+    # the last step: the stable-step watch shortens the step once the bar
+    # has broken (its fragments recoil), so the run takes more than STEPS
+    last = clbc("straight_h5_2", H5 + [f"Checkpoint/Every steps={N}"], 2)["n_time_steps"]
     clbc("restarted_h5_2_to_1", H5, 1, restart=checkpoint("straight_h5_2", N))
     before, after = xdmf_files(os.path.join(args.work, "straight_h5_2"), "solution"), \
         xdmf_files(os.path.join(args.work, "restarted_h5_2_to_1"), "solution")
@@ -282,11 +284,11 @@ def part_bitwise():
         return x[order], u[order]
 
 
-    xa, ua = displacement_by_point(os.path.join(args.work, "straight_h5_2"), "hdf5/solution_mesh.h5", STEPS)
-    xb, ub = displacement_by_point(os.path.join(args.work, "restarted_h5_2_to_1"), new_mesh, STEPS)
+    xa, ua = displacement_by_point(os.path.join(args.work, "straight_h5_2"), "hdf5/solution_mesh.h5", last)
+    xb, ub = displacement_by_point(os.path.join(args.work, "restarted_h5_2_to_1"), new_mesh, last)
     ok = xa.shape == xb.shape and np.array_equal(xa, xb)
     d_u = float(np.abs(ua - ub).max() / np.abs(ua).max()) if ok else np.inf
-    check(ok and d_u <= 1e-8, f"HDF5, 2 -> 1 rank: {new_mesh} and the step {STEPS} file pair every point with its "
+    check(ok and d_u <= 1e-8, f"HDF5, 2 -> 1 rank: {new_mesh} and the step {last} file pair every point with its "
           f"displacement (within {d_u:.1e} <= 1e-8 of max |u| of the 2-rank run)")
 
 

@@ -47,6 +47,10 @@ namespace clbc::problems
     unsigned int n_reductions = 0, n_outputs = 0, last_output_step = 0,
                  last_series_step = 0;
     bool warned_dt                = false;
+    /// the stability watch's counters (solvers::WatchState; 0 from a format
+    /// 3 checkpoint)
+    unsigned int n_full_checks = 0, n_trips = 0, n_rollbacks = 0,
+                 n_backstop_finds = 0;
   };
 
   /// A CSV series' columns and rows.
@@ -62,6 +66,9 @@ namespace clbc::problems
     fracture::TrackerState         tracker;
     RunState                       run;
     std::vector<SeriesRows>        series;  // energy, crack, probes
+    /// the stability watch's per-cell state (empty: not armed, or a format
+    /// 3 checkpoint: the windows are then set from the restored state)
+    solvers::WatchArrays           watch;
     std::vector<io::OutputRecords> outputs; // field, crack surface; rank
                                             // 0's; empty without output
 

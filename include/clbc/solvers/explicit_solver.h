@@ -46,6 +46,14 @@ namespace clbc::solvers
     unsigned int        n_steps = 0;
   };
 
+  /// The stability watch's per-cell state (ExplicitSolver::arm_watch), for
+  /// checkpoints: each cell's omega^2 bound at its last check (1/s^2), its 6
+  /// edges' rt then and its window's half-width. Empty: not armed.
+  struct WatchArrays
+  {
+    std::vector<double> w2, rt0, delta;
+  };
+
   class ExplicitSolver
   {
   public:
@@ -164,6 +172,13 @@ namespace clbc::solvers
     /// if none on any rank), with where.
     StableStep
     recheck_watch(double omega2_allowed, double sensitivity);
+    /// The watch's per-cell state, and its restoration (the edges' windows
+    /// follow from it): a restart trips where the run would have.
+    WatchArrays
+    watch_arrays() const;
+    void
+    set_watch_arrays(const WatchArrays &w);
+
     /// Cells whose bound recheck_watch() evaluated, over all calls (this
     /// rank).
     unsigned long long
@@ -235,6 +250,10 @@ namespace clbc::solvers
     set_cell_window(unsigned int c, double omega2_allowed, double sensitivity);
     void
     set_edge_window(unsigned int e);
+    /// The edges' cells (edge_cell_begin, edge_cells) and the watch's work
+    /// arrays, once.
+    void
+    prepare_watch();
     /// The smallest step over all ranks from the local largest omega^2 (w2
     /// at cell `worst`), with where.
     StableStep

@@ -40,6 +40,12 @@ namespace clbc::solvers
     double       dt = 0., dt_nominal = 0., min_dt = 0.;
     unsigned int n_reductions = 0;
     bool         warned_dt    = false;
+    /// Counters for summary.json: full bounds over all cells, steps whose
+    /// per-step test tripped, steps undone and taken again, and unstable
+    /// states the periodic backstop found without a trip (the per-step test
+    /// missed them: S too small).
+    unsigned int n_full_checks = 0, n_trips = 0, n_rollbacks = 0,
+                 n_backstop_finds = 0;
   };
 
   /// What the watch says of the last step.
@@ -61,12 +67,13 @@ namespace clbc::solvers
                    dealii::ConditionalOStream &log);
 
     /// A run from t = 0 with the time step dt (the user's, checked against
-    /// the initial bound `initial`) or a restart with `restored`; arms the
-    /// per-step test at the solver's current state.
+    /// the initial bound `initial`), arming the per-step test at the solver's
+    /// state; or a restart with `restored` (the solver's windows restored
+    /// too, or, `armed` false, set from its state).
     void
     start(ExplicitSolver &solver, const StableStep &initial, double dt);
     void
-    start(ExplicitSolver &solver, const WatchState &restored);
+    start(ExplicitSolver &solver, const WatchState &restored, bool armed);
 
     /// The time step for the next step (s).
     double
@@ -86,8 +93,7 @@ namespace clbc::solvers
     StepVerdict
     check(ExplicitSolver &solver);
 
-    /// Sets the trip lengths from the current state (a full bound, no
-    /// decision): at checkpoints, so that a restart trips where the run did.
+    /// Sets the windows from the current state (a full bound, no decision).
     void
     rearm(ExplicitSolver &solver);
 
@@ -96,14 +102,6 @@ namespace clbc::solvers
     {
       return reason;
     }
-
-    /// Counters for summary.json.
-    unsigned int n_full_checks = 0; ///< full bounds evaluated
-    unsigned int n_trips       = 0; ///< per-step test tripped
-    unsigned int n_rollbacks   = 0; ///< steps undone and taken again
-    /// Unstable states found by the periodic backstop without a trip: the
-    /// per-step test missed them (the sensitivity S too small).
-    unsigned int n_backstop_finds = 0;
 
   private:
     void

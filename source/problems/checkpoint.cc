@@ -383,7 +383,7 @@ namespace clbc::problems
       f.write("program_version",
               std::string(CLBC_VERSION " (" CLBC_GIT_REVISION ")"));
       auto build = utilities::this_build();
-      if (const char *hook = std::getenv(test_build_variable))
+      if (const char *hook = std::getenv(test_build_variable); hook && *hook)
         build.build = hook;
       f.write("written_by/version", build.version);
       f.write("written_by/git_revision", build.git_revision);
@@ -766,8 +766,10 @@ namespace clbc::problems
 
     // the writer: of format 3 the version and revision from program_version
     // ("0.1.0 (292ef07)"), the build unknown
-    auto &w = data.written_by;
-    if (f.read_uint64("format_version") == previous_format_version)
+    auto      &w = data.written_by;
+    const bool recorded =
+      f.read_uint64("format_version") != previous_format_version;
+    if (!recorded)
       {
         const std::string p = f.read_string("program_version");
         const auto        b = p.find(" (");
@@ -783,13 +785,13 @@ namespace clbc::problems
         w.build        = f.read_string("written_by/build");
       }
     const auto here = utilities::this_build();
-    data.same_build = !w.build.empty() && w == here;
+    data.same_build = recorded && w == here;
 
     const std::string e = f.close();
     if (!e.empty())
       throw CheckpointError(
         not_a_checkpoint(path, "is damaged or incomplete: " + e));
-    if (w.build.empty())
+    if (!recorded)
       sim.log << "  warning: checkpoint '" << path << "' was written by "
               << w.describe()
               << ", in format 3, which does not record the build: the run "

@@ -131,9 +131,11 @@ clbc_add_python_test(check.checkpoint_restart_ranks checks/check_checkpoint_rest
 clbc_add_python_test(check.checkpoint_restart_signals checks/check_checkpoint_restart.py --part signals)
 clbc_add_python_test(check.study_driver checks/check_study.py)
 clbc_add_python_test(check.beam_impact checks/check_beam_impact.py)
-# three runs of the coarse beam (about 30 s on an idle 2-core machine here,
-# doc/validation/beam.md): 900 s keeps the slow machine under -j2 at half
-set_tests_properties(check.beam_impact PROPERTIES TIMEOUT 900)
+# three runs of the coarse beam: about 30 s on this idle 2-core machine
+# (doc/validation/beam.md), 232 s measured beside two other sessions' builds
+# and tests (load 7); 1200 s keeps the slow machine under -j2 within half
+# even if a quarter of that is this machine's time (doc/testing.md)
+set_tests_properties(check.beam_impact PROPERTIES TIMEOUT 1200)
 # the start window at the paper's mesh size (validation), and with the
 # paper's cells at the notch tip on the coarse mesh
 clbc_add_validation_test(check.beam_initiation 3600 checks/check_beam_initiation.py --mesh paper)

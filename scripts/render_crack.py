@@ -244,14 +244,14 @@ def main():
 
     def label(text, r, u, color, align="left"):
         t = a3DText(Text=text)
-        height = 0.45 * mark
+        height = max(0.45 * mark, 0.008 * size)  # readable in a long thin view too
         tr = Transform(Input=t)
         tr.Transform.Scale = [height, height, height]
-        width = 0.62 * height * len(text)
+        width = 0.75 * height * len(text)  # vtkVectorText: about 0.7 of the height a character
         r0 = r - width if align == "right" else r - width / 2 if align == "center" else r
         q = point(r0, u)
         # the text lies in its x-y plane: turn it into the picture's
-        tr.Transform.Rotate = {2: [0, 0, 0], 1: [90, 0, 0], 0: [0, 90, 0]}[axis] if axis != 2 else [0, 0, 0]
+        tr.Transform.Rotate = {2: [0, 0, 0], 1: [90, 0, 0], 0: [0, -90, 0]}[axis]
         tr.Transform.Translate = q
         d = Show(tr, view)
         solid(d, color)
@@ -375,8 +375,10 @@ def main():
     centre = point(0.5 * (extent_lo[0] + extent_hi[0]),
                    0.5 * (extent_lo[1] + extent_hi[1]) + 0.5 * (top - bottom) * per_pixel,
                    0.5 * (lo[axis] + hi[axis]))
+    # from the side where (right, up) of the picture are right-handed: +z,
+    # -y, -x
     direction = [0., 0., 0.]
-    direction[axis] = 1.
+    direction[axis] = 1. if axis == 2 else -1.
     view.CameraFocalPoint = centre
     view.CameraPosition = [c + 10 * size * d for c, d in zip(centre, direction)]
     view.CameraViewUp = [1. if c == up else 0. for c in range(3)]

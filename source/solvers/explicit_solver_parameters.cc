@@ -35,11 +35,14 @@ namespace clbc::solvers
       "Stability check interval",
       "20",
       Integer(1),
-      "Time steps between checks of the stable time step against the current "
-      "state (bonds stiffen steeply in compression). When the time step "
-      "exceeds the current estimate, the step is reduced ('Adapt time step') "
-      "or the run stops with the step, time and cell, before any NaN reaches "
-      "a force or an output.");
+      "Time steps between full checks of the stable time step over every "
+      "cell, the backstop of the stability watch, which tests every bond at "
+      "every step against the window of lengths within which its cells "
+      "cannot outgrow the step and checks the cells that left it (bonds "
+      "stiffen steeply in compression). A step found unstable is undone and "
+      "taken again with a shorter step ('Adapt time step') or the run stops "
+      "at the last stable state, naming step, time and cell. The step grows "
+      "back at these checks only.");
     prm.declare_entry(
       "Limit to stable estimate",
       "false",
@@ -51,19 +54,18 @@ namespace clbc::solvers
       "Adapt time step",
       "true",
       Bool(),
-      "When a stability check finds the stable estimate fallen below the "
+      "When the stability watch finds the stable estimate fallen below the "
       "time step (bonds stiffen in compression, e.g. at a closing crack or "
-      "colliding fragments), reduce the step to 'Safety factor' times the "
-      "estimate and go on, letting it grow back toward 'Time step' when the "
-      "estimate recovers; false: report and stop there. Either way the run "
-      "stops, naming step, time and cell, before a NaN reaches a force or an "
-      "output.");
+      "colliding fragments), undo that step and take it again with 'Safety "
+      "factor' times the estimate, letting the step grow back toward 'Time "
+      "step' when the estimate recovers; false: report and stop at the last "
+      "stable state. Either way no step beyond the estimate is kept.");
     prm.declare_entry(
       "Allow unstable time step",
       "false",
       Bool(),
-      "Run with a 'Time step' above the stable estimate (the checks then only "
-      "report); for experiments.");
+      "Run with a 'Time step' above the stable estimate (the watch is off, "
+      "the periodic checks only report); for experiments.");
     prm.declare_entry(
       "Max energy growth",
       "0.05",

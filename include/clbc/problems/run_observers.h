@@ -1,0 +1,204 @@
+// The observers of a dynamic run (run_observer.h), one class each:
+//   CrackObserver     the crack tracker, crack.csv, roughness.csv
+//   EnergyBalance     energy.csv, K + U - K0 - U0 - W_ext, 'Max energy growth'
+//   ProbeSeries       probes.csv
+//   FieldOutput...    solution and crack-surface output at output steps
+//   ProgressReport    the progress lines
+// Each keeps its own part of the state, checkpoint and summary.json.
+#ifndef clbc_problems_run_observers_h
+#define clbc_problems_run_observers_h
+
+#include <clbc/fracture/crack_tracker.h>
+#include <clbc/io/crack_surface_output.h>
+#include <clbc/io/csv_series.h>
+#include <clbc/io/field_output.h>
+#include <clbc/io/output_parameters.h>
+#include <clbc/problems/run_observer.h>
+#include <clbc/solvers/stability_watch.h>
+
+#include <deal.II/base/conditional_ostream.h>
+
+#include <chrono>
+#include <memory>
+
+namespace clbc::problems
+{
+  /// The crack bookkeeping: observes every 'Fracture/Check interval' steps
+  /// and at series and output steps; a row of crack.csv at series steps and
+  /// whenever the crack area changed; roughness.csv and the crack keys at the
+  /// end.
+  class CrackObserver : public RunObserver
+  {
+  public:
+    CrackObserver(const lattice::Lattice             &lattice,
+                  const fracture::FractureParameters &prm,
+                  const std::string                  &directory,
+                  double                              rayleigh_wave_speed,
+                  MPI_Comm                            comm);
+    const fracture::CrackTracker &
+    tracker() const
+    {
+      return crack;
+    }
+    std::string
+    observe(const StepState &state) override;
+    void
+    write_files() override;
+    void
+    save(CheckpointData &d) const override;
+    void
+    restore(const CheckpointData &d, bool same_partition) override;
+    void
+    finish(const solvers::ExplicitSolver &solver, io::Json &results) override;
+
+  private:
+    void
+    row(double t);
+
+    fracture::CrackTracker crack;
+    io::CsvSeries          csv;
+    std::string            directory;
+    double                 thickness, c_R;
+    unsigned int           check_interval;
+    MPI_Comm               comm;
+    double                 last_row_area = -1.;
+  };
+
+  /// The energy balance: a row of energy.csv at series steps; the run stops
+  /// when the residual is positive and above 'Time/Max energy growth' of its
+  /// scale (energy created: an instability).
+  class EnergyBalance : public RunObserver
+  {
+  public:
+    /// K0 and U0 from the solver's current (initial) state (collective).
+    EnergyBalance(const lattice::Lattice          &lattice,
+                  const solvers::ExplicitSolver   &solver,
+                  double                           max_energy_growth,
+                  const std::string               &directory,
+                  MPI_Comm                         comm);
+    std::string
+    observe(const StepState &state) override;
+    void
+    write_files() override;
+    void
+    save(CheckpointData &d) const override;
+    void
+    restore(const CheckpointData &d, bool same_partition) override;
+    void
+    finish(const solvers::ExplicitSolver &solver, io::Json &results) override;
+
+  private:
+    io::CsvSeries csv;
+    double        max_growth;
+    MPI_Comm      comm;
+    double        K0, U0, energy_floor;
+    double        max_relative_residual = 0., max_work = 0.;
+  };
+
+  /// Displacements at 'Output/Probe points' (the owner of the nearest
+  /// vertex records it), a row of probes.csv at series steps.
+  class ProbeSeries : public RunObserver
+  {
+  public:
+    ProbeSeries(const lattice::DofLayout          &layout,
+                const std::vector<dealii::Point<3>> &points,
+                const std::string                   &directory,
+                MPI_Comm                             comm);
+    std::string
+    observe(const StepState &state) override;
+    void
+    write_files() override;
+    void
+    save(CheckpointData &d) const override;
+    void
+    restore(const CheckpointData &d, bool same_partition) override;
+
+  private:
+    std::vector<int> local; // per probe and component, -1 elsewhere
+    io::CsvSeries    csv;
+    MPI_Comm         comm;
+  };
+
+  /// The solution and crack-surface output (VTU/PVTU/PVD or HDF5/XDMF) at
+  /// 'Output/VTU interval' steps or every 'Output time interval'.
+  class FieldOutputObserver : public RunObserver
+  {
+  public:
+    FieldOutputObserver(const lattice::Lattice       &lattice,
+                        const fracture::CrackTracker &tracker,
+                        const io::OutputParameters   &prm,
+                        MPI_Comm                      comm);
+    /// Whether the step to `next`, ending at t_next, is an output step.
+    bool
+    due(unsigned int next, double t_next, bool last) const;
+    unsigned int
+    last_output_step() const
+    {
+      return last_step;
+    }
+    bool
+    wrote() const
+    {
+      return wrote_now;
+    }
+    std::string
+    observe(const StepState &state) override;
+    void
+    save(CheckpointData &d) const override;
+    void
+    restore(const CheckpointData &d, bool same_partition) override;
+    void
+    finish(const solvers::ExplicitSolver &solver, io::Json &results) override;
+
+  private:
+    const lattice::Lattice                 &lattice;
+    const fracture::CrackTracker           &tracker;
+    const io::OutputParameters             &prm;
+    std::unique_ptr<io::FieldOutput>        vtu;
+    std::unique_ptr<io::CrackSurfaceOutput> crack_vtu;
+    unsigned int                            vtu_steps;
+    double       next_output_time = 0.;
+    unsigned int n_outputs = 0, last_step = 0;
+    bool         wrote_now = false;
+  };
+
+  /// A progress line every 'Output/Progress interval' s of rank 0's wall
+  /// clock (at series steps, all ranks alike) and at the last step.
+  class ProgressReport : public RunObserver
+  {
+  public:
+    ProgressReport(dealii::ConditionalOStream   &log,
+                   const fracture::CrackTracker &tracker,
+                   double                        interval,
+                   double                        n_cells,
+                   double                        end_time,
+                   const solvers::StabilityWatch &watch,
+                   MPI_Comm                      comm);
+    /// The time loop starts at this step and time (its first rates count
+    /// from here).
+    void
+    start(unsigned int step, double t);
+    /// Whether observe() printed a line (the series files are then written).
+    bool
+    printed() const
+    {
+      return printed_now;
+    }
+    std::string
+    observe(const StepState &state) override;
+
+  private:
+    using Clock = std::chrono::steady_clock;
+    dealii::ConditionalOStream   &log;
+    const fracture::CrackTracker &tracker;
+    const solvers::StabilityWatch &watch;
+    double                        interval, n_cells, t_end;
+    MPI_Comm                      comm;
+    Clock::time_point             last_clock;
+    unsigned int                  last_step;
+    double                        last_t;
+    bool                          printed_now = false;
+  };
+} // namespace clbc::problems
+
+#endif

@@ -167,3 +167,6 @@ target_include_directories(clbc_peer_tests PRIVATE ${CMAKE_SOURCE_DIR}/benchmark
 target_link_libraries(clbc_peer_tests clbc_model GTest::gtest_main)
 target_compile_options(clbc_peer_tests PRIVATE ${CLBC_PLAIN_FLAGS})
 gtest_discover_tests(clbc_peer_tests TEST_PREFIX "peer." DISCOVERY_TIMEOUT 60)
+
+# the observers of a dynamic run, each alone on hand-made states
+clbc_add_mpi_gtest(problems.run_observers clbc_observer_tests 300 problems/test_run_observers.cc)

@@ -1,10 +1,16 @@
-// The observers of a dynamic run (run_observer.h), one class each:
-//   CrackObserver     the crack tracker, crack.csv, roughness.csv
-//   EnergyBalance     energy.csv, K + U - K0 - U0 - W_ext, 'Max energy growth'
-//   ProbeSeries       probes.csv
-//   FieldOutput...    solution and crack-surface output at output steps
-//   ProgressReport    the progress lines
-// Each keeps its own part of the state, checkpoint and summary.json.
+// The observers of a dynamic run (run_observer.h), one class and source file
+// each (source/problems/):
+//   CrackObserver        crack_observer.cc: the crack tracker, crack.csv,
+//                        roughness.csv ('Fracture' entries)
+//   EnergyBalance        energy_balance.cc: energy.csv, K + U - K0 - U0 -
+//                        W_ext, 'Time/Max energy growth'
+//   ProbeSeries          probe_series.cc: probes.csv ('Output/Probe points')
+//   FieldOutputObserver  field_output_observer.cc: solution and crack-surface
+//                        output ('Output/VTU interval', 'Output time interval')
+//   ProgressReport       progress_report.cc: the progress lines
+//                        ('Output/Progress interval')
+// Each keeps its own part of the state, checkpoint and summary.json, and is
+// tested alone (tests/problems/test_run_observers.cc).
 #ifndef clbc_problems_run_observers_h
 #define clbc_problems_run_observers_h
 

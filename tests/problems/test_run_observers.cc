@@ -1,0 +1,245 @@
+// The observers of a dynamic run, each alone on hand-made states of a small
+// box (16 x 4 x 4 hexahedra, 1280 cells), on 1 and 2 ranks: what each writes,
+// when, what it stops for, and that its checkpoint part restores it.
+#include <clbc/loads/dynamic_loads.h>
+#include <clbc/problems/run_observers.h>
+#include <clbc/problems/simulation.h>
+#include <clbc/solvers/explicit_solver.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+using namespace dealii;
+using namespace clbc;
+using namespace clbc::problems;
+
+namespace
+{
+  constexpr double L = 0.04, W = 0.01, rho = 2400.;
+
+  std::string
+  directory()
+  {
+    const auto d = std::filesystem::temp_directory_path() / "observers";
+    if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+      std::filesystem::create_directories(d);
+    MPI_Barrier(MPI_COMM_WORLD);
+    return d.string();
+  }
+
+  struct Box
+  {
+    Parameters                           prm;
+    std::ostringstream                   sink;
+    ConditionalOStream                   log{sink, false};
+    std::unique_ptr<Simulation>          sim;
+    std::unique_ptr<loads::DynamicLoads> loads;
+    std::unique_ptr<solvers::ExplicitSolver> solver;
+
+    explicit Box(const std::string &extra = "")
+    {
+      ParameterHandler handler;
+      Parameters::declare_parameters(handler);
+      std::ostringstream in;
+      in << "subsection Mesh\n  set Box upper corner = " << L << ", " << W
+         << ", " << W << "\n  set Box subdivisions = 16, 4, 4\nend\n"
+         << "subsection Problem\n  set Type = dynamic fracture\nend\n"
+         << "subsection Material\n  set Density = " << rho
+         << "\n  set Young modulus = 50e9\n  set Poisson ratio = 0.2\nend\n"
+         << "subsection Potential\n  set Type = nonlinear\n  set Cut-off = "
+            "1.0114\nend\n"
+         << "subsection Loads\n  set Prescribed displacement =\n"
+         << "  set Prescribed velocity =\n  set Initial velocity = 0.5; 0; 0\n"
+         << "end\n"
+         << "subsection Output\n  set Directory = " << directory()
+         << "\n  set Probe points = 0.02, 0.005, 0.005\nend\n"
+         << extra;
+      handler.parse_input_from_string(in.str());
+      prm.parse_parameters(handler, ".");
+      sim   = std::make_unique<Simulation>(prm, MPI_COMM_WORLD, log);
+      loads = std::make_unique<loads::DynamicLoads>(
+        prm.loads,
+        *sim->layout,
+        [&](const loads::Target &t, unsigned int c, const std::string &e) {
+          return sim->boundary_dofs(t.boundary_id, c, e);
+        });
+      solver = std::make_unique<solvers::ExplicitSolver>(*sim->lattice,
+                                                         *loads,
+                                                         1e-8);
+      solver->initialize();
+    }
+
+    /// u = (I + H) X - X on every owned DoF, v scaled by `v_scale`; the
+    /// strain energy of that state
+    void
+    set(const double strain_x, const double v_scale)
+    {
+      auto        s   = solver->state();
+      const auto &lid = sim->layout->node_local_index();
+      const auto &X   = sim->layout->reference_positions();
+      for (unsigned int i = 0; i < lid.size(); ++i)
+        if (lid[i] < s.u.size() && i % 3 == 0)
+          s.u[lid[i]] = strain_x * X[i];
+      for (double &v : s.v)
+        v *= v_scale;
+      solver->set_state(s);
+      solver->update_strain_energy();
+    }
+  };
+
+  std::vector<std::string>
+  lines(const std::string &file)
+  {
+    std::ifstream            f(file);
+    std::vector<std::string> out;
+    for (std::string l; std::getline(f, l);)
+      out.push_back(l);
+    return out;
+  }
+} // namespace
+
+TEST(RunObservers, EnergyBalance)
+{
+  Box                 box;
+  const auto         &solver = *box.solver;
+  const std::string   dir    = box.prm.output.directory;
+  EnergyBalance       energy(*box.sim->lattice, solver, 0.05, dir, MPI_COMM_WORLD);
+  // a rigid translation at 0.5 m/s: K0 = rho V v^2 / 2, U0 = 0
+  const double K0 = 0.5 * rho * L * W * W * 0.25;
+  EXPECT_NEAR(solver.kinetic_energy(), K0, 1e-12 * K0);
+  EXPECT_EQ(energy.observe({solver, false, true}), "") << "no row off series";
+  EXPECT_EQ(energy.observe({solver, true, true}), "");
+  // twice the speed: K = 4 K0, energy created: the run must stop
+  box.set(0., 2.);
+  const std::string why = energy.observe({solver, true, false});
+  EXPECT_NE(why.find("'Time/Max energy growth'"), std::string::npos) << why;
+  energy.write_files();
+  const auto rows = lines(dir + "/energy.csv");
+  ASSERT_EQ(rows.size(), 3u); // header and the two series rows
+  EXPECT_EQ(rows[0], "time,kinetic,strain,external_work,residual");
+  io::Json results;
+  energy.finish(solver, results);
+  EXPECT_NEAR(results["max_energy_residual_relative"].get<double>(), 3., 1e-9);
+
+  // its checkpoint part brings it back
+  CheckpointData d;
+  energy.save(d);
+  EnergyBalance again(*box.sim->lattice, solver, 0.05, dir, MPI_COMM_WORLD);
+  again.restore(d, true);
+  io::Json r2;
+  again.finish(solver, r2);
+  EXPECT_EQ(r2, results);
+  ASSERT_EQ(d.series.size(), 3u);
+  EXPECT_EQ(d.series[0].rows.size(), 2u);
+  d.series[0].columns.pop_back();
+  EXPECT_THROW(again.restore(d, true), CheckpointError);
+}
+
+TEST(RunObservers, ProbeSeries)
+{
+  Box               box;
+  const std::string dir = box.prm.output.directory;
+  ProbeSeries       probes(*box.sim->layout,
+                     box.prm.output.probe_points,
+                     dir,
+                     MPI_COMM_WORLD);
+  // u_x = 1e-4 x: at the probe (a vertex at x = 0.02 m) 2e-6 m, on any rank
+  box.set(1e-4, 1.);
+  EXPECT_EQ(probes.observe({*box.solver, false, true}), "");
+  EXPECT_EQ(probes.observe({*box.solver, true, false}), "");
+  probes.write_files();
+  const auto rows = lines(dir + "/probes.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0], "time,p0_ux,p0_uy,p0_uz");
+  std::istringstream row(rows[1]);
+  double             t, ux, uy, uz;
+  char               c;
+  row >> t >> c >> ux >> c >> uy >> c >> uz;
+  EXPECT_NEAR(ux, 2e-6, 1e-18);
+  EXPECT_EQ(uy, 0.);
+  EXPECT_EQ(uz, 0.);
+}
+
+TEST(RunObservers, CrackObserver)
+{
+  Box               box;
+  const std::string dir = box.prm.output.directory;
+  CrackObserver     crack(*box.sim->lattice,
+                      box.prm.fracture,
+                      dir,
+                      2000.,
+                      MPI_COMM_WORLD);
+  const auto       &solver = *box.solver;
+  // t = 0, at rest: a row, no crack
+  EXPECT_EQ(crack.observe({solver, true, true}), "");
+  EXPECT_FALSE(crack.tracker().initiated());
+  // 2 % stretch along x, past the cut-off 1.0114: every cell over-stretched;
+  // at a crack check (step 0 here) off series the changed area adds a row
+  box.set(0.02, 1.);
+  EXPECT_EQ(crack.observe({solver, false, false}), "");
+  EXPECT_TRUE(crack.tracker().initiated());
+  EXPECT_GT(crack.tracker().area(), 0.);
+  // a repeat observes nothing
+  const double area = crack.tracker().area();
+  EXPECT_EQ(crack.observe({solver, false, true, true}), "");
+  EXPECT_EQ(crack.tracker().area(), area);
+  crack.write_files();
+  EXPECT_EQ(lines(dir + "/crack.csv").size(), 3u);
+  io::Json results;
+  crack.finish(solver, results);
+  EXPECT_TRUE(results["crack_initiated"].get<bool>());
+  EXPECT_EQ(results["final_crack_area"].get<double>(), area);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/roughness.csv"));
+
+  CheckpointData d;
+  crack.save(d);
+  CrackObserver again(*box.sim->lattice, box.prm.fracture, dir, 2000., MPI_COMM_WORLD);
+  again.restore(d, true);
+  EXPECT_TRUE(again.tracker().initiated());
+  EXPECT_EQ(again.tracker().area(), area);
+}
+
+TEST(RunObservers, FieldOutputDueAndProgress)
+{
+  Box box("subsection Output\n  set Write VTU = false\n  set VTU interval = 10\n"
+          "  set Progress interval = 1e9\nend\n");
+  const auto   &solver = *box.solver;
+  CrackObserver crack(*box.sim->lattice,
+                      box.prm.fracture,
+                      box.prm.output.directory,
+                      2000.,
+                      MPI_COMM_WORLD);
+  FieldOutputObserver field(*box.sim->lattice,
+                            crack.tracker(),
+                            box.prm.output,
+                            MPI_COMM_WORLD);
+  // no field output: only the last step is an output step
+  EXPECT_FALSE(field.due(10, 1e-6, false));
+  EXPECT_TRUE(field.due(11, 1e-6, true));
+  EXPECT_EQ(field.observe({solver, true, true}), "");
+  EXPECT_TRUE(field.wrote());
+  EXPECT_EQ(field.observe({solver, true, false}), "");
+  EXPECT_FALSE(field.wrote());
+
+  // progress: never within the interval at series steps, always at the last
+  // step, nothing outside the loop
+  solvers::StabilityWatch watch(box.prm.time, 1e4, 0, box.log);
+  ProgressReport progress(box.log, crack.tracker(), 1e9, 1280., 1e-6, watch, MPI_COMM_WORLD);
+  progress.start(0, 0.);
+  StepState s{solver, true, false};
+  s.loop = true;
+  progress.observe(s);
+  EXPECT_FALSE(progress.printed());
+  s.last = true;
+  progress.observe(s);
+  EXPECT_TRUE(progress.printed());
+  s.loop = false;
+  progress.observe(s);
+  EXPECT_FALSE(progress.printed());
+}

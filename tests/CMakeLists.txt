@@ -155,6 +155,8 @@ clbc_add_validation_test(check.beam_initiation 3600 checks/check_beam_initiation
 clbc_add_python_test(check.beam_initiation_tip_cells checks/check_beam_initiation.py --mesh coarse)
 clbc_add_python_test(check.slab_branching checks/check_slab_branching.py --part paper)
 clbc_add_python_test(check.slab_traction_layers checks/check_slab_branching.py --part layers)
+# the watch through the H = 20 mm slab's fragment collisions to 120 us (paper mesh)
+clbc_add_validation_test(check.slab_collisions 3600 checks/check_slab_collisions.py)
 # the paper's mesh (validation) and a coarser one (no hackle there: the script says why)
 clbc_add_validation_test(check.mirror_mist_hackle 3600 checks/check_mirror_mist_hackle.py --mesh paper)
 clbc_add_python_test(check.mirror_mist_hackle_coarse checks/check_mirror_mist_hackle.py --mesh coarse)

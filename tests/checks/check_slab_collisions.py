@@ -3,8 +3,10 @@ validation label): the H = 20 mm slab at 2.9 MPa of Section 7.3
 (parameters/slab_H20_2.9MPa.prm, the paper's mesh, 150k cells, 2 ranks) to
 120 us, well past its branching, where fragments recoil into each other.
 
-The watch before it kept up to 19 unstable steps between its checks; this
-run stopped near 90 us then. Here:
+The watch before it kept the steps between its checks (every 20 steps);
+issue 15 reports this run stopping near 90 us on an AVX2 machine then (on the
+AVX-512 machine of this test's session it reached 120 us with 5 reductions,
+each keeping the steps before it). Here:
 1. the run reaches 120 us;
 2. the step was reduced where the bound fell, every reduction undid the step
    that failed, and the periodic backstop found no unstable state the

@@ -175,16 +175,22 @@ namespace clbc::solvers
   ExplicitSolver::keep_state()
   {
     ScopedTimer timer{time_spent.update};
-    kept.u.assign(u.begin(), u.begin() + n_owned);
-    kept.v.assign(v.begin(), v.begin() + n_owned);
-    kept.a            = a;
-    kept.work_u       = work_u;
-    kept.work_force   = work_force;
-    kept.work_local   = work_local;
-    kept.energy_local = energy_local;
-    kept.dt           = dt;
-    kept.t            = t;
-    kept.n_steps      = n_steps;
+    copy_state(kept); // into buffers of the right size: no allocation
+  }
+
+  void
+  ExplicitSolver::copy_state(ExplicitState &s) const
+  {
+    s.u.assign(u.begin(), u.begin() + n_owned);
+    s.v.assign(v.begin(), v.begin() + n_owned);
+    s.a            = a;
+    s.work_u       = work_u;
+    s.work_force   = work_force;
+    s.work_local   = work_local;
+    s.energy_local = energy_local;
+    s.dt           = dt;
+    s.t            = t;
+    s.n_steps      = n_steps;
   }
 
   void
@@ -231,16 +237,7 @@ namespace clbc::solvers
   ExplicitSolver::state() const
   {
     ExplicitState s;
-    s.u.assign(u.begin(), u.begin() + n_owned);
-    s.v.assign(v.begin(), v.begin() + n_owned);
-    s.a            = a;
-    s.work_u       = work_u;
-    s.work_force   = work_force;
-    s.work_local   = work_local;
-    s.energy_local = energy_local;
-    s.dt           = dt;
-    s.t            = t;
-    s.n_steps      = n_steps;
+    copy_state(s);
     return s;
   }
 

@@ -677,6 +677,24 @@ TEST(StableTimeStep, CentralDifferencesOnOneFreeCell)
 // compression_sensitivity(). Random cells, base states from 1 % compression
 // to past the cut-off, random moves of the particles from 1e-6 to 2e-3 of the
 // cell size.
+namespace
+{
+  // the cell's 6 rt = L / l0 at x
+  void
+  stretches(const Cell &c, const double *x, double *rt)
+  {
+    for (int e = 0; e < 6; ++e)
+      {
+        const int i = internal::tet_edge_vertices[e][0],
+                  j = internal::tet_edge_vertices[e][1];
+        double    L2 = 0.;
+        for (int k = 0; k < 3; ++k)
+          L2 += (x[3 * j + k] - x[3 * i + k]) * (x[3 * j + k] - x[3 * i + k]);
+        rt[e] = std::sqrt(L2) * c.inv_l0[e];
+      }
+  }
+} // namespace
+
 TEST(StableTimeStep, CompressionSensitivityBoundsTheGrowth)
 {
   for (const double nu : {0.05, 0.2, 0.25, 0.3})
@@ -698,16 +716,7 @@ TEST(StableTimeStep, CompressionSensitivityBoundsTheGrowth)
               if (!(b0 > 0.) || !std::isfinite(b0))
                 continue;
               double rt0[6];
-              for (int e = 0; e < 6; ++e)
-                {
-                  const int i = internal::tet_edge_vertices[e][0],
-                            j = internal::tet_edge_vertices[e][1];
-                  double    L2 = 0.;
-                  for (int k = 0; k < 3; ++k)
-                    L2 += (x0[3 * j + k] - x0[3 * i + k]) *
-                          (x0[3 * j + k] - x0[3 * i + k]);
-                  rt0[e] = std::sqrt(L2) * c.inv_l0[e];
-                }
+              stretches(c, x0, rt0);
               for (const double move : {1e-6, 1e-5, 1e-4, 5e-4, 2e-3})
                 for (int trial = 0; trial < 20; ++trial)
                   {
@@ -717,19 +726,10 @@ TEST(StableTimeStep, CompressionSensitivityBoundsTheGrowth)
                     for (int k = 0; k < 12; ++k)
                       x[k] = x0[k] + u(rng);
                     // delta: the largest move of a bond's rt
-                    double delta = 0.;
+                    double delta = 0., rt[6];
+                    stretches(c, x, rt);
                     for (int e = 0; e < 6; ++e)
-                      {
-                        const int i = internal::tet_edge_vertices[e][0],
-                                  j = internal::tet_edge_vertices[e][1];
-                        double    L2 = 0.;
-                        for (int k = 0; k < 3; ++k)
-                          L2 += (x[3 * j + k] - x[3 * i + k]) *
-                                (x[3 * j + k] - x[3 * i + k]);
-                        delta = std::max(delta,
-                                         std::abs(rt0[e] - std::sqrt(L2) *
-                                                             c.inv_l0[e]));
-                      }
+                      delta = std::max(delta, std::abs(rt0[e] - rt[e]));
                     const double growth = bound(pot, c, x) / b0;
                     if (growth <= 1.)
                       continue;

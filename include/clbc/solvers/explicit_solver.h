@@ -244,6 +244,9 @@ namespace clbc::solvers
     /// (1/s^2; +inf for NaN).
     double
     cell_omega2(unsigned int c) const;
+    /// The state into s (its vectors reused).
+    void
+    copy_state(ExplicitState &s) const;
     /// Cell c's window from the current positions and its cell_w2; edge e's
     /// window, the intersection of its cells'.
     void

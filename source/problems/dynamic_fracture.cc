@@ -231,9 +231,22 @@ namespace clbc::problems
                             tp.end_time,
                             watch,
                             comm);
-    // in this order: the field output draws the facets the tracker found
-    const std::vector<RunObserver *> observers{
+    unsigned int last_series_step = restored.run.last_series_step;
+    // in this order: the field output draws the facets the tracker found,
+    // the checkpoint holds what all others saw
+    std::vector<RunObserver *> observers{
       &crack, &probes, &energy, &field, &progress};
+    CheckpointObserver checkpoints(checkpoint,
+                                   prm.checkpoint,
+                                   prm.output.directory,
+                                   prm.output.verbosity,
+                                   log,
+                                   watch,
+                                   initial.dt,
+                                   last_series_step,
+                                   observers,
+                                   comm);
+    observers.push_back(&checkpoints);
     double     output_time = 0.; // writing the series files
     const auto write_files = [&]() {
       const auto t0 = Clock::now();
@@ -279,57 +292,11 @@ namespace clbc::problems
     const unsigned int series = prm.output.series_interval;
     const double       dt_nominal       = watch.state().dt_nominal;
     std::string        stop_reason;
-    unsigned int       last_series_step = restored.run.last_series_step;
     output_time                         = 0.; // of the loop only
     const auto         loop_start       = Clock::now();
     const unsigned int first_step       = solver.step_number();
     const double       t_end            = tp.end_time;
     progress.start(first_step, solver.time());
-
-    // Checkpoints: every 'Every steps', every 'Every wall seconds' (rank 0's
-    // clock decides) and at a stop signal to any rank: one collective per
-    // step tells every rank.
-    const auto     &cp = prm.checkpoint;
-    io::StopSignals stop_signals;
-    auto            last_checkpoint_clock = loop_start;
-    unsigned int    n_checkpoints         = 0;
-    std::string     last_checkpoint;
-    double          checkpoint_s = 0.;
-    int             stop_signal  = 0;
-    const bool      root         = Utilities::MPI::this_mpi_process(comm) == 0;
-    auto            write_checkpoint = [&]() {
-      const auto     t0 = Clock::now();
-      CheckpointData d;
-      const auto    &w = watch.state();
-      d.solver         = solver.state();
-      d.run.dt         = w.dt;
-      d.run.dt_nominal = w.dt_nominal;
-      d.run.min_dt     = w.min_dt;
-      d.run.stable_dt_initial = initial.dt;
-      d.run.n_reductions      = w.n_reductions;
-      d.run.warned_dt         = w.warned_dt;
-      d.run.n_full_checks     = w.n_full_checks;
-      d.run.n_trips           = w.n_trips;
-      d.run.n_rollbacks       = w.n_rollbacks;
-      d.run.n_backstop_finds  = w.n_backstop_finds;
-      d.run.last_series_step  = last_series_step;
-      d.watch                 = solver.watch_arrays();
-      for (const RunObserver *o : observers)
-        o->save(d);
-      last_checkpoint = checkpoint.write(d, prm.output.directory, cp.keep);
-      ++n_checkpoints;
-      last_checkpoint_clock = Clock::now();
-      checkpoint_s += seconds_since(t0);
-      if (prm.output.verbosity >= 2 || stop_signals.received() != 0)
-        log << "  step " << solver.step_number() << ": checkpoint "
-            << last_checkpoint << " (" << seconds_since(t0) << " s)"
-            << std::endl;
-    };
-    log << "  SIGTERM, SIGINT or SIGUSR1 to a clbc process (rank 0: pid "
-        << ::getpid()
-        << "), or SIGUSR1 to mpirun, writes a checkpoint at the next step and "
-           "stops (repeats are ignored)"
-        << std::endl;
 
     // The time loop: a step, the watch keeps it or takes it again, the
     // observers see it, a checkpoint when one is due.
@@ -383,30 +350,10 @@ namespace clbc::problems
           break;
         if (field.wrote() || progress.printed())
           write_files();
-
-        int due[3] = {cp.every_steps > 0 && step % cp.every_steps == 0,
-                      root && cp.every_wall_seconds > 0. &&
-                        seconds_since(last_checkpoint_clock) >=
-                          cp.every_wall_seconds,
-                      io::StopSignals::received()};
-        MPI_Allreduce(MPI_IN_PLACE, due, 3, MPI_INT, MPI_MAX, comm);
-        // (a signal at the last step: the run is complete anyway)
-        if (due[0] || ((due[1] || due[2]) && !last))
-          write_checkpoint();
-        if (due[2] && !last)
-          {
-            stop_signal = due[2];
-            stop_reason =
-              std::string("stopped by ") + io::StopSignals::name(stop_signal) +
-              " at step " + std::to_string(step) +
-              ", t = " + fixed_format("%.6e", t) + " s; the state is in " +
-              last_checkpoint + ": continue with clbc --restart " +
-              last_checkpoint + " and the same input";
-            break;
-          }
       }
     const double loop_s     = seconds_since(loop_start);
     const double fracture_s = crack.seconds;
+    const double checkpoint_s = checkpoints.seconds;
     const double stepping_s =
       loop_s - output_time - field.seconds - fracture_s - checkpoint_s;
     const bool completed = stop_reason.empty();
@@ -415,7 +362,7 @@ namespace clbc::problems
     // the last state (when the loop ended before writing it), unless it is
     // not finite, or the run goes on from a checkpoint of it
     if (solver.state_is_finite() && field.last_output_step() != solver.step_number() &&
-        stop_signal == 0)
+        !checkpoints.interrupted())
       {
         StepState state{solver, true, true};
         if (solver.step_number() != last_series_step)
@@ -455,10 +402,7 @@ namespace clbc::problems
     results["ns_per_cell_step"] =
       steps_here > 0 ? 1e9 * stepping_s * n_ranks / (n_cells * steps_here) : 0.;
     results["stepping_wall_time_s"] = stepping_s;
-    results["interrupted"]          = stop_signal != 0;
-    results["checkpoints_written"]  = n_checkpoints;
-    results["last_checkpoint"] =
-      last_checkpoint.empty() ? io::Json(nullptr) : io::Json(last_checkpoint);
+    checkpoints.finish(solver, results);
     auto &times                 = results["timings_rank0"];
     times["forces_s"]           = tm.forces;
     times["communication_s"]    = tm.communication;

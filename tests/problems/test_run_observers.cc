@@ -243,3 +243,47 @@ TEST(RunObservers, FieldOutputDueAndProgress)
   progress.observe(s);
   EXPECT_FALSE(progress.printed());
 }
+
+TEST(RunObservers, CheckpointObserver)
+{
+  Box box("subsection Checkpoint\n  set Every steps = 2\nend\n");
+  const auto       &solver = *box.solver;
+  const std::string dir    = box.prm.output.directory;
+  DynamicCheckpoint checkpoint(*box.sim, *box.loads, "parameters");
+  solvers::StabilityWatch watch(box.prm.time, 1e4, 0, box.log);
+  watch.start(*box.solver, box.solver->stable_time_step(), 1e-8);
+  EnergyBalance      energy(*box.sim->lattice, solver, 0.05, dir, MPI_COMM_WORLD);
+  CrackObserver      crack(*box.sim->lattice, box.prm.fracture, dir, 2000., MPI_COMM_WORLD);
+  ProbeSeries        probes(*box.sim->layout, box.prm.output.probe_points, dir, MPI_COMM_WORLD);
+  const unsigned int last_series_step = 0;
+  // (the three series a checkpoint holds)
+  std::vector<RunObserver *> others{&crack, &probes, &energy};
+  CheckpointObserver checkpoints(checkpoint,
+                                 box.prm.checkpoint,
+                                 dir,
+                                 0,
+                                 box.log,
+                                 watch,
+                                 1e-7,
+                                 last_series_step,
+                                 others,
+                                 MPI_COMM_WORLD);
+  // step 0 of the loop is due ('Every steps' = 2), outside the loop nothing
+  StepState s{solver, true, false};
+  EXPECT_EQ(checkpoints.observe(s), "");
+  s.loop = true;
+  EXPECT_EQ(checkpoints.observe(s), "");
+  EXPECT_FALSE(checkpoints.interrupted());
+  io::Json results;
+  checkpoints.finish(solver, results);
+  EXPECT_EQ(results["checkpoints_written"].get<unsigned int>(), 1u);
+  const std::string file = results["last_checkpoint"].get<std::string>();
+  EXPECT_TRUE(std::filesystem::exists(file)) << file;
+  // it holds the other observers' parts: read back, the energy's series
+  bool same_partition = false;
+  const CheckpointData d = checkpoint.read(file, same_partition);
+  EXPECT_TRUE(same_partition);
+  ASSERT_EQ(d.series.size(), 3u);
+  EXPECT_EQ(d.series[0].columns,
+            (std::vector<std::string>{"time", "kinetic", "strain", "external_work", "residual"}));
+}

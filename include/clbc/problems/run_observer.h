@@ -1,6 +1,6 @@
 // What watches a dynamic run (ASPECT's postprocessors): the crack
 // bookkeeping, the energy balance, the probes, the field and crack-surface
-// output and the progress report, behind one interface. The time loop
+// output, the progress report and the checkpoints, behind one interface. The time loop
 // (dynamic_fracture.cc) owns time, the stability watch and the roll-back:
 // observers see kept states only, never change the forces, and none needs to
 // know another (the field output reads the crack tracker's facets through a

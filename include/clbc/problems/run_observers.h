@@ -9,6 +9,8 @@
 //                        output ('Output/VTU interval', 'Output time interval')
 //   ProgressReport       progress_report.cc: the progress lines
 //                        ('Output/Progress interval')
+//   CheckpointObserver   checkpoint_observer.cc: checkpoints and stop signals
+//                        ('Checkpoint' entries), the others' parts gathered
 // Each keeps its own part of the state, checkpoint and summary.json, and is
 // tested alone (tests/problems/test_run_observers.cc).
 #ifndef clbc_problems_run_observers_h
@@ -18,7 +20,9 @@
 #include <clbc/io/crack_surface_output.h>
 #include <clbc/io/csv_series.h>
 #include <clbc/io/field_output.h>
+#include <clbc/io/checkpoint_parameters.h>
 #include <clbc/io/output_parameters.h>
+#include <clbc/io/stop_signals.h>
 #include <clbc/problems/run_observer.h>
 #include <clbc/solvers/stability_watch.h>
 
@@ -204,6 +208,56 @@ namespace clbc::problems
     unsigned int                  last_step;
     double                        last_t;
     bool                          printed_now = false;
+  };
+
+  /// Checkpoints every 'Checkpoint/Every steps', every 'Every wall seconds'
+  /// (rank 0's clock decides) and at a stop signal to any rank (one
+  /// collective per step tells every rank); a signal stops the run there.
+  /// The state is the solver's, the watch's, the loop's and every other
+  /// observer's part (RunObserver::save): observe it last.
+  class CheckpointObserver : public RunObserver
+  {
+  public:
+    CheckpointObserver(const DynamicCheckpoint          &checkpoint,
+                       const io::CheckpointParameters   &prm,
+                       const std::string                &directory,
+                       unsigned int                      verbosity,
+                       dealii::ConditionalOStream       &log,
+                       const solvers::StabilityWatch    &watch,
+                       double                            stable_dt_initial,
+                       const unsigned int               &last_series_step,
+                       const std::vector<RunObserver *> &observers,
+                       MPI_Comm                          comm);
+    std::string
+    observe(const StepState &state) override;
+    void
+    finish(const solvers::ExplicitSolver &solver, io::Json &results) override;
+    /// Whether a signal stopped the run (its state is in the checkpoint).
+    bool
+    interrupted() const
+    {
+      return stop_signal != 0;
+    }
+
+  private:
+    void
+    write(const solvers::ExplicitSolver &solver);
+
+    const DynamicCheckpoint          &checkpoint;
+    const io::CheckpointParameters   &prm;
+    std::string                       directory;
+    unsigned int                      verbosity;
+    dealii::ConditionalOStream       &log;
+    const solvers::StabilityWatch    &watch;
+    double                            stable_dt_initial;
+    const unsigned int               &last_series_step;
+    const std::vector<RunObserver *> &observers;
+    MPI_Comm                          comm;
+    io::StopSignals                   stop_signals; // as long as the run
+    std::chrono::steady_clock::time_point last_clock;
+    unsigned int                      n_written   = 0;
+    int                               stop_signal = 0;
+    std::string                       last_file;
   };
 } // namespace clbc::problems
 

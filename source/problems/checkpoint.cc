@@ -478,9 +478,9 @@ namespace clbc::problems
       const auto &r = data.run;
       for (const auto &[name, value] :
            std::vector<std::pair<const char *, double>>{
-             {"run.dt", r.dt},
-             {"run.dt_nominal", r.dt_nominal},
-             {"run.min_dt", r.min_dt},
+             {"run.dt", r.watch.dt},
+             {"run.dt_nominal", r.watch.dt_nominal},
+             {"run.min_dt", r.watch.min_dt},
              {"run.stable_dt_initial", r.stable_dt_initial},
              {"run.K0", r.K0},
              {"run.U0", r.U0},
@@ -492,15 +492,15 @@ namespace clbc::problems
         f.write(name, value);
       for (const auto &[name, value] :
            std::vector<std::pair<const char *, std::uint64_t>>{
-             {"run.n_reductions", r.n_reductions},
+             {"run.n_reductions", r.watch.n_reductions},
              {"run.n_outputs", r.n_outputs},
              {"run.last_output_step", r.last_output_step},
              {"run.last_series_step", r.last_series_step},
-             {"run.warned_dt", r.warned_dt},
-             {"run.watch_full_checks", r.n_full_checks},
-             {"run.watch_trips", r.n_trips},
-             {"run.watch_rollbacks", r.n_rollbacks},
-             {"run.watch_backstop_finds", r.n_backstop_finds}})
+             {"run.warned_dt", r.watch.warned_dt},
+             {"run.watch_full_checks", r.watch.n_full_checks},
+             {"run.watch_trips", r.watch.n_trips},
+             {"run.watch_rollbacks", r.watch.n_rollbacks},
+             {"run.watch_backstop_finds", r.watch.n_backstop_finds}})
         f.write(name, value);
 
       // the series so far; the VTU records live on rank 0
@@ -622,6 +622,7 @@ namespace clbc::problems
     const unsigned int rank    = Utilities::MPI::this_mpi_process(comm);
     const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
     CheckpointData     data;
+    data.path = path;
     std::string        refused;
     io::Hdf5File       f(path, io::Hdf5File::Mode::read, comm);
     refused = check_header(f, path, parameters);
@@ -763,9 +764,9 @@ namespace clbc::problems
       f.fail("the first branch position is missing");
 
     auto &r                 = data.run;
-    r.dt                    = f.read_double("run.dt");
-    r.dt_nominal            = f.read_double("run.dt_nominal");
-    r.min_dt                = f.read_double("run.min_dt");
+    r.watch.dt              = f.read_double("run.dt");
+    r.watch.dt_nominal      = f.read_double("run.dt_nominal");
+    r.watch.min_dt          = f.read_double("run.min_dt");
     r.stable_dt_initial     = f.read_double("run.stable_dt_initial");
     r.K0                    = f.read_double("run.K0");
     r.U0                    = f.read_double("run.U0");
@@ -774,17 +775,17 @@ namespace clbc::problems
     r.max_work              = f.read_double("run.max_work");
     r.last_crack_row_area   = f.read_double("run.last_crack_row_area");
     r.next_output_time      = f.read_double("run.next_output_time");
-    r.n_reductions          = f.read_uint64("run.n_reductions");
+    r.watch.n_reductions    = f.read_uint64("run.n_reductions");
     r.n_outputs             = f.read_uint64("run.n_outputs");
     r.last_output_step      = f.read_uint64("run.last_output_step");
     r.last_series_step      = f.read_uint64("run.last_series_step");
-    r.warned_dt             = f.read_uint64("run.warned_dt") != 0;
+    r.watch.warned_dt       = f.read_uint64("run.warned_dt") != 0;
     if (f.read_uint64("format_version") != previous_format_version)
       {
-        r.n_full_checks    = f.read_uint64("run.watch_full_checks");
-        r.n_trips          = f.read_uint64("run.watch_trips");
-        r.n_rollbacks      = f.read_uint64("run.watch_rollbacks");
-        r.n_backstop_finds = f.read_uint64("run.watch_backstop_finds");
+        r.watch.n_full_checks    = f.read_uint64("run.watch_full_checks");
+        r.watch.n_trips          = f.read_uint64("run.watch_trips");
+        r.watch.n_rollbacks      = f.read_uint64("run.watch_rollbacks");
+        r.watch.n_backstop_finds = f.read_uint64("run.watch_backstop_finds");
         if (f.read_uint64("watch.armed") != 0)
           {
             auto w = by_key(cell_keys,

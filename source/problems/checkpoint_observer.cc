@@ -46,18 +46,9 @@ namespace clbc::problems
   {
     const auto     t0 = Clock::now();
     CheckpointData d;
-    const auto    &w      = watch.state();
-    d.solver              = solver.state();
-    d.run.dt              = w.dt;
-    d.run.dt_nominal      = w.dt_nominal;
-    d.run.min_dt          = w.min_dt;
+    d.solver               = solver.state();
+    d.run.watch            = watch.state();
     d.run.stable_dt_initial = stable_dt_initial;
-    d.run.n_reductions    = w.n_reductions;
-    d.run.warned_dt       = w.warned_dt;
-    d.run.n_full_checks   = w.n_full_checks;
-    d.run.n_trips         = w.n_trips;
-    d.run.n_rollbacks     = w.n_rollbacks;
-    d.run.n_backstop_finds = w.n_backstop_finds;
     d.run.last_series_step = last_series_step;
     d.watch                = solver.watch_arrays();
     for (const RunObserver *o : observers)

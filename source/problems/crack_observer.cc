@@ -95,7 +95,7 @@ namespace clbc::problems
   {
     crack.set_state(d.tracker);
     last_row_area = d.run.last_crack_row_area;
-    restore_series(d, 1, csv, "");
+    restore_series(d, 1, csv);
   }
 
   void

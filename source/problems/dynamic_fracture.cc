@@ -1,8 +1,3 @@
-#include <clbc/fracture/crack_tracker.h>
-#include <clbc/io/crack_surface_output.h>
-#include <clbc/io/csv_series.h>
-#include <clbc/io/field_output.h>
-#include <clbc/io/stop_signals.h>
 #include <clbc/loads/dynamic_loads.h>
 #include <clbc/problems/checkpoint.h>
 #include <clbc/problems/dynamic_fracture.h>
@@ -17,11 +12,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <iomanip>
 #include <limits>
-#include <memory>
 #include <sstream>
-#include <unistd.h>
 
 namespace clbc::problems
 {
@@ -166,7 +158,7 @@ namespace clbc::problems
     if (restarting)
       {
         initial.dt = restored.run.stable_dt_initial;
-        dt         = restored.run.dt;
+        dt         = restored.run.watch.dt;
         solver.set_state(restored.solver);
         n_steps_total =
           solver.step_number() +
@@ -186,22 +178,11 @@ namespace clbc::problems
     solvers::StabilityWatch watch(tp, sensitivity, prm.output.verbosity, log);
     if (restarting)
       {
-        const auto &r = restored.run;
         solver.set_watch_arrays(restored.watch);
-        watch.start(solver,
-                    solvers::WatchState{r.dt,
-                                        r.dt_nominal,
-                                        r.min_dt,
-                                        r.n_reductions,
-                                        r.warned_dt,
-                                        r.n_full_checks,
-                                        r.n_trips,
-                                        r.n_rollbacks,
-                                        r.n_backstop_finds},
-                    !restored.watch.w2.empty());
+        watch.start(solver, restored.run.watch, !restored.watch.w2.empty());
       }
     else
-      watch.start(solver, initial, dt);
+      watch.start(solver, dt); // the bounds of start_time_step()'s estimate
     const double n_cells = sim.mesh_info.n_cells;
     log << "  time step " << dt << " s (stable estimate " << initial.dt
         << " s), " << n_steps_total << " steps to " << tp.end_time << " s"
@@ -271,21 +252,8 @@ namespace clbc::problems
       {
         // the series and records as they were at the checkpoint: the files
         // are rewritten from them, later rows of the earlier run dropped
-        try
-          {
-            for (RunObserver *o : observers)
-              o->restore(restored, same_partition);
-          }
-        catch (const CheckpointError &e)
-          {
-            // the observers do not know the file: name it
-            const std::string m = e.what(), unnamed = "checkpoint ''";
-            throw CheckpointError(
-              m.rfind(unnamed, 0) == 0 ?
-                "checkpoint '" + restart.restart_file + "'" +
-                  m.substr(unnamed.size()) :
-                m);
-          }
+        for (RunObserver *o : observers)
+          o->restore(restored, same_partition);
         write_files();
       }
 

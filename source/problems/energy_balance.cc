@@ -93,7 +93,7 @@ namespace clbc::problems
     energy_floor          = d.run.energy_floor;
     max_relative_residual = d.run.max_relative_residual;
     max_work              = d.run.max_work;
-    restore_series(d, 0, csv, "");
+    restore_series(d, 0, csv);
   }
 
   void

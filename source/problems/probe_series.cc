@@ -81,6 +81,6 @@ namespace clbc::problems
   void
   ProbeSeries::restore(const CheckpointData &d, bool)
   {
-    restore_series(d, 2, csv, "");
+    restore_series(d, 2, csv);
   }
 } // namespace clbc::problems

@@ -51,15 +51,12 @@ namespace clbc::solvers
   {}
 
   void
-  StabilityWatch::start(ExplicitSolver   &solver,
-                        const StableStep &initial,
-                        const double      dt)
+  StabilityWatch::start(ExplicitSolver &solver, const double dt)
   {
     s            = WatchState();
     s.dt         = dt;
     s.dt_nominal = dt;
     s.min_dt     = dt;
-    (void)initial; // its cell bounds are the solver's
     arm(solver);
   }
 

@@ -251,7 +251,8 @@ TEST(RunObservers, CheckpointObserver)
   const std::string dir    = box.prm.output.directory;
   DynamicCheckpoint checkpoint(*box.sim, *box.loads, "parameters");
   solvers::StabilityWatch watch(box.prm.time, 1e4, 0, box.log);
-  watch.start(*box.solver, box.solver->stable_time_step(), 1e-8);
+  box.solver->stable_time_step(); // the cell bounds the watch arms from
+  watch.start(*box.solver, 1e-8);
   EnergyBalance      energy(*box.sim->lattice, solver, 0.05, dir, MPI_COMM_WORLD);
   CrackObserver      crack(*box.sim->lattice, box.prm.fracture, dir, 2000., MPI_COMM_WORLD);
   ProbeSeries        probes(*box.sim->layout, box.prm.output.probe_points, dir, MPI_COMM_WORLD);

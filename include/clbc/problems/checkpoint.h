@@ -19,6 +19,7 @@
 #include <clbc/loads/dynamic_loads.h>
 #include <clbc/problems/simulation.h>
 #include <clbc/solvers/explicit_solver.h>
+#include <clbc/solvers/stability_watch.h>
 #include <clbc/utilities/agreed_error.h>
 #include <clbc/utilities/build_info.h>
 
@@ -40,17 +41,14 @@ namespace clbc::problems
   /// The run loop's own state (dynamic_fracture.cc).
   struct RunState
   {
-    double       dt = 0., dt_nominal = 0., min_dt = 0., stable_dt_initial = 0.;
+    /// the stability watch's step and counters (its counters 0 from a
+    /// format 3 checkpoint)
+    solvers::WatchState watch;
+    double       stable_dt_initial = 0.;
     double       K0 = 0., U0 = 0., energy_floor = 0.;
     double       max_relative_residual = 0., max_work = 0.;
     double       last_crack_row_area = -1., next_output_time = 0.;
-    unsigned int n_reductions = 0, n_outputs = 0, last_output_step = 0,
-                 last_series_step = 0;
-    bool warned_dt                = false;
-    /// the stability watch's counters (solvers::WatchState; 0 from a format
-    /// 3 checkpoint)
-    unsigned int n_full_checks = 0, n_trips = 0, n_rollbacks = 0,
-                 n_backstop_finds = 0;
+    unsigned int n_outputs = 0, last_output_step = 0, last_series_step = 0;
   };
 
   /// A CSV series' columns and rows.
@@ -79,6 +77,9 @@ namespace clbc::problems
     /// bit for bit.
     utilities::BuildInfo written_by;
     bool                 same_build = false;
+    /// Set by read(): the file, for the messages of those who restore from
+    /// it.
+    std::string path;
   };
 
   /// Test hook: when this environment variable is set, write() records its

@@ -24,9 +24,9 @@ namespace clbc::problems
     inline void
     restore_series(const CheckpointData &d,
                    const unsigned int    k,
-                   io::CsvSeries        &csv,
-                   const std::string    &file)
+                   io::CsvSeries        &csv)
     {
+      const std::string &file = d.path;
       if (d.series.size() != 3)
         throw CheckpointError("checkpoint '" + file + "' holds " +
                               std::to_string(d.series.size()) +

@@ -3,19 +3,18 @@
 // step, or the run stops. No step whose state the stiffness bound (model::
 // cell_stiffness_bound) finds unstable for its time step is kept.
 //
-// Every step: the edge pass checks each bond against a trip length (see
-// lattice::Lattice::arm_compression_watch), at the cost of one load, one
-// subtraction and one minimum per bond, the margin folded into the step's one
-// collective. The trip lengths are set at each full check: a bond trips once
-// it is shorter than min(its length then, its reference length) by delta =
-// ln(h) / S, where h = (dt_bound / dt)^2 >= 1 is the headroom the full bound
-// left (omega^2 may grow by h before dt is unstable) and S the potential's
-// compression sensitivity (model::compression_sensitivity: how fast ln of the
-// bound grows as a bond shortens). Until a bond trips, no cell's bound can
-// have grown by more than h since the check; a bond back at or beyond its
-// reference length is covered by the initial state's bound.
-// When a bond trips (or every 'Stability check interval' steps, a backstop)
-// the full bound runs on the new state; if it finds the step unstable, the
+// Every step: the edge pass tests each bond against its window of rt = L /
+// l0 (ExplicitSolver::arm_watch), at the cost of one load, two subtractions
+// and two minima per bond, the margin folded into the step's one collective.
+// A cell's window is set at its last check: its six rt then +- ln(h) / S,
+// where h = (2 / dt)^2 / omega_c^2 is the headroom its bound left and S the
+// potential's sensitivity (model::compression_sensitivity: how fast ln of
+// the bound changes with a bond's rt); a bond's window is the intersection
+// of its cells'. While its bonds stay inside, no cell's bound can have grown
+// by more than h since its check (theory.md §8).
+// When a bond leaves its window, the cells that left theirs get the full
+// bound (every 'Stability check interval' steps all cells, a backstop); if it
+// finds the step unstable, the
 // solver returns to the state before it (ExplicitSolver::keep_state() /
 // roll_back()) and the step is taken again with 'Safety factor' x the bound
 // of the state that failed (a stiffer state than the one returned to). The
@@ -33,8 +32,8 @@
 
 namespace clbc::solvers
 {
-  /// The watch's state that a checkpoint keeps (its trip lengths are set
-  /// again from the restored state: rearm()).
+  /// The watch's state that a checkpoint keeps (the windows are the
+  /// solver's: ExplicitSolver::watch_arrays()).
   struct WatchState
   {
     double       dt = 0., dt_nominal = 0., min_dt = 0.;
@@ -67,11 +66,12 @@ namespace clbc::solvers
                    dealii::ConditionalOStream &log);
 
     /// A run from t = 0 with the time step dt (the user's, checked against
-    /// the initial bound `initial`), arming the per-step test at the solver's
-    /// state; or a restart with `restored` (the solver's windows restored
-    /// too, or, `armed` false, set from its state).
+    /// the initial bound), arming the per-step test from the cell bounds of
+    /// the solver's last stable_time_step(); or a restart with `restored`
+    /// (the solver's windows restored too, or, `armed` false, set from its
+    /// state).
     void
-    start(ExplicitSolver &solver, const StableStep &initial, double dt);
+    start(ExplicitSolver &solver, double dt);
     void
     start(ExplicitSolver &solver, const WatchState &restored, bool armed);
 

@@ -30,6 +30,13 @@
 //   refine_midspan         1: also fine within fine_band_halfwidth of the
 //                          mid-span plane x = 0.1143 (a crack from the
 //                          bottom at mid-span, gamma >= 0.77) 1 if gamma >= 0.7
+//   crack_band_volume      1: the fine band round the crack path (the
+//                          points within fine_band_halfwidth of the
+//                          segment notch tip - load point, through the
+//                          thickness) is a volume of its own, physical
+//                          volume 2, so that a .prm can give it a
+//                          material of its own (Material/Per material id;
+//                          parameters/beam_case_III_objective.prm)       0
 // e.g. a wrapper:
 //   characteristic_length = 0.002; Include "/abs/path/parameters/beam.geo";
 // This file sets Mesh.CharacteristicLengthMin/Max itself (from the fields'
@@ -49,7 +56,9 @@
 // x in [a, b], y = 0 (or 0.0762), any z, selects exactly a strip's nodes.
 //
 // Physical groups (disjoint: deal.II accepts one tag per entity):
-//   Volume  1  concrete         the whole beam (tetrahedra only)
+//   Volume  1  concrete         the whole beam (tetrahedra only), or with
+//                               crack_band_volume = 1 the beam outside it
+//   Volume  2  crack_band       only with crack_band_volume = 1
 //   Surface 1  bottom           bottom face y = 0 without the support strips
 //   Surface 2  top              top face y = 0.0762 without the load patch
 //   Surface 3  left_support     strip x = 0.0127 +- support_width/2, y = 0
@@ -71,6 +80,7 @@ If (!Exists(fine_band_halfwidth))   fine_band_halfwidth   = 10e-3; EndIf
 If (!Exists(grading_distance))      grading_distance      = 20e-3; EndIf
 If (!Exists(notch_round_tip))       notch_round_tip       = 0;    EndIf
 If (!Exists(notch_tip_size))         notch_tip_size        = characteristic_length; EndIf
+If (!Exists(crack_band_volume))     crack_band_volume     = 0;    EndIf
 If (!Exists(refine_midspan))
   refine_midspan = (gamma >= 0.7) ? 1 : 0;
 EndIf
@@ -96,6 +106,9 @@ If (h <= 0 || coarse_factor < 1)
 EndIf
 If (notch_width <= 0 || support_width <= 0 || load_patch_width <= 0 || notch_tip_size <= 0)
   Error("beam.geo: notch_width, support_width, load_patch_width and notch_tip_size must be > 0");
+EndIf
+If (crack_band_volume != 0 && crack_band_volume != 1)
+  Error("beam.geo: crack_band_volume must be 0 or 1, got %g", crack_band_volume);
 EndIf
 If (notch_round_tip != 0 && notch_round_tip != 1)
   Error("beam.geo: notch_round_tip must be 0 (flat tip) or 1 (round tip), got %g",
@@ -140,11 +153,44 @@ For k In {0 : 2}
   swept() = Extrude {0, 0, beam_thickness} { Curve{strip_l}; };
   strips(k) = swept(1);
 EndFor
-BooleanFragments{ Volume{3}; Delete; }{ Surface{strips()}; Delete; }
+// The crack band: a stadium round the segment A = notch tip (x_notch,
+// notch_depth), B = load point (x_mid, beam_height) of half-width
+// fine_band_halfwidth (a box along AB and a cylinder at each end), through
+// the thickness, cut to the beam. Its boundary is where the size field
+// below starts to grade, so its cells are all of size h.
+If (crack_band_volume)
+  band_w = fine_band_halfwidth;
+  band_dx = x_mid - x_notch;
+  band_dy = beam_height - notch_depth;
+  band_l = Sqrt(band_dx * band_dx + band_dy * band_dy);
+  Box(20) = {x_notch, notch_depth - band_w, -0.1 * beam_thickness,
+             band_l, 2 * band_w, 1.2 * beam_thickness};
+  Rotate {{0, 0, 1}, {x_notch, notch_depth, 0}, Atan2(band_dy, band_dx)} { Volume{20}; }
+  Cylinder(21) = {x_notch, notch_depth, -0.1 * beam_thickness, 0, 0, 1.2 * beam_thickness, band_w};
+  Cylinder(22) = {x_mid, beam_height, -0.1 * beam_thickness, 0, 0, 1.2 * beam_thickness, band_w};
+  BooleanUnion(23) = { Volume{20}; Delete; }{ Volume{21, 22}; Delete; };
+  BooleanIntersection(24) = { Volume{3}; }{ Volume{23}; Delete; };
+  BooleanFragments{ Volume{3}; Delete; }{ Volume{24}; Surface{strips()}; Delete; }
+Else
+  BooleanFragments{ Volume{3}; Delete; }{ Surface{strips()}; Delete; }
+EndIf
 
+// The band runs from the notch tip to the top face: with the notch it
+// parts the rest of the beam into a left and a right volume.
 concrete() = Volume{:};
-If (#concrete() != 1)
-  Error("beam.geo: expected one volume after the fragments, got %g", #concrete());
+If (#concrete() != 1 + 2 * crack_band_volume)
+  Error("beam.geo: expected %g volume(s) after the fragments, got %g",
+        1 + 2 * crack_band_volume, #concrete());
+EndIf
+If (crack_band_volume)
+  // the band is the volume whose bounding box lies within AB's +- band_w
+  crack_band() = Volume In BoundingBox{
+    x_notch - band_w - tol, notch_depth - band_w - tol, -tol,
+    x_mid + band_w + tol, beam_height + tol, beam_thickness + tol};
+  If (#crack_band() != 1)
+    Error("beam.geo: the crack band volume was not found (%g volumes)", #crack_band());
+  EndIf
+  concrete() -= {crack_band()};
 EndIf
 
 left_support() = Surface In BoundingBox{
@@ -169,13 +215,18 @@ notch_tip() = Surface In BoundingBox{
   x_notch - notch_width / 2 - tol, notch_depth - notch_round_tip * notch_width / 2 - tol, -tol,
   x_notch + notch_width / 2 + tol, notch_depth + tol, beam_thickness + tol};
 
-If (#left_support() != 1 || #right_support() != 1 || #load_patch() != 1 || #notch() != 3 ||
+// The band's cylinder round the notch tip cuts each flank in two.
+If (#left_support() != 1 || #right_support() != 1 || #load_patch() != 1 ||
+    #notch() != 3 + 2 * crack_band_volume ||
     #notch_tip() != 1)
   Error("beam.geo: strips or notch not found (%g %g %g %g %g surfaces)",
         #left_support(), #right_support(), #load_patch(), #notch(), #notch_tip());
 EndIf
 
 Physical Volume("concrete", 1) = {concrete()};
+If (crack_band_volume)
+  Physical Volume("crack_band", 2) = {crack_band()};
+EndIf
 Physical Surface("bottom", 1) = {bottom()};
 Physical Surface("top", 2) = {top()};
 Physical Surface("left_support", 3) = {left_support()};

@@ -142,6 +142,7 @@ clbc_add_python_test(check.stopped_run_energy checks/check_stopped_run_energy.py
 clbc_add_python_test(check.block_collision checks/check_block_collision.py)
 clbc_add_python_test(check.fracture_objectivity checks/check_fracture_objectivity.py)
 clbc_add_python_test(check.fracture_strength checks/check_fracture_strength.py)
+clbc_add_python_test(check.beam_crack_band checks/check_beam_crack_band.py)
 clbc_add_python_test(check.checkpoint_restart checks/check_checkpoint_restart.py --part bitwise)
 clbc_add_python_test(check.checkpoint_restart_ranks checks/check_checkpoint_restart.py --part ranks)
 clbc_add_python_test(check.checkpoint_restart_signals checks/check_checkpoint_restart.py --part signals)

@@ -249,49 +249,103 @@ namespace clbc::lattice
   void
   Lattice::check_bond_lengths()
   {
-    // a 'fracture energy' law needs s > 0 on every bond: a bond longer than
-    // max_bond_length() would have to take less energy to break than its
-    // law's pre-peak part (snap-back)
+    // a 'fracture energy' law gives every bond its share of G_f down to the
+    // stretch floor s_min; longer bonds take more, and a cell whose bonds
+    // take more than max_cell_energy_excess over G_f is too large for its
+    // G_f and f_t (doc/theory.md section 10)
+    const MPI_Comm comm = dof_layout.communicator();
     min_scale.assign(groups.size(), std::numeric_limits<double>::infinity());
-    std::string error;
-    double      worst = 0.;
+    law_fit.assign(groups.size(), FractureLawFit{});
+    std::vector<double> excess_sum(groups.size(), 0.);
     for (unsigned int g = 0; g < groups.size(); ++g)
-      for (unsigned int e = lat.group_edge_begin[g];
-           e < lat.group_edge_begin[g + 1];
-           ++e)
-        {
-          const auto  &st = groups[g].stretch;
-          const double s  = st.scale(lat.edge_inv_l0[e]);
-          min_scale[g]    = std::min(min_scale[g], s);
-          if (!(s > 0.) && 1. / lat.edge_inv_l0[e] > worst)
-            {
-              worst            = 1. / lat.edge_inv_l0[e];
-              const double *x0 = &lat.X[3 * lat.edge_nodes[2 * e]];
-              const auto   &m  = groups[g];
-              char          buf[1024];
-              std::snprintf(
-                buf,
-                sizeof(buf),
-                "the mesh is too coarse for the fracture law of material id "
-                "%u ('Fracture energy' = %g J/m^2, 'Tensile strength' = %g "
-                "Pa, Young modulus %g Pa): a bond of %.4g m at (%g, %g, %g) "
-                "would have to take less energy to break than its law takes "
-                "up to its peak (snap-back); bonds may be at most %.4g m long. "
-                "Refine the mesh there, or raise the fracture energy or lower "
-                "the strength",
-                group_ids[g],
-                m.fracture_energy,
-                m.tensile_strength,
-                m.young_modulus,
-                worst,
-                x0[0],
-                x0[1],
-                x0[2],
-                model::max_bond_length(st));
-              error = buf;
-            }
-        }
-    throw_if_any<std::invalid_argument>(dof_layout.communicator(), error, -worst);
+      {
+        const auto &st = groups[g].stretch;
+        for (unsigned int e = lat.group_edge_begin[g];
+             e < lat.group_edge_begin[g + 1];
+             ++e)
+          {
+            min_scale[g] = std::min(min_scale[g], st.scale(lat.edge_inv_l0[e]));
+            if (st.active())
+              {
+                ++law_fit[g].bonds;
+                if (st.s_il * lat.edge_inv_l0[e] - st.s_0 < st.s_min)
+                  ++law_fit[g].clamped_bonds;
+              }
+          }
+      }
+    std::string  error;
+    double       worst = 0.;
+    const auto   n     = lat.n_cells();
+    for (unsigned int c = 0; c < n; ++c)
+      {
+        const unsigned int g  = lat.cell_group[c];
+        const auto        &st = groups[g].stretch;
+        if (!st.active())
+          continue;
+        double il[6];
+        for (int e = 0; e < 6; ++e)
+          il[e] = lat.edge_inv_l0[lat.cell_edges[6 * c + e]];
+        const double excess = model::cell_energy_excess(st, il);
+        ++law_fit[g].cells;
+        excess_sum[g] += excess;
+        law_fit[g].max_cell_excess =
+          std::max(law_fit[g].max_cell_excess, excess);
+        if (excess > model::max_cell_energy_excess && excess > worst)
+          {
+            worst = excess;
+            double xc[3] = {0., 0., 0.}, lm = 0.;
+            for (int v = 0; v < 4; ++v)
+              for (int k = 0; k < 3; ++k)
+                xc[k] += 0.25 * lat.X[3 * lat.cell_nodes[4 * c + v] + k];
+            for (int e = 0; e < 6; ++e)
+              lm += 1. / (6. * il[e]);
+            const auto  &m   = groups[g];
+            const double l_f = model::full_share_bond_length(st);
+            char         buf[1400];
+            std::snprintf(
+              buf,
+              sizeof(buf),
+              "the mesh is too coarse for the fracture law of material id "
+              "%u ('Fracture energy' = %g J/m^2, 'Tensile strength' = %g "
+              "Pa, Young modulus %g Pa): the cell at (%g, %g, %g), of mean "
+              "bond length %.4g m, would take %.0f %% more energy per unit "
+              "crack area than G_f. Bonds longer than %.4g m cannot soften "
+              "fast enough to take only their share (snap-back); a cell "
+              "may take at most %.0f %% more, e.g. a cell of equal bonds at "
+              "most %.4g m long. Refine the mesh there, or raise the "
+              "fracture energy or lower the strength",
+              group_ids[g],
+              m.fracture_energy,
+              m.tensile_strength,
+              m.young_modulus,
+              xc[0],
+              xc[1],
+              xc[2],
+              lm,
+              100. * excess,
+              l_f,
+              100. * model::max_cell_energy_excess,
+              (1. + model::max_cell_energy_excess) * l_f);
+            error = buf;
+          }
+      }
+    for (unsigned int g = 0; g < groups.size(); ++g)
+      {
+        auto &f           = law_fit[g];
+        f.bonds           = Utilities::MPI::sum(f.bonds, comm);
+        f.clamped_bonds   = Utilities::MPI::sum(f.clamped_bonds, comm);
+        f.cells           = Utilities::MPI::sum(f.cells, comm);
+        f.max_cell_excess = Utilities::MPI::max(f.max_cell_excess, comm);
+        const double sum  = Utilities::MPI::sum(excess_sum[g], comm);
+        f.mean_cell_excess = f.cells > 0 ? sum / f.cells : 0.;
+      }
+    throw_if_any<std::invalid_argument>(comm, error, -worst);
+  }
+
+  const Lattice::FractureLawFit &
+  Lattice::fracture_law_fit(const unsigned int g) const
+  {
+    return law_fit[g];
   }
 
   double

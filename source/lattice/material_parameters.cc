@@ -145,9 +145,10 @@ namespace clbc::lattice
       Double(),
       "G_f (J/m^2, > 0), the energy per unit crack area of 'Fracture model' "
       "= fracture energy (unused in paper mode). Concrete: about 30 to 150. "
-      "A bond longer than 2 c1 G_f / (0.85 E' (P(rt_p) - P(1))) (the run prints "
-      "it; E' = 3 E / (1 - 2 nu)) cannot take so little energy (snap-back): "
-      "the mesh is refused, naming the largest bond length allowed.");
+      "A bond longer than a length the run prints cannot soften fast enough "
+      "to take only its share (snap-back) and takes more; a cell whose "
+      "bonds take more than 10 % over G_f is too large, and the mesh is "
+      "refused, naming the cell and the bond length allowed.");
     prm.declare_entry(
       "Tensile strength",
       "0",

@@ -1,5 +1,6 @@
 #include <clbc/model/fracture_law.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -102,6 +103,7 @@ namespace clbc::model
     st.s_il =
       2. * paper_law.c1() * G_f / (crack_path_factor * E_bulk * post);
     st.s_0                  = pre / post;
+    st.s_min                = min_post_peak_stretch;
     return st;
   }
 
@@ -109,6 +111,22 @@ namespace clbc::model
   max_bond_length(const PostPeakStretch &st)
   {
     return st.s_il / st.s_0;
+  }
+
+  double
+  full_share_bond_length(const PostPeakStretch &st)
+  {
+    return st.s_il / (st.s_0 + st.s_min);
+  }
+
+  double
+  cell_energy_excess(const PostPeakStretch &st, const double *inv_l0)
+  {
+    const double l_f    = full_share_bond_length(st);
+    double       excess = 0.;
+    for (int b = 0; b < 6; ++b)
+      excess += std::max(0., 1. / (inv_l0[b] * l_f) - 1.);
+    return excess / 6.;
   }
 
   double

@@ -81,8 +81,15 @@ namespace clbc::problems
             << " Pa: cut-off r0 = " << m.shape.r0
             << ", crack strain eps_t = " << m.crack_strain
             << ", post-peak stretch s >= " << s_min
-            << " (1: the paper's law), bonds up to "
-            << model::max_bond_length(m.stretch) << " m allowed" << std::endl;
+            << " (1: the paper's law)" << std::endl;
+        const auto &fit = lattice->fracture_law_fit(g);
+        log << "    bonds up to " << model::full_share_bond_length(m.stretch)
+            << " m take their share of G_f; " << fit.clamped_bonds << " of "
+            << fit.bonds << " are longer (s held at " << m.stretch.s_min
+            << "), so the cells take " << 100. * fit.mean_cell_excess
+            << " % more on average, " << 100. * fit.max_cell_excess
+            << " % at most (refused above "
+            << 100. * model::max_cell_energy_excess << " %)" << std::endl;
       }
   }
 

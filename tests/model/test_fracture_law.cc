@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace clbc::model;
@@ -126,7 +127,7 @@ TEST(FractureLaw, BondBreakEnergyIsTheClosedForm)
       for (const double l0 : {0.7e-3, 1.5e-3, 2.5e-3})
         {
           const double il = 1. / l0;
-          if (!(pot.stretch().scale(il) > 0.))
+          if (l0 > full_share_bond_length(pot.stretch()))
             continue;
           const double target =
             2. * pot.c1() * G_f / (crack_path_factor * E_bulk * l0);
@@ -163,10 +164,48 @@ TEST(FractureLaw, PaperModeIsTheLawOfItsOwnFractureEnergy)
               E_bulk * l * (-NonlinearSW(paper_III).pair(1.).v) /
                 (2. * NonlinearSW(paper_III).c1()),
               1e-12 * G);
-  // the largest bond: s = 0 there
+  // the largest bond: the unclamped s is 0 there, the law holds s_min
   const double lmax = max_bond_length(pot.stretch());
-  EXPECT_NEAR(pot.stretch().scale(1. / lmax), 0., 1e-12);
+  const auto  &st   = pot.stretch();
+  EXPECT_NEAR(st.s_il / lmax - st.s_0, 0., 1e-12);
+  EXPECT_EQ(st.scale(1. / lmax), min_post_peak_stretch);
   EXPECT_GT(lmax, l);
+}
+
+TEST(FractureLaw, LongBondsHoldTheFloorAndTheirCellsTakeMore)
+{
+  // the paper's beam: G_f = 4.10 J/m^2, the law of its own cut-off
+  const NonlinearSW pot = stretched(4.10);
+  const auto       &st  = pot.stretch();
+  const double      l_f = full_share_bond_length(st);
+  EXPECT_NEAR(st.s_il / l_f - st.s_0, min_post_peak_stretch, 1e-12);
+  EXPECT_LT(l_f, max_bond_length(st));
+  // the share of G_f a bond should take, per unit a, and what it takes: its
+  // break energy from the law itself (bond_break_energy, the cut-off's
+  // P_s); equal up to l_f, more beyond, with s at its floor
+  const double K = 2. * pot.c1() * 4.10 / (crack_path_factor * E_bulk);
+  for (const double r : {0.5, 0.9, 0.999, 1.001, 1.3, 2.})
+    {
+      const double l = r * l_f, il = 1. / l;
+      EXPECT_EQ(st.scale(il), std::max(st.s_il * il - st.s_0, min_post_peak_stretch));
+      if (r < 1.)
+        EXPECT_NEAR(bond_break_energy(pot, il) * l, K, 1e-10 * K) << r;
+      else
+        EXPECT_NEAR(bond_break_energy(pot, il) * l / K, r, 1e-10) << r;
+    }
+  // a cell's excess: the mean over its 6 bonds of (dP l - K)+ / K
+  const double ls[6] = {0.6 * l_f, 0.9 * l_f, l_f, 1.2 * l_f, 1.5 * l_f, 0.8 * l_f};
+  double       il[6], direct = 0.;
+  for (int b = 0; b < 6; ++b)
+    {
+      il[b] = 1. / ls[b];
+      direct += std::max(0., bond_break_energy(pot, il[b]) * ls[b] - K) / (6. * K);
+    }
+  EXPECT_NEAR(cell_energy_excess(st, il), direct, 1e-10);
+  EXPECT_NEAR(direct, (0.2 + 0.5) / 6., 1e-10);
+  const double small[6] = {1. / (0.5 * l_f), 1. / (0.7 * l_f), 1. / l_f,
+                           1. / (0.9 * l_f), 1. / (0.8 * l_f), 1. / (0.6 * l_f)};
+  EXPECT_EQ(cell_energy_excess(st, small), 0.);
 }
 
 TEST(FractureLaw, CutoffForStrengthInvertsTheStrength)

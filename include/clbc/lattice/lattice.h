@@ -134,6 +134,18 @@ namespace clbc::lattice
     double
     min_stretch_scale(unsigned int g) const;
 
+    /// How well the mesh's bonds of a 'fracture energy' group take G_f, over
+    /// all ranks (zeros in paper mode): the bonds too long for their share
+    /// (held at the stretch floor, model::min_post_peak_stretch) and the
+    /// cells' energy excess (model::cell_energy_excess).
+    struct FractureLawFit
+    {
+      unsigned long long bonds = 0, clamped_bonds = 0, cells = 0;
+      double             max_cell_excess = 0., mean_cell_excess = 0.;
+    };
+    const FractureLawFit &
+    fracture_law_fit(unsigned int g) const;
+
     /// The particles owned by this rank and the others (ghosts).
     const std::vector<unsigned int> &
     owned_particles() const
@@ -204,8 +216,8 @@ namespace clbc::lattice
     take_watch_margin();
 
   private:
-    /// min_scale, and the refusal of a bond too long for its fracture law
-    /// (collective).
+    /// min_scale, law_fit, and the refusal of a cell too large for its
+    /// fracture law (collective).
     void
     check_bond_lengths();
 
@@ -218,6 +230,7 @@ namespace clbc::lattice
     std::vector<unsigned int>      active_index;
     std::vector<double>            volume, particle_mass;
     std::vector<double>            min_scale; // per group, this rank
+    std::vector<FractureLawFit>    law_fit;   // per group, all ranks
     std::vector<unsigned int>      owned_nodes, ghost_nodes;
     std::vector<double>            x, f; // scratch of gradient()
     // scatter of gradient(): DoFs owned elsewhere

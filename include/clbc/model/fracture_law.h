@@ -80,11 +80,40 @@ namespace clbc::model
                               double             poisson_ratio,
                               double             fracture_energy);
 
-  /// The longest bond (m) whose stretch s is positive: s_il / s_0. A longer
-  /// bond would need to take less energy than its law's pre-peak part
-  /// (snap-back).
+  /// The smallest post-peak stretch s a bond gets: its law then softens 10
+  /// times faster than the paper's. A bond too long for its share of G_f
+  /// (s_il / l0 - s_0 < s_min) keeps s_min and takes more than its share:
+  /// a Gmsh mesh of size h has bonds from about 0.5 h to 2.3 h, so a law
+  /// exact for every bond would refuse meshes whose cells hold G_f well
+  /// (the paper's beam mesh at the paper model's own G_f). s -> 0 would
+  /// be a force that drops to zero at rt_q, a jump the explicit step and
+  /// the stability watch (divided by s) do not take well.
+  constexpr double min_post_peak_stretch = 0.1;
+
+  /// The largest energy excess a cell may have (cell_energy_excess): a
+  /// cell with more is too large for its G_f and f_t, and the mesh is
+  /// refused. The tolerance on G_f.
+  constexpr double max_cell_energy_excess = 0.1;
+
+  /// The longest bond (m) whose unclamped stretch s_il / l0 - s_0 is
+  /// positive: s_il / s_0.
   double
   max_bond_length(const PostPeakStretch &stretch);
+
+  /// The longest bond (m) that takes exactly its share of G_f: s_il / (s_0 +
+  /// s_min), where the stretch reaches its floor s_min.
+  double
+  full_share_bond_length(const PostPeakStretch &stretch);
+
+  /// How much more energy per unit crack area than G_f / phi the cell with
+  /// bonds of 1 / l0 = inv_l0[0..5] takes, as a fraction: a bond longer than
+  /// l_f = full_share_bond_length() takes pre + s_min post where its share
+  /// is (pre + (s_il / l - s_0) post), i.e. l / l_f - 1 more, and the
+  /// cell's energy per area weighs its bonds' break energy times their
+  /// length equally over crack orientations (doc/theory.md §10):
+  /// sum_b max(0, l_b / l_f - 1) / 6. Zero for a cell of bonds up to l_f.
+  double
+  cell_energy_excess(const PostPeakStretch &stretch, const double *inv_l0);
 
   /// The energy a bond of 1 / l0 = il takes from rest to its cut-off, per unit
   /// of its two-body constant a: P(cut-off) - P(1) = -P(1) for the paper's law.

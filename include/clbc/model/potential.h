@@ -16,6 +16,7 @@
 #ifndef clbc_model_potential_h
 #define clbc_model_potential_h
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -55,23 +56,26 @@ namespace clbc::model
   /// area does not depend on l0 (fracture_law.h). The force is continuous,
   /// its slope drops by s at rt_p. The radial factor G of the angle terms is
   /// not stretched: a kink in G would make the angle forces jump. rt_p =
-  /// +inf: the paper's law.
+  /// +inf: the paper's law. s is at least s_min: a bond too long to take
+  /// its share of G_f with a law that softens faster (snap-back) takes more
+  /// (fracture_law.h: cell_energy_excess).
   struct PostPeakStretch
   {
     double rt_peak = std::numeric_limits<double>::infinity();
     double s_il    = 0.; ///< m
     double s_0     = 0.;
+    double s_min   = 0.;
 
     bool
     active() const
     {
       return rt_peak < std::numeric_limits<double>::infinity();
     }
-    /// s of a bond with 1 / l0 = il (> 0 on the meshes the lattice accepts)
+    /// s of a bond with 1 / l0 = il
     double
     scale(const double il) const
     {
-      return active() ? s_il * il - s_0 : 1.;
+      return active() ? std::max(s_il * il - s_0, s_min) : 1.;
     }
   };
 

@@ -61,7 +61,7 @@ def main(argv):
           "| rise | fracture_energy_per_area (J/m^2) | crack sites | wall |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for a in argv:
-        label, _, d = a.partition("=")
+        label, _, d = a.rpartition("=")
         if not os.path.isfile(os.path.join(d, "summary.json")):
             print(f"beam_objectivity.py: no summary.json in '{d}'", file=sys.stderr)
             return 1

@@ -164,6 +164,7 @@ clbc_add_python_test(check.slab_branching checks/check_slab_branching.py --part 
 clbc_add_python_test(check.slab_traction_layers checks/check_slab_branching.py --part layers)
 # the watch through the H = 20 mm slab's fragment collisions to 120 us (paper mesh)
 clbc_add_validation_test(check.slab_collisions 3600 checks/check_slab_collisions.py)
+clbc_add_validation_test(check.beam_objectivity 3600 checks/check_beam_objectivity.py)
 # the paper's mesh (validation) and a coarser one (no hackle there: the script says why)
 clbc_add_validation_test(check.mirror_mist_hackle 3600 checks/check_mirror_mist_hackle.py --mesh paper)
 clbc_add_python_test(check.mirror_mist_hackle_coarse checks/check_mirror_mist_hackle.py --mesh coarse)

@@ -135,7 +135,7 @@ namespace clbc::lattice
       }
     lat = model::TetLattice::build(
       layout.n_nodes(), X, cell_nodes, a, b, cell_group, node_is_ghost, parts);
-    check_bond_lengths();
+    check_fracture_law_fit();
 
     const auto &owned_lid = layout.node_trilinos_owned_lid();
     for (unsigned int i = 0; i < owned_lid.size(); ++i)
@@ -247,7 +247,7 @@ namespace clbc::lattice
   }
 
   void
-  Lattice::check_bond_lengths()
+  Lattice::check_fracture_law_fit()
   {
     // a 'fracture energy' law gives every bond its share of G_f down to the
     // stretch floor s_min; longer bonds take more, and a cell whose bonds
@@ -331,6 +331,7 @@ namespace clbc::lattice
       }
     for (unsigned int g = 0; g < groups.size(); ++g)
       {
+        min_scale[g]      = Utilities::MPI::min(min_scale[g], comm);
         auto &f           = law_fit[g];
         f.bonds           = Utilities::MPI::sum(f.bonds, comm);
         f.clamped_bonds   = Utilities::MPI::sum(f.clamped_bonds, comm);
@@ -364,11 +365,7 @@ namespace clbc::lattice
       [&](const auto &p) {
         const auto &pot = p[lat.cell_group[c]];
         for (int e = 0; e < 6; ++e)
-          {
-            double slope;
-            rt[e] =
-              pot.reduced(rt[e], lat.edge_inv_l0[lat.cell_edges[6 * c + e]], slope);
-          }
+          rt[e] = pot.reduced(rt[e], lat.edge_inv_l0[lat.cell_edges[6 * c + e]]);
       },
       pots);
   }
@@ -396,8 +393,7 @@ namespace clbc::lattice
             for (int k = 0; k < 3; ++k)
               L2 += (x1[k] - x0[k]) * (x1[k] - x0[k]);
             const double il = lat.edge_inv_l0[e], rt = std::sqrt(L2) * il;
-            double       slope;
-            if (pot.reduced(rt, il, slope) > threshold)
+            if (pot.reduced(rt, il) > threshold)
               W += lat.edge_a[e] * (pot.pair(rt, il).v - P1);
           }
       }

@@ -174,8 +174,7 @@ namespace clbc::problems
       [&](const auto &pots) {
         for (unsigned int g = 0; g < pots.size(); ++g)
           {
-            const double s_min = Utilities::MPI::min(
-              sim.lattice->min_stretch_scale(g), comm);
+            const double s_min = sim.lattice->min_stretch_scale(g);
             sensitivity =
               std::max(sensitivity,
                        model::compression_sensitivity(pots[g]) /

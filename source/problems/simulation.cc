@@ -73,8 +73,7 @@ namespace clbc::problems
         const auto &m = lattice->materials()[g];
         if (!m.stretch.active())
           continue;
-        const double s_min =
-          Utilities::MPI::min(lattice->min_stretch_scale(g), comm);
+        const double s_min = lattice->min_stretch_scale(g);
         log << "  material id " << lattice->group_material_ids()[g]
             << ", fracture energy law: G_f = " << m.fracture_energy
             << " J/m^2, f_t = " << m.tensile_strength

@@ -340,8 +340,7 @@ namespace
             // intact: force and radial factor nonzero unless they underflow
             // (exp(x) < 1e-304 for x < -700: the last per mille before r0)
             const auto  &sh = pots[g].shape();
-            double       slope;
-            const double rt = pots[g].reduced(seen.rt[e], lat.edge_inv_l0[e], slope);
+            const double rt = pots[g].reduced(seen.rt[e], lat.edge_inv_l0[e]);
             const double x  = 1. / (rt - sh.r0) - 1. / (1. - sh.r0);
             const double xg = seen.rt[e] < sh.r0 ?
                                 1. / (seen.rt[e] - sh.r0) - 1. / (1. - sh.r0) :

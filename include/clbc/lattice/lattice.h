@@ -129,7 +129,7 @@ namespace clbc::lattice
     double
     fracture_energy(const double *x) const;
 
-    /// The smallest post-peak stretch s over this rank's bonds of group g
+    /// The smallest post-peak stretch s over all ranks' bonds of group g
     /// (+inf without bonds of g, 1 in paper mode).
     double
     min_stretch_scale(unsigned int g) const;
@@ -219,7 +219,7 @@ namespace clbc::lattice
     /// min_scale, law_fit, and the refusal of a cell too large for its
     /// fracture law (collective).
     void
-    check_bond_lengths();
+    check_fracture_law_fit();
 
     const DofLayout               &dof_layout;
     Potentials                     pots;
@@ -229,7 +229,7 @@ namespace clbc::lattice
     model::EdgeScratch             scratch;
     std::vector<unsigned int>      active_index;
     std::vector<double>            volume, particle_mass;
-    std::vector<double>            min_scale; // per group, this rank
+    std::vector<double>            min_scale; // per group, all ranks
     std::vector<FractureLawFit>    law_fit;   // per group, all ranks
     std::vector<unsigned int>      owned_nodes, ghost_nodes;
     std::vector<double>            x, f; // scratch of gradient()

@@ -129,6 +129,13 @@ namespace clbc::model
       slope = 1. / st.scale(il);
       return st.rt_peak + (rt - st.rt_peak) * slope;
     }
+    /// rt' alone.
+    double
+    reduced(const double rt, const double il) const
+    {
+      double slope;
+      return reduced(rt, il, slope);
+    }
 
     /// The law of a bond with 1 / l0 = il: pair(rt) up to the peak, beyond it
     /// P(rt_p) + s (P(rt') - P(rt_p)) (its force is the paper's at rt').
@@ -159,8 +166,7 @@ namespace clbc::model
     double
     pair_force(const double rt, const double il) const
     {
-      double slope;
-      return pair(reduced(rt, il, slope)).d1;
+      return pair(reduced(rt, il)).d1;
     }
 
     /// B = (h0^-2 + q) / (h0^-2 + p), which makes P'(1) = 0.
@@ -384,6 +390,11 @@ namespace clbc::model
     reduced(const double rt, double, double &slope)
     {
       slope = 1.;
+      return rt;
+    }
+    static double
+    reduced(const double rt, double)
+    {
       return rt;
     }
 

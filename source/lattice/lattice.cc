@@ -7,9 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <map>
 
 namespace clbc::lattice
@@ -267,15 +267,18 @@ namespace clbc::lattice
             min_scale[g] = std::min(min_scale[g], st.scale(lat.edge_inv_l0[e]));
             if (st.active())
               {
+                const double il = lat.edge_inv_l0[e];
                 ++law_fit[g].bonds;
-                if (st.s_il * lat.edge_inv_l0[e] - st.s_0 < st.s_min)
+                if (il * model::tail_share_bond_length(st) < 1.)
+                  ++law_fit[g].peak_softened_bonds;
+                if (il * model::full_share_bond_length(st) < 1.)
                   ++law_fit[g].clamped_bonds;
               }
           }
       }
-    std::string  error;
-    double       worst = 0.;
-    const auto   n     = lat.n_cells();
+    std::string error;
+    double      worst = 0.;
+    const auto  n     = lat.n_cells();
     for (unsigned int c = 0; c < n; ++c)
       {
         const unsigned int g  = lat.cell_group[c];
@@ -292,7 +295,7 @@ namespace clbc::lattice
           std::max(law_fit[g].max_cell_excess, excess);
         if (excess > model::max_cell_energy_excess && excess > worst)
           {
-            worst = excess;
+            worst        = excess;
             double xc[3] = {0., 0., 0.}, lm = 0.;
             for (int v = 0; v < 4; ++v)
               for (int k = 0; k < 3; ++k)
@@ -331,13 +334,15 @@ namespace clbc::lattice
       }
     for (unsigned int g = 0; g < groups.size(); ++g)
       {
-        min_scale[g]      = Utilities::MPI::min(min_scale[g], comm);
-        auto &f           = law_fit[g];
-        f.bonds           = Utilities::MPI::sum(f.bonds, comm);
-        f.clamped_bonds   = Utilities::MPI::sum(f.clamped_bonds, comm);
-        f.cells           = Utilities::MPI::sum(f.cells, comm);
-        f.max_cell_excess = Utilities::MPI::max(f.max_cell_excess, comm);
-        const double sum  = Utilities::MPI::sum(excess_sum[g], comm);
+        min_scale[g]    = Utilities::MPI::min(min_scale[g], comm);
+        auto &f         = law_fit[g];
+        f.bonds         = Utilities::MPI::sum(f.bonds, comm);
+        f.clamped_bonds = Utilities::MPI::sum(f.clamped_bonds, comm);
+        f.peak_softened_bonds =
+          Utilities::MPI::sum(f.peak_softened_bonds, comm);
+        f.cells            = Utilities::MPI::sum(f.cells, comm);
+        f.max_cell_excess  = Utilities::MPI::max(f.max_cell_excess, comm);
+        const double sum   = Utilities::MPI::sum(excess_sum[g], comm);
         f.mean_cell_excess = f.cells > 0 ? sum / f.cells : 0.;
       }
     throw_if_any<std::invalid_argument>(comm, error, -worst);
@@ -365,7 +370,8 @@ namespace clbc::lattice
       [&](const auto &p) {
         const auto &pot = p[lat.cell_group[c]];
         for (int e = 0; e < 6; ++e)
-          rt[e] = pot.reduced(rt[e], lat.edge_inv_l0[lat.cell_edges[6 * c + e]]);
+          rt[e] =
+            pot.reduced(rt[e], lat.edge_inv_l0[lat.cell_edges[6 * c + e]]);
       },
       pots);
   }
@@ -430,10 +436,11 @@ namespace clbc::lattice
             const double cosine =
               (u[0][0] * u[1][0] + u[0][1] * u[1][1] + u[0][2] * u[1][2]) /
               (L[0] * L[1]);
-            W += lat.cell_b[c] *
-                 model::NonlinearSW::angular(cosine, lat.cell_c0[12 * c + t]).v *
-                 pot.radial(L[0] * il[A.edge[0]], il[A.edge[0]]).v *
-                 pot.radial(L[1] * il[A.edge[1]], il[A.edge[1]]).v;
+            W +=
+              lat.cell_b[c] *
+              model::NonlinearSW::angular(cosine, lat.cell_c0[12 * c + t]).v *
+              pot.radial(L[0] * il[A.edge[0]], il[A.edge[0]]).v *
+              pot.radial(L[1] * il[A.edge[1]], il[A.edge[1]]).v;
           }
       }
     return W;

@@ -15,7 +15,7 @@ namespace clbc::model
     double lo = 1., hi = shape.r0;
     for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; ++i)
       {
-        const double mid = 0.5 * (lo + hi);
+        const double mid                  = 0.5 * (lo + hi);
         (pot.pair(mid).d2 > 0. ? lo : hi) = mid;
       }
     return 0.5 * (lo + hi);
@@ -31,7 +31,7 @@ namespace clbc::model
     double lo = rp, hi = shape.r0;
     for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; ++i)
       {
-        const double mid = 0.5 * (lo + hi);
+        const double mid                 = 0.5 * (lo + hi);
         (pot.pair(mid).d1 > f ? lo : hi) = mid;
       }
     return 0.5 * (lo + hi);
@@ -75,7 +75,7 @@ namespace clbc::model
     double lo = strength_cutoff_min, hi = strength_cutoff_max;
     for (int i = 0; i < 200 && hi - lo > 1e-13 * hi; ++i)
       {
-        const double mid = 0.5 * (lo + hi);
+        const double mid                = 0.5 * (lo + hi);
         (strength(mid) < f_t ? lo : hi) = mid;
       }
     return 0.5 * (lo + hi);
@@ -94,29 +94,36 @@ namespace clbc::model
         " is invalid: it must be a finite number > 0 (J/m^2)");
     const NonlinearShape &shape = paper_law.shape();
     PostPeakStretch       st;
-    st.rt_peak              = stretch_start(shape);
-    const double P1         = paper_law.pair(1.).v;
-    const double Pp         = paper_law.pair(st.rt_peak).v;
-    const double pre        = Pp - P1; // > 0: from rest up to the peak
-    const double post       = -Pp;     // > 0: from the peak to the cut-off
-    const double E_bulk     = 3. * E / (1. - 2. * nu);
-    st.s_il =
-      2. * paper_law.c1() * G_f / (crack_path_factor * E_bulk * post);
-    st.s_0                  = pre / post;
-    st.s_min                = min_post_peak_stretch;
+    st.rt_p             = bond_peak_stretch(shape);
+    st.rt_q             = stretch_start(shape);
+    const double P1     = paper_law.pair(1.).v;
+    const double Pp     = paper_law.pair(st.rt_p).v;
+    const double Pq     = paper_law.pair(st.rt_q).v;
+    st.pre              = Pp - P1; // > 0: from rest up to the peak
+    st.mid              = Pq - Pp; // > 0: from the peak to rt_q
+    st.post             = -Pq;     // > 0: from rt_q to the cut-off
+    const double E_bulk = 3. * E / (1. - 2. * nu);
+    st.share = 2. * paper_law.c1() * G_f / (crack_path_factor * E_bulk);
+    st.s_min = min_post_peak_stretch;
     return st;
   }
 
   double
   max_bond_length(const PostPeakStretch &st)
   {
-    return st.s_il / st.s_0;
+    return st.share / st.pre;
+  }
+
+  double
+  tail_share_bond_length(const PostPeakStretch &st)
+  {
+    return st.share / (st.pre + st.mid + st.s_min * st.post);
   }
 
   double
   full_share_bond_length(const PostPeakStretch &st)
   {
-    return st.s_il / (st.s_0 + st.s_min);
+    return st.share / (st.pre + st.s_min * (st.mid + st.post));
   }
 
   double

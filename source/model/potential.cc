@@ -62,11 +62,14 @@ namespace clbc::model
     , st(stretch)
   {
     validate(s);
-    if (st.active() && !(st.rt_peak > 1. && st.rt_peak < s.r0 &&
-                         std::isfinite(st.s_il) && std::isfinite(st.s_0)))
+    if (st.active() &&
+        !(st.rt_p > 1. && st.rt_q > st.rt_p && st.rt_q < s.r0 &&
+          std::isfinite(st.share) && st.pre > 0. && st.mid > 0. &&
+          st.post > 0. && std::isfinite(st.pre + st.mid + st.post) &&
+          st.s_min > 0. && st.s_min <= 1.))
       throw std::invalid_argument(
-        "NonlinearSW: a post-peak stretch needs 1 < rt_p < r0 and finite "
-        "constants");
+        "NonlinearSW: a post-peak stretch needs 1 < rt_p < rt_q < r0, "
+        "energies pre, mid, post > 0 and 0 < s_min <= 1");
     h0                = 1. - s.r0;
     ih0               = 1. / h0;
     const double ih02 = ih0 * ih0;
@@ -80,7 +83,10 @@ namespace clbc::model
     c1_ = B_ * (s.p * s.p + s.p + s.p * ih02 + 2. * ih03) -
           (s.q * s.q + s.q + s.q * ih02 + 2. * ih03);
     if (st.active())
-      P_peak = pair(st.rt_peak).v;
+      {
+        P_p = pair(st.rt_p).v;
+        P_q = pair(st.rt_q).v;
+      }
   }
 
   void

@@ -1,7 +1,7 @@
 #include <clbc/io/files.h>
 #include <clbc/mesh/mesh_distribution.h>
-#include <clbc/problems/simulation.h>
 #include <clbc/model/fracture_law.h>
+#include <clbc/problems/simulation.h>
 #include <clbc/utilities/agreed_error.h>
 #include <clbc/utilities/memory_usage.h>
 
@@ -79,12 +79,15 @@ namespace clbc::problems
             << " J/m^2, f_t = " << m.tensile_strength
             << " Pa: cut-off r0 = " << m.shape.r0
             << ", crack strain eps_t = " << m.crack_strain
-            << ", post-peak stretch s >= " << s_min
-            << " (1: the paper's law)" << std::endl;
+            << ", post-peak stretch s >= " << s_min << " (1: the paper's law)"
+            << std::endl;
         const auto &fit = lattice->fracture_law_fit(g);
         log << "    bonds up to " << model::full_share_bond_length(m.stretch)
-            << " m take their share of G_f; " << fit.clamped_bonds << " of "
-            << fit.bonds << " are longer (s held at " << m.stretch.s_min
+            << " m take their share of G_f (" << fit.peak_softened_bonds
+            << " of " << fit.bonds << " over "
+            << model::tail_share_bond_length(m.stretch)
+            << " m soften faster from the peak); " << fit.clamped_bonds
+            << " are longer (s held at " << m.stretch.s_min
             << "), so the cells take " << 100. * fit.mean_cell_excess
             << " % more on average, " << 100. * fit.max_cell_excess
             << " % at most (refused above "

@@ -17,6 +17,15 @@ are allowed; s >= 2.8 on the finest).
    by 2.7 % (2.986 to 3.068 MPa), the meshes' own scatter.
 2. The curve passed its peak on every mesh (Newton followed the softening
    start: the stretched law has no force jump).
+3. Meshes as coarse as the law allows, where most bonds soften from their
+   force peak itself (s1 < 1; doc/theory.md section 10): the 0.25 and 0.1 m
+   meshes with G_f = 1680 h J/m^2 (l_f = 1.74 h; 53-76 % of the bonds
+   past l_t, the worst cell 3.9 and 5.7 % over G_f) peak within 10 % of
+   f_t, the issue's tolerance, and not above it by more than 3 %: a law
+   that softens faster from the peak may lower the bulk's strength, never
+   raise it. Measured -3.5 % and -6.0 %, both lower bounds: Newton stops
+   at the limit point (the peak is not passed), as on the coarse meshes of
+   the unnotched bar (doc/validation/fracture_energy.md section 3).
 """
 from common import arguments, run, check, finish
 
@@ -32,4 +41,15 @@ for h in (0.25, 0.2, 0.15, 0.1):
     check(abs(peak - f_t) <= 0.03 * f_t,
           f"h = {h} m: peak {peak / 1e6:.4f} MPa within 3 % of f_t = {f_t / 1e6} MPa "
           f"({(peak / f_t - 1) * 100:+.1f} %)")
+for h in (0.25, 0.1):
+    G_f = 1680 * h
+    s = run(args, "parameters/stress_strain_case_III.prm",
+            [f"Mesh/Characteristic length={h}", "Material/Fracture model=fracture energy",
+             f"Material/Fracture energy={G_f}", f"Material/Tensile strength={f_t}",
+             "Output/Write VTU=false"], f"coarse_h{h}", expect_exit=(0, 2))
+    peak = s["peak_stress"]
+    check(s["status"] in ("completed", "incomplete"), f"h = {h} m: status {s['status']} (exit 2: the peak not passed)")
+    check(0.9 * f_t <= peak <= 1.03 * f_t,
+          f"h = {h} m, G_f = {G_f:.0f} J/m^2 (bonds softening from the peak): peak {peak / 1e6:.4f} MPa "
+          f"within -10/+3 % of f_t ({(peak / f_t - 1) * 100:+.1f} %)")
 finish()

@@ -24,7 +24,8 @@ def arguments(extra=None):
 
 def run(args, prm, sets, out, ranks=1, expect_exit=0):
     """Runs clbc on prm (path relative to the source tree, or None for the
-    built-in defaults) with --set overrides; returns summary.json as a dict."""
+    built-in defaults) with --set overrides; returns summary.json as a dict.
+    expect_exit: the exit status required, or a tuple of those allowed."""
     cmd = [args.clbc]
     if ranks > 1:
         cmd = [args.mpiexec, "-n", str(ranks), "--allow-run-as-root", "--oversubscribe"] + cmd
@@ -36,7 +37,7 @@ def run(args, prm, sets, out, ranks=1, expect_exit=0):
     r = subprocess.run(cmd, capture_output=True, text=True, cwd=args.work)
     sys.stdout.write(r.stdout)
     sys.stderr.write(r.stderr)
-    if r.returncode != expect_exit:
+    if r.returncode not in (expect_exit if isinstance(expect_exit, tuple) else (expect_exit,)):
         fail(f"{' '.join(cmd)} exited with {r.returncode}, expected {expect_exit}")
     with open(os.path.join(directory, "summary.json")) as f:
         return json.load(f)

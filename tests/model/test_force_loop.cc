@@ -3,6 +3,7 @@
 // central differences of itself; broken bonds; the per-group edge records.
 #include <clbc/model/cell_kernel.h>
 #include <clbc/model/force_loop.h>
+#include <clbc/model/fracture_law.h>
 #include <clbc/model/structured_lattice.h>
 
 #include <gtest/gtest.h>
@@ -387,14 +388,15 @@ TEST(ForceLoop, NonlinearMatchesCellKernel)
 
 TEST(ForceLoop, PostPeakStretchMatchesCellKernel)
 {
-  // the perturbed mesh's bonds are 1.1 to 1.8 long: s from 1.8 on the
-  // shortest to 0.9 on the longest (stretched and compressed post-peak
-  // branches), the edge pass's rt' against the kernel's pair(rt, il)
-  PostPeakStretch st;
-  st.rt_peak = 1.0024333;
-  st.s_il    = 2.4;
-  st.s_0     = 0.4;
-  const NonlinearSW pot({12., 6., 1.05, 0.8}, st);
+  // the perturbed mesh's bonds are 1.1 to 1.8 long: the law scaled so that
+  // bonds up to 1.6 soften along the tail alone (s2 from 0.7 to s_min) and
+  // longer ones from the peak itself (s1 < 1): the edge pass's rt' against
+  // the kernel's pair(rt, il) on both pieces
+  const NonlinearShape shape{12., 6., 1.05, 0.8};
+  PostPeakStretch      st =
+    stretch_for_fracture_energy(NonlinearSW(shape), 1., 0.2, 1.);
+  st.share *= 1.6 / tail_share_bond_length(st);
+  const NonlinearSW pot(shape, st);
   EXPECT_EQ(compare(pot, 0.2, 0.004, 0.002), 0u);
   const unsigned broken = compare(pot, 0.2, 0.11, 0.015);
   EXPECT_GE(broken, 5u);
@@ -673,22 +675,25 @@ TEST(ForceLoop, StagedEvaluationMatchesOneStage)
 TEST(ForceLoop, WatchMarginMatchesPlainLoop)
 {
   const std::vector<NonlinearSW> pots{NonlinearSW({12., 6., 1.0114, 0.8})};
-  Case s = make_case(pots, {50e9}, {0.2}, std::numeric_limits<double>::infinity());
-  TetLattice        &lat = s.lat;
-  const std::vector<double> x0 = deformed(s.X, -2e-4, 1e-4, 1e-7);
-  const std::vector<double> x1 = deformed(s.X, -3e-4, 2e-4, 3e-7);
+  Case                           s =
+    make_case(pots, {50e9}, {0.2}, std::numeric_limits<double>::infinity());
+  TetLattice               &lat = s.lat;
+  const std::vector<double> x0  = deformed(s.X, -2e-4, 1e-4, 1e-7);
+  const std::vector<double> x1  = deformed(s.X, -3e-4, 2e-4, 3e-7);
   const auto rt_of = [&](const std::vector<double> &x, const unsigned e) {
     double L2 = 0.;
     for (int k = 0; k < 3; ++k)
       {
-        const double d = x[lat.edge_offset[1][e] + k] - x[lat.edge_offset[0][e] + k];
+        const double d =
+          x[lat.edge_offset[1][e] + k] - x[lat.edge_offset[0][e] + k];
         L2 += d * d;
       }
     return std::sqrt(L2) * lat.edge_inv_l0[e];
   };
   std::vector<double> f0(x0.size(), 0.), f1(x0.size(), 0.);
   EdgeScratch         scratch;
-  add_internal_forces<NonlinearSW, false>(pots.data(), lat, x1.data(), f0.data(), scratch);
+  add_internal_forces<NonlinearSW, false>(
+    pots.data(), lat, x1.data(), f0.data(), scratch);
   EXPECT_EQ(scratch.watch_margin, std::numeric_limits<double>::infinity());
 
   // windows of half-width 1e-4 about the rt of x0
@@ -705,16 +710,19 @@ TEST(ForceLoop, WatchMarginMatchesPlainLoop)
     expected = std::min({expected,
                          rt_of(x1, e) - lat.edge_watch_lo[e],
                          lat.edge_watch_hi[e] - rt_of(x1, e)});
-  ASSERT_GT(lat.n_edges() % simd::width, 0u) << "the case must have a scalar tail";
-  add_internal_forces<NonlinearSW, false>(pots.data(), lat, x1.data(), f1.data(), scratch);
+  ASSERT_GT(lat.n_edges() % simd::width, 0u)
+    << "the case must have a scalar tail";
+  add_internal_forces<NonlinearSW, false>(
+    pots.data(), lat, x1.data(), f1.data(), scratch);
   EXPECT_NEAR(scratch.watch_margin, expected, 1e-15);
   EXPECT_LT(scratch.watch_margin, d);
   EXPECT_EQ(f0, f1);
 
   std::vector<double> xn = x1;
   xn[3 * s.cells[7] + 1] = std::numeric_limits<double>::quiet_NaN();
-  scratch.watch_margin = std::numeric_limits<double>::infinity();
-  add_internal_forces<NonlinearSW, false>(pots.data(), lat, xn.data(), f1.data(), scratch);
+  scratch.watch_margin   = std::numeric_limits<double>::infinity();
+  add_internal_forces<NonlinearSW, false>(
+    pots.data(), lat, xn.data(), f1.data(), scratch);
   EXPECT_TRUE(std::isnan(scratch.watch_margin));
 }
 

@@ -135,13 +135,15 @@ namespace clbc::lattice
     min_stretch_scale(unsigned int g) const;
 
     /// How well the mesh's bonds of a 'fracture energy' group take G_f, over
-    /// all ranks (zeros in paper mode): the bonds too long for their share
-    /// (held at the stretch floor, model::min_post_peak_stretch) and the
-    /// cells' energy excess (model::cell_energy_excess).
+    /// all ranks (zeros in paper mode): the bonds that soften faster from the
+    /// peak itself (s1 < 1, model::tail_share_bond_length), those too long
+    /// for their share (s1 = s2 at the floor model::min_post_peak_stretch)
+    /// and the cells' energy excess (model::cell_energy_excess).
     struct FractureLawFit
     {
-      unsigned long long bonds = 0, clamped_bonds = 0, cells = 0;
-      double             max_cell_excess = 0., mean_cell_excess = 0.;
+      unsigned long long bonds = 0, peak_softened_bonds = 0, clamped_bonds = 0,
+                         cells = 0;
+      double max_cell_excess = 0., mean_cell_excess = 0.;
     };
     const FractureLawFit &
     fracture_law_fit(unsigned int g) const;

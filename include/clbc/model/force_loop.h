@@ -53,15 +53,15 @@ namespace clbc::model
     /// order the cells first reach them.
     hot_vector<int> edge_nodes; ///< 2 per edge, first < second
     /// 3 x first node and 3 x second node of each edge: gather offsets
-    hot_vector<int>           edge_offset[2];
-    hot_vector<double>        edge_inv_l0; ///< 1 / reference length
-    std::vector<double>       edge_a; ///< sum of its group's holding cells' a
+    hot_vector<int>     edge_offset[2];
+    hot_vector<double>  edge_inv_l0; ///< 1 / reference length
+    std::vector<double> edge_a;      ///< sum of its group's holding cells' a
     /// The stability watch (solvers::StabilityWatch): per edge the window
     /// [lo, hi] of reduced lengths rt = L / l0 within which the cells holding
     /// it need no new full stiffness bound; empty: no watch. The edge passes
     /// keep min over their edges of min(rt - lo, hi - rt) in
     /// EdgeScratch::watch_margin (NaN once an rt is NaN).
-    hot_vector<double> edge_watch_lo, edge_watch_hi;
+    hot_vector<double>        edge_watch_lo, edge_watch_hi;
     std::vector<unsigned int> group_edge_begin; ///< n_groups() + 1 offsets
     /// Per group: its edges with a ghost node (see build()) are the last,
     /// [group_edge_split[g], group_edge_begin[g + 1]).
@@ -504,9 +504,11 @@ namespace clbc::model
       const double *const il = lat.edge_inv_l0.data() + e0;
       EdgeScratch::Block &B  = scratch.soa;
       const bool          watch = !lat.edge_watch_lo.empty();
-      const double *const watch_lo = watch ? lat.edge_watch_lo.data() + e0 : nullptr;
-      const double *const watch_hi = watch ? lat.edge_watch_hi.data() + e0 : nullptr;
-      vdouble             margin;
+      const double *const watch_lo =
+        watch ? lat.edge_watch_lo.data() + e0 : nullptr;
+      const double *const watch_hi =
+        watch ? lat.edge_watch_hi.data() + e0 : nullptr;
+      vdouble margin;
       for (int l = 0; l < static_cast<int>(W); ++l)
         margin[l] = std::numeric_limits<double>::infinity();
       // Pass 1: geometry, simd::width edges at a time (positions gathered,
@@ -532,7 +534,7 @@ namespace clbc::model
               const vdouble lo = rt - simd::load(watch_lo + j);
               const vdouble hi = simd::load(watch_hi + j) - rt;
               const vdouble m  = lo < hi ? lo : hi;
-              margin = ((m < margin) | (m != m)) ? m : margin;
+              margin           = ((m < margin) | (m != m)) ? m : margin;
             }
         }
       for (; j < n; ++j)
@@ -563,13 +565,14 @@ namespace clbc::model
                                    m;
         }
       // Pass 2: the potential's exponentials, vectorised; with a post-peak
-      // stretch the bonds past the peak (few but in a crack's process zone)
-      // take their two-body force at rt' = rt_p + (rt - rt_p) / s, one by one
+      // law the bonds past the peak (few but in a crack's process zone) take
+      // their two-body force at the stretched rt' (PostPeakStretch), one by
+      // one
       potential.edge_terms_batch(B.rt, n, B.dP, B.G, B.dG);
       if constexpr (Potential::has_radial_factor)
         if (potential.stretch().active())
           {
-            const double rp = potential.stretch().rt_peak;
+            const double rp = potential.stretch().rt_p;
             for (j = 0; j < n; ++j)
               if (B.rt[j] > rp)
                 B.dP[j] = potential.pair_force(B.rt[j], il[j]);

@@ -35,13 +35,15 @@ namespace clbc::model
   double
   bond_peak_stretch(const NonlinearShape &shape);
 
-  /// The post-peak stretch starts where the paper's bond force has fallen to
+  /// The tail's stretch starts where the paper's bond force has fallen to
   /// this fraction of its peak: the relaxed bulk peaks while its axial bonds
-  /// are just past their own peak, so a law stretched from the peak itself
-  /// raised the bulk's strength with s (measured on the 4,994-cell cube at
-  /// f_t = 3.056 MPa: +9 % at s >= 2, +14 % at s >= 7), while from 0.8 of
-  /// the peak force it stays within 2 % of f_t (+1.3 %, +1.6 %; 0.5 gives
-  /// 0.0 % but halves again the longest bond allowed).
+  /// are just past their own peak, so a law stretched (s > 1) from the peak
+  /// itself raised the bulk's strength with s (measured on the 4,994-cell
+  /// cube at f_t = 3.056 MPa: +9 % at s >= 2, +14 % at s >= 7), while from
+  /// 0.8 of the peak force it stays within 2 % of f_t (+1.3 %, +1.6 %; 0.5
+  /// gives 0.0 % but halves again the longest bond allowed). Bonds too long
+  /// for their share with the tail alone (s2 at its floor) soften faster
+  /// from the peak itself (s1 < 1), which does not raise the strength.
   constexpr double stretch_start_force_fraction = 0.8;
 
   /// Where the post-peak stretch starts: the stretch rt_q > rt_p at which the
@@ -68,26 +70,26 @@ namespace clbc::model
   double
   cutoff_for_strength(NonlinearShape shape, double young_modulus, double f_t);
 
-  /// The post-peak stretch of `paper_law` (its cut-off set already) whose
-  /// bonds take 2 c1 G_f / (phi E' l0) per unit a to break, E' = 3 E / (1 -
-  /// 2 nu), phi = crack_path_factor: a fracture energy per unit crack area
-  /// G_f / phi for a crack plane of any orientation through an isotropic
-  /// lattice of any cell size, G_f for a crack that picks its path
-  /// (doc/theory.md §10).
+  /// The post-peak law of `paper_law` (its cut-off set already) whose
+  /// bonds take share / l0 = 2 c1 G_f / (phi E' l0) per unit a to break, E'
+  /// = 3 E / (1 - 2 nu), phi = crack_path_factor: a fracture energy per unit
+  /// crack area G_f / phi for a crack plane of any orientation through an
+  /// isotropic lattice of any cell size, G_f for a crack that picks its path
+  /// (doc/theory.md §10). rt_p = bond_peak_stretch(), rt_q =
+  /// stretch_start().
   PostPeakStretch
   stretch_for_fracture_energy(const NonlinearSW &paper_law,
                               double             young_modulus,
                               double             poisson_ratio,
                               double             fracture_energy);
 
-  /// The smallest post-peak stretch s a bond gets: its law then softens 10
-  /// times faster than the paper's. A bond too long for its share of G_f
-  /// (s_il / l0 - s_0 < s_min) keeps s_min and takes more than its share:
-  /// a Gmsh mesh of size h has bonds from about 0.5 h to 2.3 h, so a law
-  /// exact for every bond would refuse meshes whose cells hold G_f well
-  /// (the paper's beam mesh at the paper model's own G_f). s -> 0 would
-  /// be a force that drops to zero at rt_q, a jump the explicit step and
-  /// the stability watch (divided by s) do not take well.
+  /// The smallest post-peak stretch a bond gets, s1 and s2 alike: its law
+  /// then softens 10 times faster than the paper's. A bond too long for its
+  /// share of G_f at s1 = s2 = s_min keeps s_min and takes more than its
+  /// share: a Gmsh mesh of size h has bonds from about 0.5 h to 2.3 h, so a
+  /// law exact for every bond would refuse meshes whose cells hold G_f well.
+  /// s -> 0 would be a force that drops to zero at once, a jump the explicit
+  /// step and the stability watch (divided by s) do not take well.
   constexpr double min_post_peak_stretch = 0.1;
 
   /// The largest energy excess a cell may have (cell_energy_excess): a
@@ -95,20 +97,26 @@ namespace clbc::model
   /// refused. The tolerance on G_f.
   constexpr double max_cell_energy_excess = 0.1;
 
-  /// The longest bond (m) whose unclamped stretch s_il / l0 - s_0 is
-  /// positive: s_il / s_0.
+  /// The longest bond (m) whose law could take its share at all, with no
+  /// energy past the peak: share / pre.
   double
   max_bond_length(const PostPeakStretch &stretch);
 
-  /// The longest bond (m) that takes exactly its share of G_f: s_il / (s_0 +
-  /// s_min), where the stretch reaches its floor s_min.
+  /// The longest bond (m) that takes its share with the tail alone
+  /// stretched (s1 = 1, s2 = s_min); longer ones soften faster from the
+  /// peak (s1 < 1).
+  double
+  tail_share_bond_length(const PostPeakStretch &stretch);
+
+  /// The longest bond (m) that takes exactly its share of G_f: share / (pre
+  /// + s_min (mid + post)), where s1 and s2 are both at the floor s_min.
   double
   full_share_bond_length(const PostPeakStretch &stretch);
 
   /// How much more energy per unit crack area than G_f / phi the cell with
   /// bonds of 1 / l0 = inv_l0[0..5] takes, as a fraction: a bond longer than
-  /// l_f = full_share_bond_length() takes pre + s_min post where its share
-  /// is (pre + (s_il / l - s_0) post), i.e. l / l_f - 1 more, and the
+  /// l_f = full_share_bond_length() takes pre + s_min (mid + post) = share
+  /// / l_f where its share is share / l, i.e. l / l_f - 1 more, and the
   /// cell's energy per area weighs its bonds' break energy times their
   /// length equally over crack orientations (doc/theory.md §10):
   /// sum_b max(0, l_b / l_f - 1) / 6. Zero for a cell of bonds up to l_f.

@@ -44,38 +44,55 @@ namespace clbc::model
   void
   validate(const NonlinearShape &shape);
 
-  /// The post-peak stretch of the `fracture energy` model (doc/theory.md
-  /// §10): beyond rt_p (rt_peak: in that model where the paper's force has
-  /// fallen to 0.8 of its peak) the two-body law is the paper's, stretched
-  /// along rt by s,
+  /// The post-peak law of the `fracture energy` model (doc/theory.md §10):
+  /// past the force peak rt_p the two-body law is the paper's, stretched
+  /// along rt in two pieces,
   ///
-  ///   rt' = rt_p + (rt - rt_p) / s,   s = s_il / l0 - s_0,
+  ///   rt' = rt_p + (rt - rt_p) / s1              up to rt' = rt_q,
+  ///   rt' = rt_q + (rt - rt_b) / s2,  rt_b = rt_p + s1 (rt_q - rt_p),
   ///
-  /// so that the energy a bond of reference length l0 takes to break is
-  /// P(rt_p) - P(1) + s (0 - P(rt_p)) and the fracture energy per unit crack
-  /// area does not depend on l0 (fracture_law.h). The force is continuous,
-  /// its slope drops by s at rt_p. The radial factor G of the angle terms is
-  /// not stretched: a kink in G would make the angle forces jump. rt_p =
-  /// +inf: the paper's law. s is at least s_min: a bond too long to take
-  /// its share of G_f with a law that softens faster (snap-back) takes more
-  /// (fracture_law.h: cell_energy_excess).
+  /// rt_q where the paper's force has fallen to 0.8 of its peak. A bond of
+  /// reference length l0 then takes pre + s1 mid + s2 post per unit a to
+  /// break (pre = P(rt_p) - P(1), mid = P(rt_q) - P(rt_p), post = -P(rt_q)),
+  /// and s1, s2 make that its share of G_f, share / l0, so that the energy
+  /// per unit crack area does not depend on l0 (fracture_law.h): s1 = 1 and
+  /// s2 from the share while s2 >= s_min (the tail alone is stretched: a law
+  /// stretched from the peak raises the bulk's strength when s > 1), then
+  /// s2 = s_min and s1 from the share (longer bonds soften faster from the
+  /// peak itself), then s1 = s2 = s_min: a bond too long to take its share
+  /// without snap-back takes more (fracture_law.h: cell_energy_excess). The
+  /// force is continuous; its slope drops by s1 at rt_p and by s2 / s1 at
+  /// rt_b. The radial factor G of the angle terms is not stretched: a kink
+  /// in G would make the angle forces jump. rt_p = +inf: the paper's law.
   struct PostPeakStretch
   {
-    double rt_peak = std::numeric_limits<double>::infinity();
-    double s_il    = 0.; ///< m
-    double s_0     = 0.;
-    double s_min   = 0.;
+    double rt_p  = std::numeric_limits<double>::infinity();
+    double rt_q  = std::numeric_limits<double>::infinity();
+    double share = 0.; ///< a bond's break energy per unit a, times l0 (m)
+    double pre   = 0.; ///< P(rt_p) - P(1)
+    double mid   = 0.; ///< P(rt_q) - P(rt_p)
+    double post  = 0.; ///< -P(rt_q)
+    double s_min = 0.;
 
     bool
     active() const
     {
-      return rt_peak < std::numeric_limits<double>::infinity();
+      return rt_p < std::numeric_limits<double>::infinity();
     }
-    /// s of a bond with 1 / l0 = il
+    /// s2, the tail's stretch of a bond with 1 / l0 = il; min(1, s2) <= s1
+    /// (s1 < 1 only at s2 = s_min), so min(1, s2) is its steepest softening
     double
     scale(const double il) const
     {
-      return active() ? std::max(s_il * il - s_0, s_min) : 1.;
+      return active() ? std::max((share * il - pre - mid) / post, s_min) : 1.;
+    }
+    /// s1, the stretch from the peak to rt_q of a bond with 1 / l0 = il
+    double
+    peak_scale(const double il) const
+    {
+      return active() ?
+               std::clamp((share * il - pre - s_min * post) / mid, s_min, 1.) :
+               1.;
     }
   };
 
@@ -111,7 +128,8 @@ namespace clbc::model
     double
     cutoff(const double il) const
     {
-      return st.active() ? st.rt_peak + st.scale(il) * (s.r0 - st.rt_peak) :
+      return st.active() ? st.rt_p + st.peak_scale(il) * (st.rt_q - st.rt_p) +
+                             st.scale(il) * (s.r0 - st.rt_q) :
                            s.r0;
     }
 
@@ -121,13 +139,20 @@ namespace clbc::model
     double
     reduced(const double rt, const double il, double &slope) const
     {
-      if (!(rt > st.rt_peak))
+      if (!(rt > st.rt_p))
         {
           slope = 1.;
           return rt;
         }
+      const double s1 = st.peak_scale(il);
+      const double rb = st.rt_p + s1 * (st.rt_q - st.rt_p);
+      if (!(rt > rb))
+        {
+          slope = 1. / s1;
+          return st.rt_p + (rt - st.rt_p) * slope;
+        }
       slope = 1. / st.scale(il);
-      return st.rt_peak + (rt - st.rt_peak) * slope;
+      return st.rt_q + (rt - rb) * slope;
     }
     /// rt' alone.
     double
@@ -138,16 +163,19 @@ namespace clbc::model
     }
 
     /// The law of a bond with 1 / l0 = il: pair(rt) up to the peak, beyond it
-    /// P(rt_p) + s (P(rt') - P(rt_p)) (its force is the paper's at rt').
+    /// P(rt_p) + s1 (P(rt') - P(rt_p)) up to rt' = rt_q and P(rt_p) + s1 mid
+    /// + s2 (P(rt') - P(rt_q)) past it (its force is the paper's at rt').
     Derivs2
     pair(const double rt, const double il) const
     {
-      double        slope;
-      const double  r = reduced(rt, il, slope);
-      Derivs2       P = pair(r);
-      if (slope != 1.)
+      double       slope;
+      const double r = reduced(rt, il, slope);
+      Derivs2      P = pair(r);
+      if (rt > st.rt_p)
         {
-          P.v  = P_peak + (P.v - P_peak) / slope;
+          const double s1 = st.peak_scale(il);
+          P.v = r > st.rt_q ? P_p + s1 * (P_q - P_p) + (P.v - P_q) / slope :
+                              P_p + (P.v - P_p) * s1;
           P.d2 *= slope;
         }
       return P;
@@ -333,13 +361,14 @@ namespace clbc::model
 
     NonlinearShape  s;
     PostPeakStretch st;
-    double          P_peak = 0.; // P(rt_p) when st is active
-    int             p_int  = -1; // p and q when both are integers in [1, 64]
-    int            q_int = -1;
-    double         h0;
-    double         ih0;
-    double         B_;
-    double         c1_;
+    double          P_p   = 0.; // P(rt_p), P(rt_q) when st is active
+    double          P_q   = 0.;
+    int             p_int = -1; // p and q when both are integers in [1, 64]
+    int             q_int = -1;
+    double          h0;
+    double          ih0;
+    double          B_;
+    double          c1_;
   };
 
   /// Linear modified Stillinger-Weber potential (paper Eq. 4):

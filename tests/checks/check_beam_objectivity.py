@@ -1,15 +1,16 @@
 """The beam of parameters/beam_case_III_objective.prm (Case III's crack band
 in 'fracture energy' mode with the paper model's own G_f = 4.10 J/m^2 and
 f_t = 3.056 MPa; issue 16, point 3): the crack start does not move with the
-cells. Three runs on 2 ranks to 480 us: the band at 1.4 mm (the prm's
-default, the coarsest it accepts) and 1.0 mm with tip cells h, and 1.4 mm
-with 0.5 mm cells at the notch tip (`notch_tip_size`). The full study
-(6 runs, 1.4 to 0.85 mm, tip cells 0.25 mm to h) is
-doc/validation/fracture_energy.md section 4.
+cells. Three runs on 2 ranks to 480 us: the band at 2.0 mm (the prm's
+default) and 1.0 mm with tip cells h, and 2.0 mm with 0.5 mm cells at the
+notch tip (`notch_tip_size`). The full study (11 runs, 2.5 to 0.85 mm, tip
+cells 0.25 mm to h) is doc/validation/fracture_energy.md section 4; its
+coarsest band, 2.5 mm with tip cells h, starts 5.9 % before the 1.0 mm
+band (351.7 against 372.4 us on 1 rank) and is not in this check.
 
-1. The start times agree within 5 % (the issue's figure; measured on 2
-   ranks 362.0, 372.4 and 372.3 us, the first two as on 1 rank; 5.9 min in
-   all here): paper
+1. The start times agree within 5 % (the issue's figure; measured on 1
+   rank 363.7, 372.4 and 371.9 us; on 2 ranks the same, to 0.1 us, in 5.1
+   min here): paper
    mode moves the start from 347 to 398 us over h = 0.9 to 1.5 mm and from
    301 to 462 us over tip cells of 0.25 to 2.5 mm (doc/validation/beam.md),
    far outside it.
@@ -30,7 +31,7 @@ from beam import LOAD_POINT, NOTCH_TIP, check_starts_at_notch_tip
 args = arguments()
 GEO = ("gamma = 0.5; notch_width = 0.5e-3; coarse_factor = 4; load_patch_width = 5e-3; "
        "support_width = 2e-3; crack_band_volume = 1")
-runs = {"h1.4": (1.4e-3, 1.4e-3), "h1.0": (1.0e-3, 1.0e-3), "h1.4_tip0.5": (1.4e-3, 0.5e-3)}
+runs = {"h2.0": (2.0e-3, 2.0e-3), "h1.0": (1.0e-3, 1.0e-3), "h2.0_tip0.5": (2.0e-3, 0.5e-3)}
 to_load = math.degrees(math.atan2(LOAD_POINT[1] - NOTCH_TIP[1], LOAD_POINT[0] - NOTCH_TIP[0]))
 upper, lower = (to_load + 90) / 2, to_load / 2
 start = {}

@@ -71,6 +71,8 @@ clbc_add_mpi_gtest(fracture.crack_sites clbc_crack_site_tests 300 fracture/test_
 clbc_add_mpi_gtest(loads.traction_layers clbc_load_tests 300 loads/test_traction_layers.cc)
 # nothing non-finite written where a value is defined (CSV, summary.json)
 clbc_add_mpi_gtest(io.finite_output clbc_io_tests 60 io/test_finite_output.cc)
+# the CSV series appended to the file they wrote, written whole at a restart
+clbc_add_mpi_gtest(io.csv_series clbc_csv_tests 60 io/test_csv_series.cc)
 
 function(clbc_add_python_test name script)
   add_test(NAME ${name}

@@ -1,14 +1,19 @@
-// A time series kept in memory on rank 0 and written whole (temp + rename)
-// whenever asked, so the CSV on disk is never half-written. Every cell must
-// be finite but in the columns that may be undefined, where NaN (written
-// "nan") marks a value not defined yet, e.g. crack.csv's tip before the
-// first facet; a write that meets any other NaN or infinity writes nothing
-// and throws.
+// A time series kept in memory on every rank and written by rank 0. The
+// first write, and the first after set_rows() (a restart), writes the file
+// whole (temp + rename); later ones append only the rows added since, all of
+// them whole lines in one write(2), so that writing costs what is new rather
+// than the run's length and a killed run leaves whole rows. A failed append
+// is cut back to the rows before it; a file changed behind the series' back
+// (removed, or of another size) is written whole again. Every cell must be
+// finite but in the columns that may be undefined, where NaN (written "nan")
+// marks a value not defined yet, e.g. crack.csv's tip before the first
+// facet; a write that meets any other NaN or infinity writes nothing and
+// throws.
 #ifndef clbc_io_csv_series_h
 #define clbc_io_csv_series_h
 
+#include <cstdint>
 #include <mpi.h>
-
 #include <string>
 #include <vector>
 
@@ -29,11 +34,12 @@ namespace clbc::io
     void
     add_row(const std::vector<double> &values);
 
-    /// Writes the file from rank 0; collective (a failed write, or a cell
-    /// that must be finite and is not, throws on every rank: an
-    /// Agreed<std::runtime_error> naming the file, column and row).
+    /// Brings the file on rank 0 up to the rows so far; collective (a failed
+    /// write, or a cell that must be finite and is not, throws on every rank:
+    /// an Agreed<std::runtime_error> naming the file, column and row; the
+    /// file then holds the rows of the last write that succeeded).
     void
-    write(MPI_Comm comm) const;
+    write(MPI_Comm comm);
 
     std::size_t
     n_rows() const
@@ -52,15 +58,34 @@ namespace clbc::io
     {
       return columns;
     }
-    /// Replaces the rows (each of the columns' size).
+    /// Replaces the rows (each of the columns' size); the next write()
+    /// writes the file whole.
     void
     set_rows(const std::vector<std::vector<double>> &new_rows);
 
   private:
+    /// Throws unless rows[first...] are finite where they must be.
+    void
+    check_finite(std::size_t first) const;
+    /// Rows [first, end) as the file's lines (with the header if first = 0).
+    std::string
+    text(std::size_t first) const;
+    void
+    write_whole();
+    /// Appends rows [n_on_disk, end); false if the file is not as written
+    /// last (then nothing was appended).
+    bool
+    append();
+
     std::string                      path;
     std::vector<std::string>         columns;
     std::vector<bool>                may_be_nan; // per column
     std::vector<std::vector<double>> rows;
+    // what the file holds (rank 0): its first n_on_disk rows, bytes_on_disk
+    // long; whole: the next write writes it whole
+    bool          whole         = true;
+    std::size_t   n_on_disk     = 0;
+    std::uint64_t bytes_on_disk = 0;
   };
 } // namespace clbc::io
 

@@ -140,6 +140,9 @@ clbc_add_python_test(check.free_vibration_energy checks/check_free_vibration_ene
 clbc_add_python_test(check.energy_balance checks/check_energy_balance.py)
 clbc_add_python_test(check.mpi_dynamics checks/check_mpi_dynamics.py)
 clbc_add_python_test(check.series_precision checks/check_series_precision.py)
+# ns_per_cell_step of a few steps with VTU output at each: positive, holds the
+# forces
+clbc_add_python_test(check.summary_timings checks/check_summary_timings.py)
 clbc_add_python_test(check.stopped_run_energy checks/check_stopped_run_energy.py)
 clbc_add_python_test(check.block_collision checks/check_block_collision.py)
 clbc_add_python_test(check.fracture_objectivity checks/check_fracture_objectivity.py)

@@ -239,12 +239,12 @@ namespace clbc::problems
                                    observers,
                                    comm);
     observers.push_back(&checkpoints);
-    double     output_time = 0.; // writing the series files
+    double     series_time = 0.; // writing the series files
     const auto write_files = [&]() {
       const auto t0 = Clock::now();
       for (RunObserver *o : observers)
         o->write_files();
-      output_time += seconds_since(t0);
+      series_time += seconds_since(t0);
     };
     // all observers, until one says the run must stop
     const auto observe = [&](const StepState &state) {
@@ -271,7 +271,12 @@ namespace clbc::problems
     const unsigned int series = prm.output.series_interval;
     const double       dt_nominal       = watch.state().dt_nominal;
     std::string        stop_reason;
-    output_time                         = 0.; // of the loop only
+    // the totals at the loop's start: the loop's shares are what they grow
+    // by in it (the initial and final states' output and forces are not in
+    // it)
+    const solvers::ExplicitTimings tm0 = solver.timings();
+    const double series0 = series_time, field0 = field.seconds,
+                 crack0 = crack.seconds, checkpoint0 = checkpoints.seconds;
     const auto         loop_start       = Clock::now();
     const unsigned int first_step       = solver.step_number();
     const double       t_end            = tp.end_time;
@@ -330,11 +335,15 @@ namespace clbc::problems
         if (field.wrote() || progress.printed())
           write_files();
       }
-    const double loop_s     = seconds_since(loop_start);
-    const double fracture_s = crack.seconds;
-    const double checkpoint_s = checkpoints.seconds;
+    // The stepping: the whole loop (forces, crack bookkeeping, stability
+    // watch, loads, communication, series output) but the field output and
+    // checkpoints, both timed inside it, so that it cannot be negative (but
+    // for rounding). Output before or after the loop is no part of it.
+    const double loop_s       = seconds_since(loop_start);
+    const double field_loop_s = field.seconds - field0;
     const double stepping_s =
-      loop_s - output_time - field.seconds - fracture_s - checkpoint_s;
+      std::max(0., loop_s - field_loop_s - (checkpoints.seconds - checkpoint0));
+    const double series_loop_s = series_time - series0;
     const bool completed = stop_reason.empty();
     if (!completed)
       log << "  stopped: " << stop_reason << std::endl;
@@ -356,7 +365,7 @@ namespace clbc::problems
     const unsigned int steps      = solver.step_number();
     const unsigned int steps_here = steps - first_step;
     const double       n_ranks    = Utilities::MPI::n_mpi_processes(comm);
-    const auto        &tm         = solver.timings();
+    const auto        &tm1        = solver.timings();
     results["time_step"]                  = dt_nominal;
     results["min_time_step"]              = watch.state().min_dt;
     results["final_time_step"]            = watch.time_step();
@@ -383,13 +392,16 @@ namespace clbc::problems
     results["stepping_wall_time_s"] = stepping_s;
     checkpoints.finish(solver, results);
     auto &times                 = results["timings_rank0"];
-    times["forces_s"]           = tm.forces;
-    times["communication_s"]    = tm.communication;
-    times["update_s"]           = tm.update;
-    times["stability_checks_s"] = tm.stability;
-    times["fracture_s"]         = fracture_s;
-    times["output_s"]           = output_time + field.seconds;
-    times["checkpoint_s"]       = checkpoint_s;
+    // the stepping's parts (in the loop), then the output and checkpoints
+    // of this invocation and the whole loop
+    times["forces_s"]           = tm1.forces - tm0.forces;
+    times["communication_s"]    = tm1.communication - tm0.communication;
+    times["update_s"]           = tm1.update - tm0.update;
+    times["stability_checks_s"] = tm1.stability - tm0.stability;
+    times["fracture_s"]         = crack.seconds - crack0;
+    times["series_output_s"]    = series_loop_s;
+    times["output_s"]           = series_time + field.seconds;
+    times["checkpoint_s"]       = checkpoints.seconds;
     times["loop_s"]             = loop_s;
     const auto &front           = tracker.front().state();
 
@@ -397,7 +409,8 @@ namespace clbc::problems
     regression.emplace_back("crack_initiated", tracker.initiated() ? "yes" : "no");
     log << "  " << steps_here << " steps in " << loop_s << " s ("
         << results["ns_per_cell_step"].get<double>()
-        << " ns per cell-step and core, output excluded); crack "
+        << " ns per cell-step and core, field output and checkpoints "
+           "excluded); crack "
         << (tracker.initiated() ?
               "initiated at t = " +
                 fixed_format("%.4e", tracker.initiation_time()) + " s at " +

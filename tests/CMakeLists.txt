@@ -71,6 +71,8 @@ clbc_add_mpi_gtest(fracture.crack_sites clbc_crack_site_tests 300 fracture/test_
 clbc_add_mpi_gtest(loads.traction_layers clbc_load_tests 300 loads/test_traction_layers.cc)
 # nothing non-finite written where a value is defined (CSV, summary.json)
 clbc_add_mpi_gtest(io.finite_output clbc_io_tests 60 io/test_finite_output.cc)
+# the CSV series appended to the file they wrote, written whole at a restart
+clbc_add_mpi_gtest(io.csv_series clbc_csv_tests 60 io/test_csv_series.cc)
 
 function(clbc_add_python_test name script)
   add_test(NAME ${name}
@@ -138,6 +140,9 @@ clbc_add_python_test(check.free_vibration_energy checks/check_free_vibration_ene
 clbc_add_python_test(check.energy_balance checks/check_energy_balance.py)
 clbc_add_python_test(check.mpi_dynamics checks/check_mpi_dynamics.py)
 clbc_add_python_test(check.series_precision checks/check_series_precision.py)
+# ns_per_cell_step of a few steps with VTU output at each: positive, holds the
+# forces
+clbc_add_python_test(check.summary_timings checks/check_summary_timings.py)
 clbc_add_python_test(check.stopped_run_energy checks/check_stopped_run_energy.py)
 clbc_add_python_test(check.block_collision checks/check_block_collision.py)
 clbc_add_python_test(check.fracture_objectivity checks/check_fracture_objectivity.py)

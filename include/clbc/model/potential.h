@@ -61,8 +61,10 @@ namespace clbc::model
   /// s2 = s_min and s1 from the share (longer bonds soften faster from the
   /// peak itself), then s1 = s2 = s_min: a bond too long to take its share
   /// without snap-back takes more (fracture_law.h: cell_energy_excess). The
-  /// force is continuous; its slope drops by s1 at rt_p and by s2 / s1 at
-  /// rt_b. The radial factor G of the angle terms is not stretched: a kink
+  /// force is continuous; its slope is P''(rt') / s1 on the first piece and
+  /// P''(rt') / s2 on the second, so the law stays twice differentiable at
+  /// the peak (P'' = 0 there) and its slope jumps at rt_b only. The radial
+  /// factor G of the angle terms is not stretched: a kink
   /// in G would make the angle forces jump. rt_p = +inf: the paper's law.
   struct PostPeakStretch
   {

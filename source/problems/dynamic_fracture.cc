@@ -398,6 +398,7 @@ namespace clbc::problems
     times["communication_s"]    = tm1.communication - tm0.communication;
     times["update_s"]           = tm1.update - tm0.update;
     times["stability_checks_s"] = tm1.stability - tm0.stability;
+    times["loads_s"]            = tm1.loads - tm0.loads;
     times["fracture_s"]         = crack.seconds - crack0;
     times["series_output_s"]    = series_loop_s;
     times["output_s"]           = series_time + field.seconds;

@@ -41,6 +41,7 @@ namespace clbc::solvers
       work_dofs.push_back(d.local);
     work_u.assign(work_dofs.size(), 0.);
     work_force.assign(work_dofs.size(), 0.);
+    load_at.assign(work_dofs.size(), 0.);
   }
 
   void
@@ -126,18 +127,23 @@ namespace clbc::solvers
       ScopedTimer timer{time_spent.forces};
       add_to_f(lat.owned_particles());
     }
+    const auto &held = loads.prescribed();
+    {
+      ScopedTimer timer{time_spent.loads};
+      const auto &trac = loads.traction_dofs();
+      for (unsigned int k = 0; k < held.size(); ++k)
+        load_at[k] = loads.prescribed_acceleration(held[k], t, dt);
+      for (unsigned int k = 0; k < trac.size(); ++k)
+        load_at[held.size() + k] = loads.traction_force(trac[k], t);
+    }
     ScopedTimer timer{time_spent.update};
     // the external forces and their work since the last step (trapezoidal):
     // reactions R = m a_prescribed - f_int at held DoFs, tractions elsewhere
-    const auto &held = loads.prescribed();
-    const auto &trac = loads.traction_dofs();
     for (unsigned int k = 0; k < work_dofs.size(); ++k)
       {
         const unsigned int l = work_dofs[k];
         const double       F =
-          k < held.size() ?
-                  mass[l] * loads.prescribed_acceleration(held[k], t, dt) - fl[l] :
-                  loads.traction_force(trac[k - held.size()], t);
+          k < held.size() ? mass[l] * load_at[k] - fl[l] : load_at[k];
         const double ul = u.local_element(l);
         if (n_steps > 0)
           work_local += 0.5 * (work_force[k] + F) * (ul - work_u[k]);
@@ -220,6 +226,9 @@ namespace clbc::solvers
         uv[work_dofs[k]] = work_u[k];
       t += dt;
       ++n_steps;
+    }
+    {
+      ScopedTimer timer{time_spent.loads};
       loads.apply_prescribed(t, dt, u, v, true);
     }
     {

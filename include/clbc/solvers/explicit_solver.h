@@ -22,10 +22,13 @@ namespace clbc::solvers
 {
   using lattice::DistributedVector;
 
-  /// Wall time (s, this rank) of the parts of a step.
+  /// Wall time (s, this rank) of the parts of a step; `loads`: evaluating
+  /// the load functions (prescribed DoFs, their accelerations, tractions),
+  /// not in `update`.
   struct ExplicitTimings
   {
-    double forces = 0., communication = 0., update = 0., stability = 0.;
+    double forces = 0., communication = 0., update = 0., stability = 0.,
+           loads = 0.;
   };
 
   /// The stable time step estimate and where it is set.
@@ -223,6 +226,9 @@ namespace clbc::solvers
     // displacement and force at the previous step
     std::vector<unsigned int> work_dofs;
     std::vector<double>       work_u, work_force;
+    // per work DoF, the loads at the current t: a held DoF's prescribed
+    // acceleration, a traction DoF's force
+    std::vector<double>       load_at;
     double                    work_local   = 0.;
     double                    energy_local = 0.;
     double                    dt;

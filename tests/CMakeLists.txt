@@ -69,6 +69,9 @@ clbc_add_mpi_gtest(fracture.crack_front clbc_fracture_tests 300 fracture/test_cr
 clbc_add_mpi_gtest(fracture.crack_sites clbc_crack_site_tests 300 fracture/test_crack_sites.cc)
 # the spreading of tractions over cell layers
 clbc_add_mpi_gtest(loads.traction_layers clbc_load_tests 300 loads/test_traction_layers.cc)
+# the loads' per-step evaluation (once per item where the expression names
+# none of x, y, z) against the expressions themselves
+clbc_add_mpi_gtest(loads.evaluation clbc_load_evaluation_tests 120 loads/test_load_evaluation.cc)
 # nothing non-finite written where a value is defined (CSV, summary.json)
 clbc_add_mpi_gtest(io.finite_output clbc_io_tests 60 io/test_finite_output.cc)
 # the CSV series appended to the file they wrote, written whole at a restart

@@ -26,33 +26,34 @@ namespace clbc::loads
                     true);
       return f;
     }
-
-    // Whether a muParser expression names x, y or z (else its value is the
-    // same at every point).
-    bool
-    depends_on_position(const std::string &expression)
-    {
-      const auto is_name = [](const char c) {
-        return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
-      };
-      for (std::size_t i = 0; i < expression.size();)
-        {
-          if (!is_name(expression[i]))
-            {
-              ++i;
-              continue;
-            }
-          std::size_t j = i;
-          while (j < expression.size() && is_name(expression[j]))
-            ++j;
-          const std::string name = expression.substr(i, j - i);
-          if (name == "x" || name == "y" || name == "z")
-            return true;
-          i = j;
-        }
-      return false;
-    }
   } // namespace
+
+  bool
+  depends_on_position(const std::string &expression)
+  {
+    // muParser's names are runs of [A-Za-z0-9_] (its default name
+    // characters; a number's exponent 'e' is one such run too, never x, y,
+    // z); deal.II does not expose its parser's list of used variables
+    const auto is_name = [](const char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+    };
+    for (std::size_t i = 0; i < expression.size();)
+      {
+        if (!is_name(expression[i]))
+          {
+            ++i;
+            continue;
+          }
+        std::size_t j = i;
+        while (j < expression.size() && is_name(expression[j]))
+          ++j;
+        const std::string name = expression.substr(i, j - i);
+        if (name == "x" || name == "y" || name == "z")
+          return true;
+        i = j;
+      }
+    return false;
+  }
 
   DynamicLoads::DynamicLoads(
     const LoadParameters     &prm,
@@ -100,6 +101,7 @@ namespace clbc::loads
           function_expression.push_back(item.expression);
           function_entry.push_back(entry);
           function_item.push_back(item.text);
+          function_begin.push_back(held.size());
           for (const auto c : item.components)
             for (const auto d : dofs_of(item.target, c, entry))
               {
@@ -125,12 +127,14 @@ namespace clbc::loads
                 held.push_back({l, index, velocity, owned_position[l]});
                 ++n_held;
               }
+          function_end.push_back(held.size());
         }
     };
     add_items(prm.prescribed_displacement,
               false,
               "Loads/Prescribed displacement");
     add_items(prm.prescribed_velocity, true, "Loads/Prescribed velocity");
+    n_prescribed_functions = functions.size();
     throw_if_any<std::invalid_argument>(comm, error);
     n_prescribed_global = Utilities::MPI::sum(n_held, comm);
 
@@ -142,6 +146,7 @@ namespace clbc::loads
         function_expression.push_back(item.expression);
         function_entry.push_back("Loads/Traction");
         function_item.push_back(item.text);
+        function_begin.push_back(tractions.size());
         DistributedVector area = layout.make_distributed_vector();
         for (const auto &cell : layout.dof_handler().active_cell_iterators())
           if (cell->is_locally_owned())
@@ -173,7 +178,14 @@ namespace clbc::loads
           if (area.local_element(l) > 0. && !held_mask[l])
             tractions.push_back(
               {l, index, area.local_element(l), owned_position[l]});
+        function_end.push_back(tractions.size());
       }
+    for (const auto &e : function_expression)
+      function_uniform.push_back(!depends_on_position(e));
+    for (const auto &p : held)
+      held_local.push_back(p.local);
+    for (const auto &d : tractions)
+      traction_dof_area.push_back(d.area);
     n_traction_global =
       Utilities::MPI::sum(static_cast<unsigned int>(tractions.size()), comm);
     v0 = make_function(prm.initial_velocity, 3);
@@ -344,21 +356,88 @@ namespace clbc::loads
                                  DistributedVector &v,
                                  const bool         advance) const
   {
-    for (const auto &p : held)
-      if (p.is_velocity)
-        {
-          if (advance)
-            u.local_element(p.local) +=
-              dt * value(p.item, p.position, t - 0.5 * dt);
-          v.local_element(p.local) = value(p.item, p.position, t);
-        }
-      else
-        {
-          u.local_element(p.local) = value(p.item, p.position, t);
-          v.local_element(p.local) = (value(p.item, p.position, t + dt) -
-                                      value(p.item, p.position, t - dt)) /
-                                     (2. * dt);
-        }
+    double *const uu = u.begin();
+    double *const vv = v.begin();
+    for (unsigned int f = 0; f < n_prescribed_functions; ++f)
+      {
+        const unsigned int begin = function_begin[f], end = function_end[f];
+        if (begin == end)
+          continue;
+        const bool is_velocity = held[begin].is_velocity;
+        if (function_uniform[f])
+          {
+            // the same expression at the same t: the same doubles as at
+            // each DoF, for one evaluation
+            const Point<3> o;
+            if (is_velocity)
+              {
+                if (advance)
+                  {
+                    // u + dt h as the per-DoF form compiles, fused where
+                    // the target has FMA (GCC contracts it there): the
+                    // loop-invariant dt h would otherwise be hoisted and
+                    // rounded apart
+                    const double h = value(f, o, t - 0.5 * dt);
+                    for (unsigned int k = begin; k < end; ++k)
+                      {
+                        double &ul = uu[held_local[k]];
+#ifdef __FP_FAST_FMA
+                        ul = std::fma(dt, h, ul);
+#else
+                        ul += dt * h;
+#endif
+                      }
+                  }
+                const double h = value(f, o, t);
+                for (unsigned int k = begin; k < end; ++k)
+                  vv[held_local[k]] = h;
+              }
+            else
+              {
+                const double g = value(f, o, t);
+                const double w =
+                  (value(f, o, t + dt) - value(f, o, t - dt)) / (2. * dt);
+                for (unsigned int k = begin; k < end; ++k)
+                  {
+                    uu[held_local[k]] = g;
+                    vv[held_local[k]] = w;
+                  }
+              }
+            continue;
+          }
+        for (unsigned int k = begin; k < end; ++k)
+          {
+            const Point<3>    &p = held[k].position;
+            const unsigned int l = held_local[k];
+            if (is_velocity)
+              {
+                if (advance)
+                  uu[l] += dt * value(f, p, t - 0.5 * dt);
+                vv[l] = value(f, p, t);
+              }
+            else
+              {
+                uu[l] = value(f, p, t);
+                vv[l] = (value(f, p, t + dt) - value(f, p, t - dt)) / (2. * dt);
+              }
+          }
+      }
+  }
+
+  // not inlined into the per-item loops: t +- dt and the sums round as in
+  // the per-DoF query
+  [[gnu::noinline]] double
+  DynamicLoads::acceleration(const unsigned int item,
+                             const bool         is_velocity,
+                             const Point<3>    &p,
+                             const double       t,
+                             const double       dt) const
+  {
+    if (is_velocity)
+      return (value(item, p, t + 0.5 * dt) - value(item, p, t - 0.5 * dt)) / dt;
+    return (value(item, p, t + dt) - 2. * value(item, p, t) +
+            value(item, p, t - dt)) /
+           (dt * dt);
   }
 
   double
@@ -366,14 +445,48 @@ namespace clbc::loads
                                         const double      t,
                                         const double      dt) const
   {
-    if (p.is_velocity)
-      return (value(p.item, p.position, t + 0.5 * dt) -
-              value(p.item, p.position, t - 0.5 * dt)) /
-             dt;
-    return (value(p.item, p.position, t + dt) -
-            2. * value(p.item, p.position, t) +
-            value(p.item, p.position, t - dt)) /
-           (dt * dt);
+    return acceleration(p.item, p.is_velocity, p.position, t, dt);
+  }
+
+  void
+  DynamicLoads::prescribed_accelerations(const double t,
+                                         const double dt,
+                                         double      *a) const
+  {
+    for (unsigned int f = 0; f < n_prescribed_functions; ++f)
+      {
+        const unsigned int begin = function_begin[f], end = function_end[f];
+        if (begin == end)
+          continue;
+        const bool is_velocity = held[begin].is_velocity;
+        if (function_uniform[f])
+          std::fill(a + begin,
+                    a + end,
+                    acceleration(f, is_velocity, Point<3>(), t, dt));
+        else
+          for (unsigned int k = begin; k < end; ++k)
+            a[k] = acceleration(f, is_velocity, held[k].position, t, dt);
+      }
+  }
+
+  void
+  DynamicLoads::traction_forces(const double t, double *F) const
+  {
+    for (unsigned int f = n_prescribed_functions; f < functions.size(); ++f)
+      {
+        const unsigned int begin = function_begin[f], end = function_end[f];
+        if (function_uniform[f])
+          {
+            if (begin == end)
+              continue;
+            const double s = value(f, Point<3>(), t);
+            for (unsigned int k = begin; k < end; ++k)
+              F[k] = traction_dof_area[k] * s;
+          }
+        else
+          for (unsigned int k = begin; k < end; ++k)
+            F[k] = traction_dof_area[k] * value(f, tractions[k].position, t);
+      }
   }
 
   void

@@ -130,11 +130,8 @@ namespace clbc::solvers
     const auto &held = loads.prescribed();
     {
       ScopedTimer timer{time_spent.loads};
-      const auto &trac = loads.traction_dofs();
-      for (unsigned int k = 0; k < held.size(); ++k)
-        load_at[k] = loads.prescribed_acceleration(held[k], t, dt);
-      for (unsigned int k = 0; k < trac.size(); ++k)
-        load_at[held.size() + k] = loads.traction_force(trac[k], t);
+      loads.prescribed_accelerations(t, dt, load_at.data());
+      loads.traction_forces(t, load_at.data() + held.size());
     }
     ScopedTimer timer{time_spent.update};
     // the external forces and their work since the last step (trapezoidal):

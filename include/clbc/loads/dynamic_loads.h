@@ -1,7 +1,8 @@
 // The loads of a dynamic run mapped onto the locally owned DoFs: prescribed
 // displacements and velocities (muParser functions of x, y, z, t), tractions
 // as consistent nodal forces, and the initial velocity. Built once; each step
-// evaluates the functions only at the DoFs they act on.
+// evaluates a function that names none of x, y, z once per item, the others
+// at each DoF they act on.
 #ifndef clbc_loads_dynamic_loads_h
 #define clbc_loads_dynamic_loads_h
 
@@ -19,6 +20,11 @@ namespace clbc::loads
 {
   using lattice::DistributedVector;
   using lattice::global_dof_index;
+
+  /// Whether a muParser expression names x, y or z as a whole identifier
+  /// (else its value is the same at every point): 'exp(t)' does not.
+  bool
+  depends_on_position(const std::string &expression);
 
   class DynamicLoads
   {
@@ -66,6 +72,9 @@ namespace clbc::loads
     /// differences of its velocity: for the reaction's power.
     double
     prescribed_acceleration(const Prescribed &p, double t, double dt) const;
+    /// The same for all held DoFs: a[k] for prescribed()[k].
+    void
+    prescribed_accelerations(double t, double dt, double *a) const;
 
     /// An owned DoF carrying traction: its share of the loaded area.
     struct TractionDof
@@ -86,6 +95,9 @@ namespace clbc::loads
     {
       return d.area * value(d.item, d.position, t);
     }
+    /// The same for all traction DoFs: F[k] for traction_dofs()[k].
+    void
+    traction_forces(double t, double *F) const;
 
     /// The initial velocity at the owned DoFs (prescribed DoFs excluded).
     void
@@ -110,6 +122,14 @@ namespace clbc::loads
     /// central differences) a one-sided stand-in from t >= 0 (see the .cc).
     double
     value(unsigned int item, const dealii::Point<3> &p, double t) const;
+    /// The prescribed acceleration of item `item` at p (see
+    /// prescribed_acceleration()).
+    double
+    acceleration(unsigned int            item,
+                 bool                    is_velocity,
+                 const dealii::Point<3> &p,
+                 double                  t,
+                 double                  dt) const;
     /// Collective: throws Agreed<std::invalid_argument> naming the entry,
     /// item, time and point if a load function is not finite at a sample of
     /// [0, end_time] at its targets, or the initial velocity at t = 0.
@@ -126,6 +146,15 @@ namespace clbc::loads
     std::vector<std::unique_ptr<dealii::FunctionParser<3>>> functions;
     // per function: its expression, entry path and item text, for messages
     std::vector<std::string> function_expression, function_entry, function_item;
+    // per function: its DoFs, [begin, end) in held (prescribed items) or in
+    // tractions (traction items), and whether it names none of x, y, z (then
+    // it is evaluated once per step for all of them)
+    std::vector<unsigned int> function_begin, function_end;
+    std::vector<bool>         function_uniform;
+    unsigned int              n_prescribed_functions = 0;
+    // flat copies of held and tractions for the per-step loops
+    std::vector<unsigned int>                               held_local;
+    std::vector<double>                                     traction_dof_area;
     std::vector<Prescribed>                                 held;
     std::vector<bool>                                       held_mask;
     std::vector<TractionDof>                                tractions;

@@ -21,6 +21,8 @@
 #include <sys/resource.h>
 #include <sys/stat.h>
 
+#include "test_files.h"
+
 using namespace clbc;
 
 namespace
@@ -30,33 +32,17 @@ namespace
   bool
   is_root()
   {
-    return dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+    return test_files::is_root(comm);
   }
 
   // a directory of this test's own, the same name on every rank
   std::string
   directory(const std::string &name)
   {
-    const std::string d =
-      (std::filesystem::temp_directory_path() / ("clbc_csv_test_" + name))
-        .string();
-    if (is_root())
-      {
-        std::filesystem::remove_all(d);
-        std::filesystem::create_directories(d);
-      }
-    MPI_Barrier(comm);
-    return d;
+    return test_files::directory("clbc_csv_test_" + name, comm);
   }
 
-  std::string
-  content(const std::string &path)
-  {
-    std::ifstream     in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
+  using test_files::content;
 
   ino_t
   inode(const std::string &path)
@@ -82,21 +68,7 @@ namespace
     return is_root() ? content(d + "/whole_" + std::to_string(n) + ".csv") : "";
   }
 
-  template <typename F>
-  std::string
-  agreed_message(F &&f)
-  {
-    try
-      {
-        f();
-      }
-    catch (const std::exception &e)
-      {
-        EXPECT_NE(dynamic_cast<const AgreedError *>(&e), nullptr) << e.what();
-        return e.what();
-      }
-    return "";
-  }
+  using test_files::agreed_message;
 } // namespace
 
 TEST(CsvSeries, AppendsTheNewRows)

@@ -19,6 +19,8 @@
 #include <limits>
 #include <sstream>
 
+#include "test_files.h"
+
 using namespace clbc;
 
 namespace
@@ -30,50 +32,19 @@ namespace
   bool
   is_root()
   {
-    return dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+    return test_files::is_root(comm);
   }
 
   // a directory of this test's own, the same name on every rank
   std::string
   directory(const std::string &name)
   {
-    const std::string d =
-      (std::filesystem::temp_directory_path() / ("clbc_io_test_" + name))
-        .string();
-    if (is_root())
-      {
-        std::filesystem::remove_all(d);
-        std::filesystem::create_directories(d);
-      }
-    MPI_Barrier(comm);
-    return d;
+    return test_files::directory("clbc_io_test_" + name, comm);
   }
 
-  std::string
-  content(const std::string &path)
-  {
-    std::ifstream     in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
+  using test_files::content;
 
-  // the message of the Agreed exception `f` throws on every rank, "" if none
-  template <typename F>
-  std::string
-  agreed_message(F &&f)
-  {
-    try
-      {
-        f();
-      }
-    catch (const std::exception &e)
-      {
-        EXPECT_NE(dynamic_cast<const AgreedError *>(&e), nullptr) << e.what();
-        return e.what();
-      }
-    return "";
-  }
+  using test_files::agreed_message;
 } // namespace
 
 TEST(CsvSeries, WritesUndefinedTipAsNan)

@@ -4,21 +4,18 @@
 // displacements and velocities, their accelerations, traction forces), and
 // the decision "depends on position" must read whole names ('exp(t)' names
 // no x). Run on 1 and on 2 ranks.
-#include <clbc/loads/dynamic_loads.h>
-#include <clbc/problems/simulation.h>
-
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/mpi.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
 #include <map>
-#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "box_loads.h"
 
 using namespace dealii;
 using namespace clbc;
@@ -80,8 +77,6 @@ TEST(LoadEvaluation, DependsOnPositionReadsWholeNames)
 
 TEST(LoadEvaluation, OncePerItemAndPerDofGiveTheExpression)
 {
-  ParameterHandler handler;
-  problems::Parameters::declare_parameters(handler);
   std::ostringstream in;
   in << "subsection Mesh\n  set Box upper corner = 0.04, 0.01, 0.01\n"
      << "  set Box subdivisions = 4, 2, 2\n"
@@ -93,22 +88,11 @@ TEST(LoadEvaluation, OncePerItemAndPerDofGiveTheExpression)
      << "  set Prescribed velocity = 1: y: " << expressions[2]
      << "; 0: y: " << expressions[3] << "\n"
      << "  set Traction = 2: x: " << expressions[4]
-     << "; 3: y: " << expressions[5] << "\nend\n"
-     << "subsection Output\n  set Directory = "
-     << std::filesystem::temp_directory_path().string() << "\nend\n";
-  handler.parse_input_from_string(in.str());
-  problems::Parameters prm;
-  prm.parse_parameters(handler, ".");
-  std::ostringstream        sink;
-  ConditionalOStream        log(sink, false);
-  problems::Simulation      sim(prm, MPI_COMM_WORLD, log);
-  const loads::DynamicLoads loads(
-    prm.loads,
-    *sim.layout,
-    [&](const loads::Target &t, unsigned int c, const std::string &e) {
-      return sim.boundary_dofs(t.boundary_id, c, e);
-    });
-  const auto &held = loads.prescribed();
+     << "; 3: y: " << expressions[5] << "\nend\n";
+  const box_loads::BoxLoads   box(in.str());
+  const problems::Simulation &sim   = *box.sim;
+  const loads::DynamicLoads  &loads = *box.loads;
+  const auto                 &held  = loads.prescribed();
   const auto &trac = loads.traction_dofs();
 
   // every item has DoFs somewhere

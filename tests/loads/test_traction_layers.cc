@@ -5,16 +5,13 @@
 // (n times the longest bond from the face), and the face's own nodes keep
 // less of it as n grows. Run on 1 and on 2 ranks.
 // (With n layers, force lands exactly n vertex planes deep: L / 16 apart.)
-#include <clbc/loads/dynamic_loads.h>
-#include <clbc/problems/simulation.h>
-
 #include <deal.II/base/mpi.h>
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <memory>
 #include <sstream>
+
+#include "box_loads.h"
 
 using namespace dealii;
 using namespace clbc;
@@ -31,8 +28,6 @@ namespace
   Loaded
   run(const unsigned int layers)
   {
-    ParameterHandler handler;
-    problems::Parameters::declare_parameters(handler);
     std::ostringstream in;
     in << "subsection Mesh\n  set Box upper corner = " << L << ", " << W << ", "
        << W << "\n  set Box subdivisions = 16, 4, 4\n"
@@ -40,22 +35,10 @@ namespace
        << "subsection Problem\n  set Type = dynamic fracture\nend\n"
        << "subsection Loads\n  set Prescribed displacement =\n"
        << "  set Prescribed velocity =\n  set Traction = 1: x: " << sigma
-       << "\n  set Traction layers = " << layers << "\nend\n"
-       << "subsection Output\n  set Directory = "
-       << std::filesystem::temp_directory_path().string() << "\nend\n";
-    handler.parse_input_from_string(in.str());
-    problems::Parameters prm;
-    prm.parse_parameters(handler, ".");
-    std::ostringstream        sink;
-    ConditionalOStream        log(sink, false);
-    problems::Simulation      sim(prm, MPI_COMM_WORLD, log);
-    const loads::DynamicLoads loads(
-      prm.loads,
-      *sim.layout,
-      [&](const loads::Target &t, unsigned int c, const std::string &e) {
-        return sim.boundary_dofs(t.boundary_id, c, e);
-      });
-    Loaded r;
+       << "\n  set Traction layers = " << layers << "\nend\n";
+    const box_loads::BoxLoads  box(in.str());
+    const loads::DynamicLoads &loads = *box.loads;
+    Loaded                     r;
     for (const auto &d : loads.traction_dofs())
       {
         const double f = loads.traction_force(d, 0.);

@@ -259,19 +259,23 @@ namespace clbc::lattice
     std::vector<double> excess_sum(groups.size(), 0.);
     for (unsigned int g = 0; g < groups.size(); ++g)
       {
-        const auto &st = groups[g].stretch;
+        const auto  &st = groups[g].stretch;
+        const double l_t =
+          st.active() ? model::tail_share_bond_length(st) : 0.;
+        const double l_f =
+          st.active() ? model::full_share_bond_length(st) : 0.;
         for (unsigned int e = lat.group_edge_begin[g];
              e < lat.group_edge_begin[g + 1];
              ++e)
           {
-            min_scale[g] = std::min(min_scale[g], st.scale(lat.edge_inv_l0[e]));
+            const double il = lat.edge_inv_l0[e];
+            min_scale[g]    = std::min(min_scale[g], st.scale(il));
             if (st.active())
               {
-                const double il = lat.edge_inv_l0[e];
                 ++law_fit[g].bonds;
-                if (il * model::tail_share_bond_length(st) < 1.)
+                if (il * l_t < 1.)
                   ++law_fit[g].peak_softened_bonds;
-                if (il * model::full_share_bond_length(st) < 1.)
+                if (il * l_f < 1.)
                   ++law_fit[g].clamped_bonds;
               }
           }

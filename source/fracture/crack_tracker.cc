@@ -41,7 +41,6 @@ namespace clbc::fracture
   {
     for (const auto &m : lat.materials())
       {
-        threshold.push_back(m.overstretch_threshold());
         cutoff.push_back(std::holds_alternative<std::vector<model::LinearSW>>(
                            lat.potentials()) ?
                            std::numeric_limits<double>::infinity() :
@@ -65,13 +64,14 @@ namespace clbc::fracture
     double local_area = 0.;
     for (unsigned int c = 0; c < A.n_cells(); ++c)
       {
-        double rt[6];
+        double rt[6], threshold[6];
         lat.reduced_stretches(c, x.data(), rt);
+        lat.crack_thresholds(c, threshold);
         const int g        = A.cell_group[c];
         int       n_over_c = 0, n_broken = 0;
         for (int e = 0; e < 6; ++e)
           {
-            n_over_c += rt[e] > threshold[g];
+            n_over_c += rt[e] > threshold[e];
             n_broken += rt[e] >= cutoff[g];
           }
         if (n_over_c < 3)
@@ -80,7 +80,7 @@ namespace clbc::fracture
         double Xc[12], il[6];
         A.gather_cell(c, A.X.data(), Xc, il);
         Facet f;
-        if (!model::crack_facet(Xc, rt, threshold[g], f.geometry))
+        if (!model::crack_facet(Xc, rt, threshold, f.geometry))
           continue;
         if (std::isnan(st.first_time[c]))
           st.first_time[c] = t;

@@ -10,7 +10,7 @@ namespace clbc::lattice
   CellFields
   cell_fields(const Lattice &lattice, const std::vector<double> &x)
   {
-    const auto        &lat      = lattice.arrays();
+    const auto        &lat = lattice.arrays();
     const unsigned int n_active =
       lattice.layout().dof_handler().get_triangulation().n_active_cells();
     CellFields F;
@@ -40,13 +40,12 @@ namespace clbc::lattice
             F.n_broken[k]       = d.n_broken;
             F.damage[k]         = d.n_broken / 6.;
             F.material_id[k]    = lattice.group_material_ids()[g];
-            const double threshold =
-              lattice.materials()[g].overstretch_threshold();
-            double rt[6];
+            double rt[6], threshold[6];
             lattice.reduced_stretches(c, x.data(), rt);
+            lattice.crack_thresholds(c, threshold);
             unsigned int n_over = 0;
             for (unsigned int e = 0; e < 6; ++e)
-              n_over += rt[e] > threshold;
+              n_over += rt[e] > threshold[e];
             F.n_overstretched[k] = n_over;
           }
       },

@@ -136,6 +136,7 @@ namespace clbc::lattice
     lat = model::TetLattice::build(
       layout.n_nodes(), X, cell_nodes, a, b, cell_group, node_is_ghost, parts);
     check_fracture_law_fit();
+    set_crack_thresholds();
 
     const auto &owned_lid = layout.node_trilinos_owned_lid();
     for (unsigned int i = 0; i < owned_lid.size(); ++i)
@@ -259,11 +260,9 @@ namespace clbc::lattice
     std::vector<double> excess_sum(groups.size(), 0.);
     for (unsigned int g = 0; g < groups.size(); ++g)
       {
-        const auto  &st = groups[g].stretch;
-        const double l_t =
-          st.active() ? model::tail_share_bond_length(st) : 0.;
-        const double l_f =
-          st.active() ? model::full_share_bond_length(st) : 0.;
+        const auto  &st  = groups[g].stretch;
+        const double l_t = st.active() ? model::tail_share_bond_length(st) : 0.;
+        const double l_f = st.active() ? model::full_share_bond_length(st) : 0.;
         for (unsigned int e = lat.group_edge_begin[g];
              e < lat.group_edge_begin[g + 1];
              ++e)
@@ -380,6 +379,31 @@ namespace clbc::lattice
       pots);
   }
 
+  void
+  Lattice::set_crack_thresholds()
+  {
+    edge_crack_threshold.resize(lat.n_edges());
+    for (unsigned int g = 0; g < groups.size(); ++g)
+      {
+        const auto &m = groups[g];
+        const auto *nonlinear =
+          std::get_if<std::vector<model::NonlinearSW>>(&pots);
+        const bool by_opening =
+          nonlinear != nullptr && (*nonlinear)[g].stretch().active();
+        const double w_o =
+          by_opening ?
+            model::crack_opening(m.fracture_energy, m.tensile_strength) :
+            0.;
+        for (unsigned int e = lat.group_edge_begin[g];
+             e < lat.group_edge_begin[g + 1];
+             ++e)
+          edge_crack_threshold[e] =
+            by_opening ?
+              model::crack_threshold((*nonlinear)[g], lat.edge_inv_l0[e], w_o) :
+              m.overstretch_threshold();
+      }
+  }
+
   double
   Lattice::fracture_energy(const double *xs) const
   {
@@ -390,9 +414,8 @@ namespace clbc::lattice
     // the two-body terms: per edge record, with its group's a
     for (unsigned int g = 0; g < groups.size(); ++g)
       {
-        const auto  &pot       = pots_[g];
-        const double threshold = groups[g].overstretch_threshold();
-        const double P1        = pot.pair(1.).v;
+        const auto  &pot = pots_[g];
+        const double P1  = pot.pair(1.).v;
         for (unsigned int e = lat.group_edge_begin[g];
              e < lat.group_edge_begin[g + 1];
              ++e)
@@ -403,7 +426,7 @@ namespace clbc::lattice
             for (int k = 0; k < 3; ++k)
               L2 += (x1[k] - x0[k]) * (x1[k] - x0[k]);
             const double il = lat.edge_inv_l0[e], rt = std::sqrt(L2) * il;
-            if (pot.reduced(rt, il) > threshold)
+            if (pot.reduced(rt, il) > edge_crack_threshold[e])
               W += lat.edge_a[e] * (pot.pair(rt, il).v - P1);
           }
       }
@@ -413,11 +436,12 @@ namespace clbc::lattice
       {
         const int   g   = lat.cell_group[c];
         const auto &pot = pots_[g];
-        double      rt[6], xc[12], il[6];
+        double      rt[6], threshold[6], xc[12], il[6];
         reduced_stretches(c, xs, rt);
+        crack_thresholds(c, threshold);
         bool past[6], any = false;
         for (int e = 0; e < 6; ++e)
-          any |= past[e] = rt[e] > groups[g].overstretch_threshold();
+          any |= past[e] = rt[e] > threshold[e];
         if (!any)
           continue;
         lat.gather_cell(c, xs, xc, il);

@@ -45,7 +45,8 @@ namespace clbc::lattice
         io::reject(where + "Crack strain",
                    std::to_string(m.crack_strain),
                    "must be a finite number > 0 (eps_t, dimensionless)");
-      if (m.fracture_model == MaterialConstants::FractureModel::fracture_energy &&
+      if (m.fracture_model ==
+            MaterialConstants::FractureModel::fracture_energy &&
           type != "nonlinear")
         io::reject(where + "Fracture model",
                    "fracture energy",
@@ -83,12 +84,13 @@ namespace clbc::lattice
                  "number > 0 (Pa; about 2e6 to 5e6 for concrete)");
     try
       {
-        shape.r0     = model::cutoff_for_strength(shape,
-                                              young_modulus,
-                                              tensile_strength);
+        shape.r0 =
+          model::cutoff_for_strength(shape, young_modulus, tensile_strength);
         crack_strain = model::bond_peak_stretch(shape) - 1.;
-        stretch      = model::stretch_for_fracture_energy(
-          model::NonlinearSW(shape), young_modulus, poisson_ratio, fracture_energy);
+        stretch = model::stretch_for_fracture_energy(model::NonlinearSW(shape),
+                                                     young_modulus,
+                                                     poisson_ratio,
+                                                     fracture_energy);
       }
     catch (const std::exception &e)
       {
@@ -124,9 +126,11 @@ namespace clbc::lattice
       "(dimensionless, > 0): a cell with at least 3 of its 6 bonds stretched "
       "beyond rt = 1 + 10 eps_t is over-stretched and holds a crack facet "
       "(paper Eq. 39). Post-processing only: it never changes the forces. "
-      "Not used with 'Fracture model' = fracture energy (there eps_t is the "
-      "strain at the bond's force peak of the law f_t gives, and the test is "
-      "on the stretch that law sees).");
+      "Not used with 'Fracture model' = fracture energy: there eps_t is the "
+      "strain at the bond's force peak of the law f_t gives, and a bond is "
+      "over-stretched from the post-peak opening 2 G_f / f_t on (m), the "
+      "same on every bond whatever the cell size (doc/theory.md section "
+      "10).");
     prm.declare_entry(
       "Fracture model",
       "paper",
@@ -212,14 +216,14 @@ namespace clbc::lattice
     m.shape.gamma  = prm.get_double("gamma");
     prm.leave_subsection();
     prm.enter_subsection("Material");
-    m.young_modulus = prm.get_double("Young modulus");
-    m.poisson_ratio = prm.get_double("Poisson ratio");
-    m.density       = prm.get_double("Density");
-    m.crack_strain  = prm.get_double("Crack strain");
-    m.fracture_model =
-      parse_fracture_model(prm.get("Fracture model"), "Material/Fracture model");
-    m.fracture_energy  = prm.get_double("Fracture energy");
-    m.tensile_strength = prm.get_double("Tensile strength");
+    m.young_modulus        = prm.get_double("Young modulus");
+    m.poisson_ratio        = prm.get_double("Poisson ratio");
+    m.density              = prm.get_double("Density");
+    m.crack_strain         = prm.get_double("Crack strain");
+    m.fracture_model       = parse_fracture_model(prm.get("Fracture model"),
+                                            "Material/Fracture model");
+    m.fracture_energy      = prm.get_double("Fracture energy");
+    m.tensile_strength     = prm.get_double("Tensile strength");
     const std::string list = prm.get("Per material id");
     prm.leave_subsection();
     validate(m, potential_type, "Material/");
@@ -228,8 +232,8 @@ namespace clbc::lattice
 
     per_id.clear();
     const std::string entry = "Material/Per material id";
-    for (const auto &f :
-         io::split_items(list, 2, entry, "2: Young modulus = 31.4e9, Cut-off = 1.0144"))
+    for (const auto &f : io::split_items(
+           list, 2, entry, "2: Young modulus = 31.4e9, Cut-off = 1.0144"))
       {
         unsigned int id = 0;
         try
@@ -241,7 +245,9 @@ namespace clbc::lattice
           }
         catch (...)
           {
-            io::reject(entry, f[0], "'" + f[0] + "' is not a material id (0 to 255)");
+            io::reject(entry,
+                       f[0],
+                       "'" + f[0] + "' is not a material id (0 to 255)");
           }
         if (per_id.count(id))
           io::reject(entry, f[0], "material id " + f[0] + " is listed twice");
@@ -294,8 +300,9 @@ namespace clbc::lattice
   }
 
   std::vector<MaterialConstants>
-  MaterialParameters::resolve(const std::vector<unsigned int>      &mesh_ids,
-                              std::map<unsigned int, unsigned int> &group_of) const
+  MaterialParameters::resolve(
+    const std::vector<unsigned int>      &mesh_ids,
+    std::map<unsigned int, unsigned int> &group_of) const
   {
     std::vector<MaterialConstants> groups;
     std::vector<unsigned int>      unlisted;

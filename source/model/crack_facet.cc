@@ -189,9 +189,20 @@ namespace clbc::model
               const double  threshold,
               CrackFacet   &f)
   {
+    const double thresholds[6] = {
+      threshold, threshold, threshold, threshold, threshold, threshold};
+    return crack_facet(xc, rt, thresholds, f);
+  }
+
+  bool
+  crack_facet(const double *xc,
+              const double *rt,
+              const double *threshold,
+              CrackFacet   &f)
+  {
     unsigned int over = 0;
     for (int e = 0; e < 6; ++e)
-      if (rt[e] > threshold)
+      if (rt[e] > threshold[e])
         over |= 1u << e;
     const int n_over = popcount6(over);
     if (n_over < 3)

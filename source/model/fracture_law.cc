@@ -137,6 +137,23 @@ namespace clbc::model
   }
 
   double
+  crack_opening(const double fracture_energy, const double tensile_strength)
+  {
+    return 2. * fracture_energy / tensile_strength;
+  }
+
+  double
+  crack_threshold(const NonlinearSW &potential,
+                  const double       il,
+                  const double       w_o)
+  {
+    const double rt = potential.stretch().rt_p + w_o * il;
+    if (!(rt < potential.cutoff(il)))
+      return potential.cutoff();
+    return potential.reduced(rt, il);
+  }
+
+  double
   bond_break_energy(const NonlinearSW &potential, const double il)
   {
     return potential.pair(potential.cutoff(il), il).v - potential.pair(1.).v;

@@ -342,3 +342,39 @@ TEST(FractureLaw, CutoffForStrengthInvertsTheStrength)
   EXPECT_THROW(stretch_for_fracture_energy(NonlinearSW(paper_III), E, nu, -3.),
                std::invalid_argument);
 }
+
+// The crack bookkeeping's threshold in fracture energy mode: every bond,
+// whatever its regime, counts as over-stretched from the same post-peak
+// opening l0 (rt - rt_p) = 2 G_f / f_t on (the threshold in rt' is the
+// law's own reduced() at that rt, checked here from its definition: just
+// below the opening rt' is below the threshold, just above it above); and
+// a bond whose law ends before that opening counts from its cut-off.
+TEST(FractureLaw, CrackThresholdIsOneOpeningOnEveryBond)
+{
+  const double      G_f = 4.1, f_t = 3.056e6;
+  const NonlinearSW pot = stretched(G_f);
+  const auto       &st  = pot.stretch();
+  const double      w_o = crack_opening(G_f, f_t);
+  EXPECT_DOUBLE_EQ(w_o, 2. * 4.1 / 3.056e6);
+  for (const double l0 : lengths_of_every_regime(st))
+    {
+      const double il     = 1. / l0;
+      const double thr    = crack_threshold(pot, il, w_o);
+      const double rt_cut = pot.cutoff(il);
+      if (st.rt_p + w_o * il < rt_cut)
+        {
+          // the opening at rt' = thr, from the law's own map rt -> rt'
+          const double below = pot.reduced(st.rt_p + 0.999 * w_o * il, il);
+          const double above = pot.reduced(st.rt_p + 1.001 * w_o * il, il);
+          EXPECT_LT(below, thr) << "l0 = " << l0;
+          EXPECT_GT(above, thr) << "l0 = " << l0;
+          EXPECT_GT(thr, st.rt_p) << "l0 = " << l0;
+          EXPECT_LT(thr, paper_III.r0) << "l0 = " << l0;
+        }
+      else
+        EXPECT_EQ(thr, paper_III.r0) << "l0 = " << l0;
+    }
+  // an opening past every bond's cut-off: each counts from its cut-off
+  for (const double l0 : lengths_of_every_regime(st))
+    EXPECT_EQ(crack_threshold(pot, 1. / l0, 1.), paper_III.r0);
+}

@@ -1,6 +1,6 @@
 // The crack bookkeeping of a dynamic run (paper Eq. 39, post-processing only:
 // it never changes the forces). Every few steps: the over-stretched cells (at
-// least 3 of 6 bonds beyond rt = 1 + 10 eps_t of the cell's material), their
+// least 3 of 6 bonds past their threshold, Lattice::crack_thresholds), their
 // crack facets (model::crack_facet, in the reference configuration, so the
 // area is a material measure), the crack area A(t), the apparent crack speed
 // dA/dt over 15 steps divided by the thickness (every site, all branches
@@ -214,7 +214,7 @@ namespace clbc::fracture
 
     const lattice::Lattice   &lat;
     const FractureParameters &prm;
-    std::vector<double>       threshold, cutoff; // per material group
+    std::vector<double>       cutoff; // per material group
     /// what state() returns, but for `front`, which front_ keeps
     TrackerState              st;
     std::vector<std::uint8_t> cracked; // per cell, at the last observation

@@ -13,11 +13,11 @@ namespace clbc::lattice
   /// hold zeros).
   struct CellFields
   {
-    dealii::Vector<float> energy_density; // (W - W at rest) / V, J/m^3
-    dealii::Vector<float> max_stretch;    // largest rt
-    dealii::Vector<float> n_broken;       // bonds at or past the cut-off r0
-    dealii::Vector<float> n_overstretched; // bonds past 1 + 10 eps_t
-    dealii::Vector<float> damage;         // n_broken / 6
+    dealii::Vector<float> energy_density;  // (W - W at rest) / V, J/m^3
+    dealii::Vector<float> max_stretch;     // largest rt
+    dealii::Vector<float> n_broken;        // bonds at or past the cut-off r0
+    dealii::Vector<float> n_overstretched; // bonds past their crack threshold
+    dealii::Vector<float> damage;          // n_broken / 6
     dealii::Vector<float> material_id;
     dealii::Vector<float> rank;
   };

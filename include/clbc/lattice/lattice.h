@@ -116,10 +116,23 @@ namespace clbc::lattice
     /// The stretches rt' of cell c's 6 bonds (cell_edges order) that its
     /// material's law sees at positions x: rt = L / l0 but past the force
     /// peak of a 'fracture energy' law (model::PostPeakStretch), where rt' is
-    /// compared with the paper's thresholds (over-stretch 1 + 10 eps_t,
-    /// cut-off r0) so that the crack bookkeeping follows the law.
+    /// compared with crack_thresholds() and the cut-off r0 so that the crack
+    /// bookkeeping follows the law.
     void
     reduced_stretches(unsigned int c, const double *x, double *rt) const;
+    /// The over-stretch thresholds in rt' of cell c's 6 bonds (cell_edges
+    /// order): a bond is over-stretched (the crack bookkeeping, energy.csv's
+    /// `fracture`, the cell field) when its rt' exceeds its threshold, and
+    /// broken at rt' >= r0. Paper mode: 1 + 10 eps_t (paper Eq. 39), the
+    /// same on every bond; 'fracture energy' mode: rt' at the post-peak
+    /// opening 2 G_f / f_t, the same opening on every bond
+    /// (model::crack_threshold, doc/theory.md §10).
+    void
+    crack_thresholds(unsigned int c, double *threshold) const
+    {
+      for (int e = 0; e < 6; ++e)
+        threshold[e] = edge_crack_threshold[lat.cell_edges[6 * c + e]];
+    }
 
     /// The energy the cracks hold (J, this rank's cells; summed over ranks
     /// it is energy.csv's `fracture`): the two-body terms of the bonds past
@@ -222,6 +235,9 @@ namespace clbc::lattice
     /// fracture law (collective).
     void
     check_fracture_law_fit();
+    /// edge_crack_threshold from the groups' laws.
+    void
+    set_crack_thresholds();
 
     const DofLayout               &dof_layout;
     Potentials                     pots;
@@ -231,8 +247,9 @@ namespace clbc::lattice
     model::EdgeScratch             scratch;
     std::vector<unsigned int>      active_index;
     std::vector<double>            volume, particle_mass;
-    std::vector<double>            min_scale; // per group, all ranks
-    std::vector<FractureLawFit>    law_fit;   // per group, all ranks
+    std::vector<double>            edge_crack_threshold; // rt', per edge
+    std::vector<double>            min_scale;            // per group, all ranks
+    std::vector<FractureLawFit>    law_fit;              // per group, all ranks
     std::vector<unsigned int>      owned_nodes, ghost_nodes;
     std::vector<double>            x, f; // scratch of gradient()
     // scatter of gradient(): DoFs owned elsewhere

@@ -18,7 +18,7 @@ namespace clbc::lattice
   {
     double                young_modulus = 10e9; // Pa
     double                poisson_ratio = 0.2;
-    double                density       = 2400.; // kg/m^3
+    double                density       = 2400.;  // kg/m^3
     double                crack_strain  = 1.3e-4; // eps_t
     model::NonlinearShape shape;                  // p, q, cut-off, gamma
 
@@ -39,7 +39,9 @@ namespace clbc::lattice
     void
     derive_fracture_law(const std::string &where);
 
-    /// A bond is over-stretched beyond rt = 1 + 10 eps_t (paper Eq. 39).
+    /// A bond is over-stretched beyond rt = 1 + 10 eps_t (paper Eq. 39; in
+    /// fracture energy mode from an opening instead:
+    /// Lattice::crack_thresholds).
     double
     overstretch_threshold() const
     {
@@ -69,7 +71,7 @@ namespace clbc::lattice
     /// listed in 'Per material id' get theirs; at most one id may be left
     /// unlisted (it takes the default); throws naming the entry otherwise.
     std::vector<MaterialConstants>
-    resolve(const std::vector<unsigned int>     &mesh_ids,
+    resolve(const std::vector<unsigned int>      &mesh_ids,
             std::map<unsigned int, unsigned int> &group_of) const;
 
     static void

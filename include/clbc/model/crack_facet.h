@@ -65,6 +65,13 @@ namespace clbc::model
               const double rt[6],
               double       threshold,
               CrackFacet  &f);
+  /// The same with a threshold per bond: over-stretched when rt[e] >
+  /// threshold[e].
+  bool
+  crack_facet(const double xc[12],
+              const double rt[6],
+              const double threshold[6],
+              CrackFacet  &f);
 
   /// The facet of a given split, for a vertex group `vertices` (bit v: vertex
   /// v) of 1 or 2 vertices, 2 only if holding vertex 0: one of

@@ -123,6 +123,22 @@ namespace clbc::model
   double
   cell_energy_excess(const PostPeakStretch &stretch, const double *inv_l0);
 
+  /// The post-peak opening (m) at which a bond of a 'fracture energy' law
+  /// counts as cracked: w_o = 2 G_f / f_t, the critical opening of the
+  /// linear cohesive law with the material's G_f and f_t. The same opening
+  /// on every bond, so that the crack bookkeeping does not depend on the
+  /// cell size (doc/theory.md §10).
+  double
+  crack_opening(double fracture_energy, double tensile_strength);
+
+  /// The over-stretch threshold, in the stretch rt' that the paper's law
+  /// sees (NonlinearSW::reduced), of a bond with 1 / l0 = il: rt' at the
+  /// post-peak opening l0 (rt - rt_p) = w_o, or the bond's cut-off r0 if it
+  /// breaks first. For a law without a post-peak stretch (paper mode) the
+  /// threshold is the paper's 1 + 10 eps_t instead, not this.
+  double
+  crack_threshold(const NonlinearSW &potential, double il, double w_o);
+
   /// The energy a bond of 1 / l0 = il takes from rest to its cut-off, per unit
   /// of its two-body constant a: P(cut-off) - P(1) = -P(1) for the paper's law.
   double

@@ -1,5 +1,6 @@
 #include <clbc/io/field_output.h>
 #include <clbc/io/files.h>
+#include <clbc/io/node_field_output.h>
 #include <clbc/lattice/fields.h>
 
 #include <deal.II/base/mpi.h>
@@ -8,7 +9,7 @@
 #include <deal.II/numerics/data_out.h>
 
 #include <cstdio>
-#include <sstream>
+#include <type_traits>
 
 
 namespace clbc::io
@@ -103,6 +104,11 @@ namespace clbc::io
                           const unsigned int      step,
                           const double            time)
   {
+    if (series.xdmf)
+      write_xdmf_step(lat, u, v, step, time);
+    if (!series.vtu)
+      return;
+
     std::vector<double> x;
     lat.positions(u, x);
     const auto fields = lattice::cell_fields(lat, x);
@@ -120,101 +126,91 @@ namespace clbc::io
                                std::vector<std::string>(3, "velocity"),
                                DataOut<3>::type_dof_data,
                                kinds);
-    data_out.add_data_vector(fields.energy_density,
-                             "energy_density",
-                             DataOut<3>::type_cell_data);
-    data_out.add_data_vector(fields.max_stretch,
-                             "max_bond_stretch",
-                             DataOut<3>::type_cell_data);
-    // bonds at or past the potential's cut-off (they carry nothing)
-    data_out.add_data_vector(fields.n_broken,
-                             "broken_bonds",
-                             DataOut<3>::type_cell_data);
-    // bonds past the crack criterion's 1 + 10 eps_t (Eq. 39)
-    data_out.add_data_vector(fields.n_overstretched,
-                             "overstretched_bonds",
-                             DataOut<3>::type_cell_data);
-    data_out.add_data_vector(fields.damage,
-                             "damage",
-                             DataOut<3>::type_cell_data);
-    data_out.add_data_vector(fields.material_id,
-                             "material_id",
-                             DataOut<3>::type_cell_data);
-    data_out.add_data_vector(fields.rank,
-                             "mpi_rank",
-                             DataOut<3>::type_cell_data);
+    // the names NodeFieldOutput gives the HDF5 datasets: energy density,
+    // largest bond stretch, bonds at or past the potential's cut-off (they
+    // carry nothing), bonds past the crack criterion's 1 + 10 eps_t (Eq.
+    // 39), damage, material id, rank
+    const dealii::Vector<float> *const values[] = {&fields.energy_density,
+                                                   &fields.max_stretch,
+                                                   &fields.n_broken,
+                                                   &fields.n_overstretched,
+                                                   &fields.damage,
+                                                   &fields.material_id,
+                                                   &fields.rank};
+    const auto &names = NodeFieldOutput::cell_field_names();
+    for (unsigned int f = 0; f < names.size(); ++f)
+      data_out.add_data_vector(*values[f],
+                               names[f],
+                               DataOut<3>::type_cell_data);
     const MappingFE<3> mapping(FE_SimplexP<3>(1));
     data_out.build_patches(mapping, 1);
 
-    if (series.xdmf)
-      {
-        // Each cell keeps its own copies of its vertices (no filtering of
-        // duplicates): deal.II writes cell data as vertex data, and merging
-        // vertices would smear it. The mesh is static (the reference
-        // configuration), so it goes to its own file once.
-        DataOutBase::DataOutFilter filter(
-          DataOutBase::DataOutFilterFlags(false, true));
-        data_out.write_filtered_data(filter);
-        const bool write_mesh = mesh_file.empty();
-        char       number[16] = "";
-        if (numbered_mesh)
-          std::snprintf(number, sizeof(number), "_%05u", step);
-        const std::string mesh =
-          "hdf5/solution_mesh" + std::string(number) + ".h5";
-        const std::string file = series.xdmf->h5_file(step);
-        std::string       error;
-        try
-          {
-            data_out.write_hdf5_parallel(filter,
-                                         write_mesh,
-                                         series.xdmf->path(mesh) + ".tmp",
-                                         series.xdmf->path(file) + ".tmp",
-                                         comm);
-          }
-        catch (const std::exception &e)
-          {
-            error = "cannot write file '" + series.xdmf->path(file) +
-                    "': " + e.what();
-          }
-        // the mesh first: a step is never published without its mesh
-        std::vector<std::string> written;
-        if (write_mesh)
-          written.push_back(series.xdmf->path(mesh));
-        written.push_back(series.xdmf->path(file));
-        publish_on_root(comm, written, error);
-        if (write_mesh)
-          mesh_file = mesh;
-        const auto entry =
-          data_out.create_xdmf_entry(filter, mesh_file, file, time, comm);
-        // deal.II prints the time to 6 digits: close outputs would merge
-        std::string grid =
-          entry.get_xdmf_content(3, ReferenceCells::Tetrahedron);
-        const auto begin = grid.find("<Time Value=\"");
-        const auto end   = grid.find("\"/>", begin);
-        if (begin != std::string::npos && end != std::string::npos)
-          {
-            std::ostringstream t;
-            t.precision(17);
-            t << "<Time Value=\"" << time;
-            grid.replace(begin, end - begin, t.str());
-          }
-        series.xdmf->add(grid);
-      }
+    const auto                  s = data_out.take_snapshot();
+    const DataOutBase::VtkFlags flags; // DataOut's default
+    series.vtu->write(
+      step,
+      time,
+      [s, flags](std::ostream &o) {
+        DataOutBase::write_vtu(s->patches, s->names, s->ranges, flags, o);
+      },
+      [s, flags](std::ostream &o, const std::vector<std::string> &pieces) {
+        DataOutBase::write_pvtu_record(o, pieces, s->names, s->ranges, flags);
+      });
+  }
 
-    if (series.vtu)
+  template <class VectorType>
+  void
+  FieldOutput::write_xdmf_step(const lattice::Lattice &lat,
+                               const VectorType       &u,
+                               const VectorType       *v,
+                               const unsigned int      step,
+                               const double            time)
+  {
+    if (!nodes || nodes_lattice != &lat)
       {
-        const auto                  s = data_out.take_snapshot();
-        const DataOutBase::VtkFlags flags; // DataOut's default
-        series.vtu->write(
-          step,
-          time,
-          [s, flags](std::ostream &o) {
-            DataOutBase::write_vtu(s->patches, s->names, s->ranges, flags, o);
-          },
-          [s, flags](std::ostream &o, const std::vector<std::string> &pieces) {
-            DataOutBase::write_pvtu_record(
-              o, pieces, s->names, s->ranges, flags);
-          });
+        nodes         = std::make_unique<NodeFieldOutput>(lat, block_rows);
+        nodes_lattice = &lat;
       }
+    // The mesh is static (the reference configuration): its own file, once
+    // per run or partition.
+    const bool write_mesh = mesh_file.empty();
+    char       number[16] = "";
+    if (numbered_mesh)
+      std::snprintf(number, sizeof(number), "_%05u", step);
+    const std::string mesh = "hdf5/solution_mesh" + std::string(number) + ".h5";
+    const std::string file = series.xdmf->h5_file(step);
+    std::string       error;
+    try
+      {
+        if (write_mesh)
+          error = nodes->write_mesh(series.xdmf->path(mesh) + ".tmp");
+        if (!error.empty())
+          error =
+            "cannot write file '" + series.xdmf->path(mesh) + "': " + error;
+        else
+          {
+            if constexpr (std::is_same_v<VectorType, lattice::Vector>)
+              error = nodes->write_step(series.xdmf->path(file) + ".tmp", u);
+            else
+              error = nodes->write_step(series.xdmf->path(file) + ".tmp", u, v);
+            if (!error.empty())
+              error =
+                "cannot write file '" + series.xdmf->path(file) + "': " + error;
+          }
+      }
+    catch (const std::exception &e)
+      {
+        error =
+          "cannot write file '" + series.xdmf->path(file) + "': " + e.what();
+      }
+    // the mesh first: a step is never published without its mesh
+    std::vector<std::string> written;
+    if (write_mesh)
+      written.push_back(series.xdmf->path(mesh));
+    written.push_back(series.xdmf->path(file));
+    publish_on_root(comm, written, error);
+    if (write_mesh)
+      mesh_file = mesh;
+    series.xdmf->add(nodes->xdmf_grid(mesh_file, file, time, v != nullptr));
   }
 } // namespace clbc::io

@@ -313,6 +313,100 @@ namespace clbc::io
           "writing dataset '" + name + "' failed");
   }
 
+  template <typename T>
+  void
+  Hdf5File::write_blocks(
+    const std::string                                            &name,
+    const std::uint64_t                                           mine,
+    const unsigned int                                            width,
+    const std::function<void(std::uint64_t, std::uint64_t, T *)> &fill,
+    const std::uint64_t                                           block_rows)
+  {
+    if (file < 0)
+      return;
+    const unsigned int  rank   = dealii::Utilities::MPI::this_mpi_process(comm);
+    const std::uint64_t block  = std::max<std::uint64_t>(block_rows, 1);
+    std::uint64_t       offset = 0, total = mine;
+    MPI_Exscan(&mine, &offset, 1, MPI_UINT64_T, MPI_SUM, comm);
+    if (rank == 0)
+      offset = 0;
+    MPI_Allreduce(&mine, &total, 1, MPI_UINT64_T, MPI_SUM, comm);
+    std::uint64_t my_rounds = (mine + block - 1) / block, rounds = my_rounds;
+    MPI_Allreduce(&my_rounds, &rounds, 1, MPI_UINT64_T, MPI_MAX, comm);
+
+    const hsize_t dims[2] = {total, width};
+    const Id      fspace{H5Screate_simple(2, dims, nullptr), H5Sclose};
+    const Id      lcpl{H5Pcreate(H5P_LINK_CREATE), H5Pclose};
+    H5Pset_create_intermediate_group(lcpl, 1);
+    const Id d{H5Dcreate2(file,
+                          name.c_str(),
+                          memory_type<T>(),
+                          fspace,
+                          lcpl,
+                          H5P_DEFAULT,
+                          H5P_DEFAULT),
+               H5Dclose};
+    check(d, "cannot create dataset '" + name + "'");
+    if (d < 0 || total == 0)
+      return;
+    const Id dxpl{H5Pcreate(H5P_DATASET_XFER), H5Pclose};
+    H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE);
+    std::vector<T> buffer(std::min(block, mine) * width);
+    for (std::uint64_t r = 0; r < rounds; ++r)
+      {
+        const std::uint64_t first = std::min(r * block, mine);
+        const std::uint64_t n     = std::min(block, mine - first);
+        const hsize_t start[2] = {offset + first, 0}, count[2] = {n, width};
+        const hsize_t one[2] = {1, width};
+        const Id      mspace{H5Screate_simple(2, n > 0 ? count : one, nullptr),
+                        H5Sclose};
+        if (n > 0)
+          {
+            fill(first, n, buffer.data());
+            H5Sselect_hyperslab(
+              fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
+          }
+        else
+          {
+            // this rank is done: it takes part in the collective with nothing
+            H5Sselect_none(fspace);
+            H5Sselect_none(mspace);
+          }
+        const T dummy{};
+        check(H5Dwrite(d,
+                       memory_type<T>(),
+                       mspace,
+                       fspace,
+                       dxpl,
+                       n > 0 ? static_cast<const void *>(buffer.data()) :
+                               &dummy),
+              "writing dataset '" + name + "' failed");
+      }
+  }
+
+  void
+  Hdf5File::write_rows_in_blocks(
+    const std::string                                                 &name,
+    const std::uint64_t                                                n_rows,
+    const unsigned int                                                 width,
+    const std::function<void(std::uint64_t, std::uint64_t, double *)> &fill,
+    const std::uint64_t block_rows)
+  {
+    write_blocks(name, n_rows, width, fill, block_rows);
+  }
+
+  void
+  Hdf5File::write_rows_in_blocks(
+    const std::string  &name,
+    const std::uint64_t n_rows,
+    const unsigned int  width,
+    const std::function<void(std::uint64_t, std::uint64_t, std::uint64_t *)>
+                       &fill,
+    const std::uint64_t block_rows)
+  {
+    write_blocks(name, n_rows, width, fill, block_rows);
+  }
+
   void
   Hdf5File::write_rows(const std::string         &name,
                        const std::vector<double> &rows,

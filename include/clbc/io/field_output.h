@@ -1,11 +1,14 @@
 // The volume fields of a run for ParaView, in the formats of 'Output/Format':
-// VTU pieces (one per rank), a PVTU record per output step and solution.pvd
-// (VtuSeries), and/or one HDF5 file per step for all ranks with the static
-// mesh once and solution.xdmf (XdmfSeries). Displacement is one 3-component
-// array (Warp By Vector works).
+// VTU pieces (one per rank, deal.II DataOut patches: each cell its own
+// vertices), a PVTU record per output step and solution.pvd (VtuSeries),
+// and/or one HDF5 file per step for all ranks with the static mesh once and
+// solution.xdmf (XdmfSeries), each vertex once, straight from the lattice's
+// arrays (NodeFieldOutput). Displacement is one 3-component array (Warp By
+// Vector works).
 #ifndef clbc_io_field_output_h
 #define clbc_io_field_output_h
 
+#include <clbc/io/node_field_output.h>
 #include <clbc/io/output_series.h>
 #include <clbc/lattice/lattice.h>
 
@@ -60,6 +63,14 @@ namespace clbc::io
     void
     restore(const OutputRecords &records, bool same_partition);
 
+    /// Rows per collective HDF5 write (NodeFieldOutput); small in tests.
+    void
+    set_block_rows(const std::uint64_t rows)
+    {
+      block_rows = rows;
+      nodes.reset();
+    }
+
   private:
     template <class VectorType>
     void
@@ -69,10 +80,22 @@ namespace clbc::io
                unsigned int            step,
                double                  time);
 
+    template <class VectorType>
+    void
+    write_xdmf_step(const lattice::Lattice &lattice,
+                    const VectorType       &u_ghosted,
+                    const VectorType       *v_ghosted,
+                    unsigned int            step,
+                    double                  time);
+
     MPI_Comm     comm;
     OutputSeries series;
-    std::string  mesh_file;             // written at the first step
-    bool         numbered_mesh = false; // solution_mesh_<step>
+    // the HDF5 node numbering, made at the first step of a lattice
+    std::unique_ptr<NodeFieldOutput> nodes;
+    const lattice::Lattice          *nodes_lattice = nullptr;
+    std::uint64_t                    block_rows    = 1 << 15;
+    std::string                      mesh_file; // written at the first step
+    bool numbered_mesh = false;                 // solution_mesh_<step>
   };
 } // namespace clbc::io
 

@@ -13,6 +13,7 @@
 #define clbc_io_hdf5_file_h
 
 #include <cstdint>
+#include <functional>
 #include <mpi.h>
 #include <string>
 #include <vector>
@@ -86,6 +87,26 @@ namespace clbc::io
     write_rows(const std::string                &name,
                const std::vector<std::uint32_t> &rows,
                unsigned int                      width);
+    /// The same as write_rows, but this rank's `n_rows` rows come from
+    /// `fill(first, n, out)`, which puts its rows first..first + n - 1
+    /// (row-major, n x width) into `out`, in blocks of at most `block_rows`
+    /// rows: the extra memory is one block, whatever the table's size. Every
+    /// rank makes as many collective writes as the rank with most blocks.
+    void
+    write_rows_in_blocks(
+      const std::string                                                 &name,
+      std::uint64_t                                                      n_rows,
+      unsigned int                                                       width,
+      const std::function<void(std::uint64_t, std::uint64_t, double *)> &fill,
+      std::uint64_t block_rows);
+    void
+    write_rows_in_blocks(
+      const std::string &name,
+      std::uint64_t      n_rows,
+      unsigned int       width,
+      const std::function<void(std::uint64_t, std::uint64_t, std::uint64_t *)>
+                   &fill,
+      std::uint64_t block_rows);
     /// The same table on every rank, written once.
     void
     write_table(const std::string         &name,
@@ -123,6 +144,14 @@ namespace clbc::io
                       const std::vector<T> &rows,
                       unsigned int          width,
                       bool                  replicated);
+    template <typename T>
+    void
+    write_blocks(
+      const std::string                                            &name,
+      std::uint64_t                                                 n_rows,
+      unsigned int                                                  width,
+      const std::function<void(std::uint64_t, std::uint64_t, T *)> &fill,
+      std::uint64_t                                                 block_rows);
     template <typename T>
     void
     read_block(const std::string &name,

@@ -74,6 +74,9 @@ clbc_add_mpi_gtest(loads.traction_layers clbc_load_tests 300 loads/test_traction
 clbc_add_mpi_gtest(loads.evaluation clbc_load_evaluation_tests 120 loads/test_load_evaluation.cc)
 # nothing non-finite written where a value is defined (CSV, summary.json)
 clbc_add_mpi_gtest(io.finite_output clbc_io_tests 60 io/test_finite_output.cc)
+# the HDF5 + XDMF field output, each vertex once, read back (1 and 2 ranks)
+clbc_add_mpi_gtest(io.node_field_output clbc_node_field_output_tests 60
+  io/test_node_field_output.cc)
 # the CSV series appended to the file they wrote, written whole at a restart
 clbc_add_mpi_gtest(io.csv_series clbc_csv_tests 60 io/test_csv_series.cc)
 

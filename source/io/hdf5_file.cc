@@ -338,14 +338,13 @@ namespace clbc::io
     const Id      fspace{H5Screate_simple(2, dims, nullptr), H5Sclose};
     const Id      lcpl{H5Pcreate(H5P_LINK_CREATE), H5Pclose};
     H5Pset_create_intermediate_group(lcpl, 1);
-    const Id d{H5Dcreate2(file,
-                          name.c_str(),
-                          memory_type<T>(),
-                          fspace,
-                          lcpl,
-                          H5P_DEFAULT,
-                          H5P_DEFAULT),
-               H5Dclose};
+    // no modification times in the file: the same data, the same bytes
+    const Id dcpl{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
+    H5Pset_obj_track_times(dcpl, 0);
+    const Id d{
+      H5Dcreate2(
+        file, name.c_str(), memory_type<T>(), fspace, lcpl, dcpl, H5P_DEFAULT),
+      H5Dclose};
     check(d, "cannot create dataset '" + name + "'");
     if (d < 0 || total == 0)
       return;
@@ -525,13 +524,14 @@ namespace clbc::io
   }
 
   std::vector<std::uint64_t>
-  Hdf5File::read_uint64_table(const std::string &name)
+  Hdf5File::read_uint64_table(const std::string &name, const unsigned int width)
   {
     const auto [rows, w] = shape(name);
     std::vector<std::uint64_t> out;
-    if (w != 1 && !skip())
-      fail("dataset '" + name + "' is not one column");
-    read_block(name, 0, rows, 1, out);
+    if (w != width && !skip())
+      fail("dataset '" + name + "' has " + std::to_string(w) +
+           " columns, expected " + std::to_string(width));
+    read_block(name, 0, rows, width, out);
     return out;
   }
 

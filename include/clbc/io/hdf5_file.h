@@ -121,7 +121,7 @@ namespace clbc::io
     std::vector<double>
     read_table(const std::string &name, unsigned int width);
     std::vector<std::uint64_t>
-    read_uint64_table(const std::string &name);
+    read_uint64_table(const std::string &name, unsigned int width = 1);
 
     /// Joins tables on a key: `key_table` holds one uint64 key per row,
     /// `tables` (all with as many rows) the values. For each of `wanted`

@@ -112,9 +112,10 @@ namespace clbc::io
 
   CrackSurfaceOutput::CrackSurfaceOutput(const OutputParameters &prm,
                                          MPI_Comm                comm,
+                                         const std::uint64_t     n_cells,
                                          const bool              background)
     : comm(comm)
-    , series(prm, "crack_surface", comm, background)
+    , series(prm, "crack_surface", comm, background, n_cells)
   {}
 
   void

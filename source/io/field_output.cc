@@ -52,9 +52,10 @@ namespace clbc::io
 
   FieldOutput::FieldOutput(const OutputParameters &prm,
                            MPI_Comm                comm,
+                           const std::uint64_t     n_cells,
                            const bool              background)
     : comm(comm)
-    , series(prm, "solution", comm, background)
+    , series(prm, "solution", comm, background, n_cells)
   {}
 
   void

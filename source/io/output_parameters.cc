@@ -30,16 +30,21 @@ namespace clbc::io
       "HDF5 files and XDMF series instead; false: no field output at all.");
     prm.declare_entry(
       "Format",
-      "vtu",
-      Selection("vtu|hdf5|vtu and hdf5"),
+      "auto",
+      Selection("auto|vtu|hdf5|vtu and hdf5"),
       "File format of the field output (when 'Write VTU' is true). 'vtu': "
       "vtu/<name>_<step>.<rank>.vtu pieces, a .pvtu record per step, "
-      "solution.pvd and crack_surface.pvd. 'hdf5': one HDF5 file per step "
+      "solution.pvd and crack_surface.pvd (deal.II's patches: each cell its "
+      "own 4 points; about 1.9 KB of memory per cell while writing and 30 us "
+      "per cell and rank per output step). 'hdf5': one HDF5 file per step "
       "for all ranks (hdf5/solution_<step>.h5, written collectively; the "
-      "static mesh once in hdf5/solution_mesh.h5) and the crack surface "
-      "(hdf5/crack_surface_<step>.h5), listed with their times in "
-      "solution.xdmf and crack_surface.xdmf (XDMF 2: ParaView's 'Xdmf "
-      "Reader'), in double precision. 'vtu and hdf5': both.");
+      "static mesh once in hdf5/solution_mesh.h5, each mesh vertex once; "
+      "displacement and velocity as node fields, the others as cell fields) "
+      "and the crack surface (hdf5/crack_surface_<step>.h5), listed with "
+      "their times in solution.xdmf and crack_surface.xdmf (XDMF 2: "
+      "ParaView's 'Xdmf Reader'), in double precision. 'vtu and hdf5': both. "
+      "'auto': vtu for meshes of up to 200000 cells (the whole mesh), hdf5 "
+      "above (doc/performance.md, section (h)).");
     prm.declare_entry(
       "Write in background",
       "false",
@@ -107,8 +112,9 @@ namespace clbc::io
              "must name a directory (use '.' for the working directory)");
     write_vtu                = prm.get_bool("Write VTU");
     const std::string format = prm.get("Format");
-    format_vtu               = format != "hdf5";
-    format_hdf5              = format != "vtu";
+    format_auto              = format == "auto";
+    format_vtu               = format == "vtu" || format == "vtu and hdf5";
+    format_hdf5              = format == "hdf5" || format == "vtu and hdf5";
     write_in_background      = prm.get_bool("Write in background");
     vtu_interval             = prm.get_integer("VTU interval");
     output_time_interval     = prm.get_double("Output time interval");

@@ -5,11 +5,12 @@ namespace clbc::io
   OutputSeries::OutputSeries(const OutputParameters &prm,
                              const std::string      &name,
                              MPI_Comm                comm,
-                             const bool              background)
+                             const bool              background,
+                             const std::uint64_t     n_cells)
   {
-    if (prm.format_vtu)
+    if (prm.vtu_for(n_cells))
       vtu = std::make_unique<VtuSeries>(prm.directory, name, comm, background);
-    if (prm.format_hdf5)
+    if (prm.hdf5_for(n_cells))
       xdmf = std::make_unique<XdmfSeries>(prm.directory, name, comm);
   }
 

@@ -27,10 +27,16 @@ namespace clbc::problems
   {
     if (prm.write_vtu)
       {
-        const bool background = prm.write_in_background;
-        vtu = std::make_unique<io::FieldOutput>(prm, comm, background);
-        crack_vtu =
-          std::make_unique<io::CrackSurfaceOutput>(prm, comm, background);
+        const bool          background = prm.write_in_background;
+        const std::uint64_t n_cells    = lattice.layout()
+                                        .dof_handler()
+                                        .get_triangulation()
+                                        .n_global_active_cells();
+        vtu = std::make_unique<io::FieldOutput>(prm, comm, n_cells, background);
+        crack_vtu = std::make_unique<io::CrackSurfaceOutput>(prm,
+                                                             comm,
+                                                             n_cells,
+                                                             background);
       }
   }
 
@@ -51,7 +57,7 @@ namespace clbc::problems
     wrote_now = false;
     if (!s.output)
       return "";
-    const auto t0 = Clock::now();
+    const auto  t0     = Clock::now();
     const auto &solver = s.solver;
     last_step          = solver.step_number();
     if (vtu)
@@ -83,7 +89,8 @@ namespace clbc::problems
   }
 
   void
-  FieldOutputObserver::restore(const CheckpointData &d, const bool same_partition)
+  FieldOutputObserver::restore(const CheckpointData &d,
+                               const bool            same_partition)
   {
     n_outputs        = d.run.n_outputs;
     last_step        = d.run.last_output_step;

@@ -259,6 +259,14 @@ CASES = {
     "regression_file_not_writable": ({"regression.txt/": None},
                                      GOOD + "subsection Output\n  set Regression file = regression.txt\nend\n", [],
                                      ["regression.txt", "cannot write"]),
+    # the HDF5 field output: the directory, or its hdf5/, cannot be made
+    "hdf5_output_directory_not_creatable": ({"blocker": "a file, not a directory"},
+                                            GOOD.replace("Directory = out", "Directory = blocker/out")
+                                            + "subsection Output\n  set Format = hdf5\nend\n", [],
+                                            ["Output/Directory", "blocker/out"]),
+    "hdf5_subdirectory_not_creatable": ({"out/hdf5": "a file, not a directory"},
+                                        GOOD + "subsection Output\n  set Format = hdf5\nend\n", [],
+                                        ["Output/Directory", "out/hdf5", "cannot create the directory"]),
     "hdf5_file_not_writable": ({"out/hdf5/solution_mesh.h5/": None},
                                GOOD + "subsection Output\n  set Write VTU = true\n  set Format = hdf5\nend\n", [],
                                ["hdf5/solution_mesh.h5", "cannot write"]),
@@ -427,7 +435,7 @@ def main():
     if "MPI_ABORT" in stderr:
         print("FAIL a rank called MPI_Abort instead of ending cleanly")
         ok = False
-    left = [f for f in glob.glob(os.path.join(a.work, "**", "*"), recursive=True) if ".tmp." in f or ".part." in f]
+    left = [f for f in glob.glob(os.path.join(a.work, "**", "*"), recursive=True) if ".tmp." in f or f.endswith(".tmp") or ".part." in f]
     if left:
         print("FAIL half-written files left:", left)
         ok = False

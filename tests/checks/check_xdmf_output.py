@@ -13,10 +13,14 @@ in both formats ('vtu and hdf5'), the VTU pieces on the background thread
     python modules are importable (python3-paraview: vtkIOXdmf2, not in
     python3-vtk9), ParaView's own XDMF reader on the same files.
 Checks, per step: the output times (k dt, to 1e-12), the number of points
-(4 per cell: each cell keeps its own vertices) and cells, the cell
-connectivity (the same points per cell), and every field, against the VTU
-values: deal.II writes VTU in float32 and HDF5 in float64, so they must
-agree to float32 rounding, |x32 - x64| <= 2^-24 |x64|. A VTU piece written
+(each mesh vertex once in the HDF5 output, 17 x 5 x 5; the VTU's DataOut
+patches hold 4 per cell) and cells, the cell connectivity (each VTU cell's
+points are those of one XDMF cell: cells and points are paired by their
+coordinates, since the orders differ), and every field against the VTU
+values at the paired points and cells (the cell fields, which the VTU
+holds at each of a cell's points, are cell-centred in the XDMF): deal.II
+writes VTU in float32 and the HDF5 output is float64, so they must agree to
+float32 rounding, |x32 - x64| <= 2^-24 |x64|. A VTU piece written
 on the background thread from data other than the step's (a later state)
 differs by far more. The static mesh is in one file (solution_mesh.h5),
 named by every step. The crack surface: the same facets (triangles and
@@ -51,6 +55,9 @@ args = arguments()
 L, v1, t1, dt = 0.04, 0.5, 2e-6, 1.2345678e-7
 n_steps, every = 190, 50
 n_cells = 16 * 4 * 4 * 5
+n_vertices = 17 * 5 * 5
+CELL_FIELDS = ("energy_density", "max_bond_stretch", "broken_bonds", "overstretched_bonds", "damage",
+               "material_id", "mpi_rank")
 out_steps = list(range(0, n_steps, every)) + [n_steps]
 base = [
     "Problem/Type=dynamic fracture",
@@ -213,6 +220,44 @@ def compare(label, ref, got, per_cell_vtu_fields=()):
     check(not extra, f"{label}: no fields beyond the VTU's ({sorted(extra)})")
 
 
+def compare_solution(label, ref, got):
+    """ref: the VTU grid (float32, each cell its own points); got: the XDMF
+    grid (float64, each vertex once). Points are paired by their float32
+    coordinates, cells by their points."""
+    ok = len(ref["cells"]) == len(got["cells"]) and ref["types"] == got["types"]
+    check(ok, f"{label}: {len(got['cells'])} cells of the VTU's types ({len(ref['cells'])} in the VTU)")
+    if not ok:
+        return
+    index = {tuple(p): k for k, p in enumerate(got["points"].astype(np.float32))}
+    check(len(index) == len(got["points"]), f"{label}: {len(got['points'])} distinct points")
+    to_got = np.array([index.get(tuple(p), -1) for p in ref["points"].astype(np.float32)])
+    check(np.all(to_got >= 0), f"{label}: every VTU point is an XDMF point (to float32)")
+    if np.any(to_got < 0):
+        return
+    check(set(to_got) == set(range(len(got["points"]))), f"{label}: every XDMF point is a VTU point")
+    cell_of = {frozenset(int(i) for i in c): k for k, c in enumerate(got["cells"])}
+    paired = [cell_of.get(frozenset(int(i) for i in to_got[c]), -1) for c in ref["cells"]]
+    check(all(k >= 0 for k in paired) and len(set(paired)) == len(paired),
+          f"{label}: every VTU cell's points are those of one XDMF cell")
+    if any(k < 0 for k in paired):
+        return
+    for name, v in ref["point"].items():
+        if name in CELL_FIELDS:
+            first = np.array([v[c[0]] for c in ref["cells"]])
+            check(all(np.all(v[c] == v[c[0]]) for c in ref["cells"]), f"{label}: VTU {name} constant per cell")
+            ok = name in got["cell"] and close32(got["cell"][name].ravel()[paired], first)
+            check(ok, f"{label}: cell field {name} equals the VTU's (to float32)")
+            continue
+        ok = name in got["point"]
+        if ok:
+            w = got["point"][name]
+            w = w.reshape(len(w), -1)[to_got]
+            ok = close32(w, v.reshape(len(v), -1))
+        check(ok, f"{label}: field {name} equals the VTU's at every point (to float32)")
+    extra = set(got["point"]) - set(ref["point"]) | set(got["cell"]) - set(ref["point"])
+    check(not extra, f"{label}: no fields beyond the VTU's ({sorted(extra)})")
+
+
 def polygon_area(p):
     return 0.5 * np.linalg.norm(sum(np.cross(p[k], p[(k + 1) % len(p)]) for k in range(len(p))))
 
@@ -235,11 +280,11 @@ def run_case(name, ranks):
           f"{name}: solution.pvd lists the same {len(vtu)} steps")
     check(mesh_files == {"hdf5/solution_mesh.h5"}, f"{name}: every step names the one mesh file {sorted(mesh_files)}")
     for (t, ref), (_, got) in zip(vtu, xdmf):
-        check(len(got["cells"]) == n_cells and len(got["points"]) == 4 * n_cells,
-              f"{name} t = {t:.3e}: {n_cells} cells and {4 * n_cells} points (each cell its own)")
-        compare(f"{name} solution t = {t:.3e} (h5py)", grid_arrays(ref), got)
-    if "mpi_rank" in xdmf[-1][1]["point"]:
-        r = set(xdmf[-1][1]["point"]["mpi_rank"].astype(int).ravel())
+        check(len(got["cells"]) == n_cells and len(got["points"]) == n_vertices,
+              f"{name} t = {t:.3e}: {n_cells} cells and {n_vertices} points (each vertex once)")
+        compare_solution(f"{name} solution t = {t:.3e} (h5py)", grid_arrays(ref), got)
+    if "mpi_rank" in xdmf[-1][1]["cell"]:
+        r = set(xdmf[-1][1]["cell"]["mpi_rank"].astype(int).ravel())
         check(r == set(range(ranks)), f"{name}: cells of ranks {sorted(r)}")
     for reader in READERS:
         pv = read_paraview(d, "solution", reader)
@@ -247,7 +292,7 @@ def run_case(name, ranks):
         check(len(pv) == len(vtu) and np.allclose([t for t, _ in pv], t_x, rtol=1e-12, atol=0),
               f"{name}: {label} sees {len(pv)} time steps at the same times")
         for (t, ref), (_, got) in zip(vtu, pv):
-            compare(f"{name} solution t = {t:.3e} ({label})", grid_arrays(ref), got)
+            compare_solution(f"{name} solution t = {t:.3e} ({label})", grid_arrays(ref), got)
 
     crack_vtu = read_pvd(d, "crack_surface")
     crack_xdmf, _ = read_xdmf(d, "crack_surface")

@@ -34,6 +34,8 @@ namespace
   const MPI_Comm     comm = MPI_COMM_WORLD;
   const unsigned int nx = 3, ny = 2, nz = 2;
   const Point<3>     upper(0.03, 0.02, 0.01);
+  const std::size_t  n_vertices = (nx + 1) * (ny + 1) * (nz + 1);
+  const std::size_t  n_cells    = 5 * nx * ny * nz;
 
   // the fields set at a node: exact in double, different per component
   std::array<double, 3>
@@ -111,14 +113,12 @@ TEST(NodeFieldOutput, EachVertexOnceWithItsValues)
   v.update_ghost_values();
 
   {
-    io::FieldOutput out(box.prm.output, comm);
+    io::FieldOutput out(box.prm.output, comm, n_cells);
     out.set_block_rows(7);
     out.write(*box.sim->lattice, u, v, 0, 0.);
     out.write(*box.sim->lattice, u, v, 3, 1.25e-7);
   }
 
-  const std::size_t n_vertices = (nx + 1) * (ny + 1) * (nz + 1);
-  const std::size_t n_cells    = 5 * nx * ny * nz;
   if (test_files::is_root(comm))
     {
       io::Hdf5File mesh(d + "/hdf5/solution_mesh.h5",

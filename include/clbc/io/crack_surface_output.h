@@ -27,9 +27,11 @@ namespace clbc::io
   public:
     /// Files go to prm.directory (vtu/, hdf5/, crack_surface.pvd,
     /// crack_surface.xdmf). With `background`, the VTU pieces are written
-    /// on a second thread (see VtuSeries): call finish() at the end.
+    /// on a second thread (see VtuSeries): call finish() at the end. The
+    /// formats: prm's for a mesh of `n_cells` cells (all ranks').
     CrackSurfaceOutput(const OutputParameters &prm,
                        MPI_Comm                comm,
+                       std::uint64_t           n_cells,
                        bool                    background = false);
 
     /// Writes the local facets of step `step` at time `time` (collective).

@@ -23,10 +23,12 @@ namespace clbc::io
   {
   public:
     /// Files go to prm.directory (vtu/, hdf5/, solution.pvd,
-    /// solution.xdmf). With `background`, each rank's VTU pieces are
-    /// written on a second thread (see VtuSeries): call finish() at the end.
+    /// solution.xdmf), in the formats prm gives a mesh of `n_cells` cells
+    /// (all ranks'). With `background`, each rank's VTU pieces are written
+    /// on a second thread (see VtuSeries): call finish() at the end.
     FieldOutput(const OutputParameters &prm,
                 MPI_Comm                comm,
+                std::uint64_t           n_cells,
                 bool                    background = false);
 
     /// Writes step `step` at pseudo-time `time` (load value or time): the

@@ -5,6 +5,7 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/point.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@ namespace clbc::io
   {
     std::string  directory;
     bool         write_vtu;            // field output on (in `format`)
+    bool         format_auto;          // 'Format' = auto: by mesh size
     bool         format_vtu;           // 'Format': VTU pieces + .pvd
     bool         format_hdf5;          // 'Format': HDF5 + .xdmf
     bool         write_in_background;  // dynamic runs' VTU pieces
@@ -24,6 +26,23 @@ namespace clbc::io
     std::vector<dealii::Point<3>> probe_points; // m
     std::string                   regression_file;
     unsigned int                  verbosity;
+
+    /// 'Format = auto' writes VTU up to this many cells (the whole mesh's),
+    /// HDF5 above (doc/performance.md, section (h)).
+    static constexpr std::uint64_t auto_hdf5_cells = 200000;
+
+    /// Whether a mesh of `n_cells` cells (all ranks') gets VTU, HDF5
+    /// field output ('Format', with auto resolved).
+    bool
+    vtu_for(const std::uint64_t n_cells) const
+    {
+      return format_auto ? n_cells <= auto_hdf5_cells : format_vtu;
+    }
+    bool
+    hdf5_for(const std::uint64_t n_cells) const
+    {
+      return format_auto ? n_cells > auto_hdf5_cells : format_hdf5;
+    }
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);

@@ -26,12 +26,14 @@ namespace clbc::io
 
   struct OutputSeries
   {
-    /// The series `name` in prm.directory, of the formats prm asks for;
-    /// `background`: VTU pieces on a second thread (see VtuSeries).
+    /// The series `name` in prm.directory, of the formats prm asks for on
+    /// a mesh of `n_cells` cells (all ranks'); `background`: VTU pieces on a
+    /// second thread (see VtuSeries).
     OutputSeries(const OutputParameters &prm,
                  const std::string      &name,
                  MPI_Comm                comm,
-                 bool                    background);
+                 bool                    background,
+                 std::uint64_t           n_cells);
 
     /// Completes the background writing (collective).
     void

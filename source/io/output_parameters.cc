@@ -44,7 +44,7 @@ namespace clbc::io
       "their times in solution.xdmf and crack_surface.xdmf (XDMF 2: "
       "ParaView's 'Xdmf Reader'), in double precision. 'vtu and hdf5': both. "
       "'auto': vtu for meshes of up to 200000 cells (the whole mesh), hdf5 "
-      "above (doc/performance.md, section (h)).");
+      "above (doc/performance.md, section (i)).");
     prm.declare_entry(
       "Write in background",
       "false",

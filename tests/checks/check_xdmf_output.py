@@ -27,7 +27,8 @@ named by every step. The crack surface: the same facets (triangles and
 quadrilaterals, in the same order), their points, time_appeared, damage and
 area; the facet areas recomputed from the points sum to summary.json's
 final_crack_area (1e-12: double precision throughout).
-'vtu' alone (the default) writes no HDF5 and 'hdf5' alone no VTU.
+'vtu' alone ('auto', the default, on this small mesh) writes no HDF5 and
+'hdf5' alone no VTU.
 No temporary file is left anywhere."""
 import os
 import xml.etree.ElementTree as ET
@@ -332,7 +333,7 @@ short = base[:-1] + [f"Time/End time={10 * dt}", "Output/VTU interval=5"]
 run(args, None, short, "vtu_only")
 d = os.path.join(args.work, "vtu_only")
 check(os.path.exists(os.path.join(d, "solution.pvd")) and not os.path.exists(os.path.join(d, "hdf5"))
-      and not os.path.exists(os.path.join(d, "solution.xdmf")), "Format = vtu (default): VTU only, no hdf5/")
+      and not os.path.exists(os.path.join(d, "solution.xdmf")), "Format = auto (default) on 1280 cells: VTU only, no hdf5/")
 run(args, None, short + ["Output/Format=hdf5"], "hdf5_only", ranks=2)
 d = os.path.join(args.work, "hdf5_only")
 steps, _ = read_xdmf(d, "solution")

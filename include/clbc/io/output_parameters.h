@@ -28,7 +28,7 @@ namespace clbc::io
     unsigned int                  verbosity;
 
     /// 'Format = auto' writes VTU up to this many cells (the whole mesh's),
-    /// HDF5 above (doc/performance.md, section (h)).
+    /// HDF5 above (doc/performance.md, section (i)).
     static constexpr std::uint64_t auto_hdf5_cells = 200000;
 
     /// Whether a mesh of `n_cells` cells (all ranks') gets VTU, HDF5

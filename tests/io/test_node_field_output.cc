@@ -239,7 +239,10 @@ TEST(NodeFieldOutput, EachVertexOnceWithItsValues)
                 std::string::npos);
       EXPECT_NE(xdmf.find("hdf5/solution_00003.h5:/velocity"),
                 std::string::npos);
-      EXPECT_NE(xdmf.find("<Time Value=\"1.25e-07\"/>"), std::string::npos);
+      // the times to the last bit: close outputs stay apart
+      const auto t = xdmf.rfind("<Time Value=\"");
+      ASSERT_NE(t, std::string::npos);
+      EXPECT_EQ(std::stod(xdmf.substr(t + 13)), 1.25e-7);
       for (const auto &e : std::filesystem::recursive_directory_iterator(d))
         EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos)
           << e.path();

@@ -8,16 +8,19 @@ and whether the ranges agree (to float32: the VTU is written in float32).
 while tearing down: judge by the lines printed, the last 'PASS' or 'FAIL'."""
 import os
 import sys
+import xml.etree.ElementTree as ET
 
 from paraview.simple import OpenDataFile, XDMFReader, UpdatePipeline
 from paraview import servermanager
 
 directory = sys.argv[1]
 xdmf = XDMFReader(FileNames=[os.path.join(directory, "solution.xdmf")])
-pvd = OpenDataFile(os.path.join(directory, "solution.pvd"))
+# the .pvd's records one by one: its times have 7 digits, and a reader
+# asked for the XDMF's exact time may snap to a neighbouring record
+records = [d.get("file") for d in ET.parse(os.path.join(directory, "solution.pvd")).getroot().iter("DataSet")]
 times = [float(t) for t in xdmf.TimestepValues]
-print(f"solution.xdmf: {len(times)} time steps")
-ok = True
+print(f"solution.xdmf: {len(times)} time steps, solution.pvd {len(records)} records")
+ok = len(times) == len(records)
 
 
 def ranges(source, t):
@@ -33,9 +36,9 @@ def ranges(source, t):
     return data.GetNumberOfPoints(), data.GetNumberOfCells(), out
 
 
-for t in times:
+for t, record in zip(times, records):
     nx, cx, fx = ranges(xdmf, t)
-    nv, cv, fv = ranges(pvd, t)
+    nv, cv, fv = ranges(OpenDataFile(os.path.join(directory, record)), 0.)
     print(f"t = {t:.6e}: XDMF {nx} points, {cx} cells; VTU {nv} points, {cv} cells")
     ok &= cx == cv
     for name, (kind, r) in sorted(fx.items()):

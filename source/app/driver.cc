@@ -98,11 +98,11 @@ namespace clbc::app
   int
   run(int argc, char **argv)
   {
-    const MPI_Comm       comm = MPI_COMM_WORLD;
-    const bool           root = Utilities::MPI::this_mpi_process(comm) == 0;
-    const auto           t0   = std::chrono::steady_clock::now();
-    CommandLine          cl;
-    ParameterHandler     handler;
+    const MPI_Comm   comm = MPI_COMM_WORLD;
+    const bool       root = Utilities::MPI::this_mpi_process(comm) == 0;
+    const auto       t0   = std::chrono::steady_clock::now();
+    CommandLine      cl;
+    ParameterHandler handler;
     problems::Parameters prm;
     problems::Parameters::declare_parameters(handler);
     // A file size limit (ulimit -f) makes writes fail with EFBIG, reported
@@ -210,24 +210,25 @@ namespace clbc::app
     ConditionalOStream log(std::cout, root && prm.output.verbosity > 0);
     const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
     io::Json           summary;
-    summary["program"]      = "clbc";
-    summary["version"]      = CLBC_VERSION;
+    summary["program"] = "clbc";
+    summary["version"] = CLBC_VERSION;
     summary["git_revision"] = CLBC_GIT_REVISION;
-    summary["started"]      = now_utc();
-    summary["input_file"]   = cl.input_file.empty() ?
-                                std::string("(built-in defaults)") :
-                                std::filesystem::absolute(cl.input_file).string();
-    summary["overrides"]    = cl.overrides;
-    summary["problem"]      = prm.problem.type;
-    summary["n_ranks"]      = Utilities::MPI::n_mpi_processes(comm);
+    summary["started"] = now_utc();
+    summary["input_file"] =
+      cl.input_file.empty() ?
+        std::string("(built-in defaults)") :
+        std::filesystem::absolute(cl.input_file).string();
+    summary["overrides"] = cl.overrides;
+    summary["problem"] = prm.problem.type;
+    summary["n_ranks"] = Utilities::MPI::n_mpi_processes(comm);
     // The summary's collective part (the memory sum) runs on every rank; the
     // write runs on rank 0 through on_root, so a failed write ends every rank
     // alike and no rank is left alone in a collective.
     auto write_summary = [&](const std::string &status) {
-      summary["status"] = status;
-      summary["wall_time_s"] =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
-          .count();
+      summary["status"]      = status;
+      summary["wall_time_s"] = std::chrono::duration<double>(
+                                 std::chrono::steady_clock::now() - t0)
+                                 .count();
       Utilities::System::MemoryStats mem;
       Utilities::System::get_memory_stats(mem);
       summary["peak_memory_MiB_all_ranks"] =
@@ -289,29 +290,26 @@ namespace clbc::app
                                         cl.input_file)
             << std::endl;
 
-        problems::Simulation sim(prm, comm, log);
+        problems::Simulation      sim(prm, comm, log);
         test_hook_fail_on_rank(comm);
         problems::RegressionLines regression;
         sim.describe(summary);
-        io::Json &results =
-          summary; // key results at the top level, for scripts
-        bool        ok = true;
+        io::Json   &results = summary; // key results at the top level, for scripts
+        bool        ok      = true;
         std::string why_incomplete;
         if (prm.problem.type == "calibration check")
           problems::run_calibration_check(sim, results, regression);
         else if (prm.problem.type == "stress strain")
           {
             ok = problems::run_stress_strain(sim, results, regression);
-            why_incomplete =
-              "the stress-strain curve did not pass its peak (see " +
-              prm.output.directory + "/stress_strain.csv)";
+            why_incomplete = "the stress-strain curve did not pass its peak (see " +
+                             prm.output.directory + "/stress_strain.csv)";
           }
         else
           {
             ok =
               problems::run_dynamic_fracture(sim, results, regression, restart);
-            why_incomplete =
-              results.value("stop_reason", std::string("stopped early"));
+            why_incomplete = results.value("stop_reason", std::string("stopped early"));
           }
         if (!prm.output.regression_file.empty())
           io::on_root(comm, [&]() {

@@ -78,8 +78,8 @@ namespace clbc::problems
     bool
     check_box_specimen(const Simulation &sim)
     {
-      const auto  &info       = sim.mesh_info;
-      const auto  &bc         = sim.prm.boundary_conditions;
+      const auto  &info   = sim.mesh_info;
+      const auto  &bc     = sim.prm.boundary_conditions;
       const double box_volume = (info.upper[0] - info.lower[0]) *
                                 (info.upper[1] - info.lower[1]) *
                                 (info.upper[2] - info.lower[2]);
@@ -94,8 +94,8 @@ namespace clbc::problems
                "lateral faces from the bounding box)";
           throw Agreed<std::invalid_argument>(m.str());
         }
-      const unsigned int k         = bc.loaded_component;
-      const double       tol       = 1e-8 * info.lower.distance(info.upper);
+      const unsigned int k   = bc.loaded_component;
+      const double       tol = 1e-8 * info.lower.distance(info.upper);
       unsigned int       off_plane = 0, on_upper = 0, on_lower = 0;
       for (const auto &cell : sim.layout->dof_handler().active_cell_iterators())
         if (cell->is_locally_owned())
@@ -160,18 +160,18 @@ namespace clbc::problems
                 const solvers::PathStatistics &s,
                 const solvers::StaticSolver   &solver)
     {
-      results["load_steps"]                   = s.steps;
-      results["cutbacks"]                     = s.cutbacks;
-      results["newton_iterations"]            = s.newton_iterations;
-      results["linear_iterations"]            = s.linear_iterations;
+      results["load_steps"] = s.steps;
+      results["cutbacks"] = s.cutbacks;
+      results["newton_iterations"] = s.newton_iterations;
+      results["linear_iterations"] = s.linear_iterations;
       results["last_newton_residual_history"] = solver.residual_history();
-      const auto &t                           = solver.timings();
-      io::Json   &times                       = results["timings_rank0"];
-      times["assembly_s"]                     = t.assembly;
-      times["assemblies"]                     = t.n_assemblies;
-      times["linear_solve_s"]                 = t.linear;
-      times["residual_s"]                     = t.residual;
-      times["residual_evaluations"]           = t.n_residuals;
+      const auto &t     = solver.timings();
+      io::Json   &times = results["timings_rank0"];
+      times["assembly_s"] = t.assembly;
+      times["assemblies"] = t.n_assemblies;
+      times["linear_solve_s"] = t.linear;
+      times["residual_s"] = t.residual;
+      times["residual_evaluations"] = t.n_residuals;
     }
   } // namespace
 
@@ -200,9 +200,9 @@ namespace clbc::problems
         "(Solver/Max Newton iterations, Solver/Linear solver)");
 
     const double length = specimen.length, area = specimen.area;
-    const double strain               = bc.prescribed_displacement / length;
-    const double force                = solver.reaction(u);
-    const double E                    = force / area / strain;
+    const double strain = bc.prescribed_displacement / length;
+    const double force  = solver.reaction(u);
+    const double E      = force / area / strain;
     results["apparent_young_modulus"] = E;
     regression.emplace_back("apparent_young_modulus_GPa",
                             fixed_format("%.4f", E / 1e9));
@@ -225,12 +225,12 @@ namespace clbc::problems
           nus.push_back(nu);
         }
     results["apparent_poisson_ratio"] = 0.5 * (nus[0] + nus[1]);
-    results["n_cells"]                = sim.mesh_info.n_cells;
-    results["reaction_force"]         = force;
+    results["n_cells"] = sim.mesh_info.n_cells;
+    results["reaction_force"] = force;
     // Clapeyron: W = F delta / 2 for a linear response (a check of energy,
     // forces and reaction against each other)
     results["strain_energy"] = solver.strain_energy(u);
-    results["work_of_load"]  = 0.5 * force * bc.prescribed_displacement;
+    results["work_of_load"] = 0.5 * force * bc.prescribed_displacement;
     record_path(results, stats, solver);
     regression.emplace_back("n_cells", std::to_string(sim.mesh_info.n_cells));
     std::string ids;
@@ -252,8 +252,8 @@ namespace clbc::problems
     if (prm.output.write_vtu)
       {
         io::FieldOutput vtu(prm.output, sim.comm, sim.mesh_info.n_cells);
-        auto            ug = sim.layout->make_ghosted_vector();
-        ug                 = u;
+        auto          ug = sim.layout->make_ghosted_vector();
+        ug               = u;
         vtu.write(*sim.lattice, ug, 1, bc.prescribed_displacement);
       }
   }
@@ -325,11 +325,11 @@ namespace clbc::problems
       },
       stats);
     write_curve();
-    results["peak_stress"]         = peak;
-    results["strain_at_peak"]      = strain_at_peak;
-    results["past_peak"]           = past_peak;
+    results["peak_stress"] = peak;
+    results["strain_at_peak"] = strain_at_peak;
+    results["past_peak"] = past_peak;
     results["load_path_completed"] = followed;
-    results["n_cells"]             = sim.mesh_info.n_cells;
+    results["n_cells"] = sim.mesh_info.n_cells;
     record_path(results, stats, solver);
     regression.emplace_back("peak_stress_MPa",
                             fixed_format("%.3f", peak / 1e6));

@@ -129,8 +129,8 @@ namespace clbc::io
                                kinds);
     // the names NodeFieldOutput gives the HDF5 datasets: energy density,
     // largest bond stretch, bonds at or past the potential's cut-off (they
-    // carry nothing), bonds past the crack criterion's 1 + 10 eps_t (Eq.
-    // 39), damage, material id, rank
+    // carry nothing), bonds past their crack threshold, damage, material
+    // id, rank
     const dealii::Vector<float> *const values[] = {&fields.energy_density,
                                                    &fields.max_stretch,
                                                    &fields.n_broken,

@@ -262,10 +262,10 @@ CASES = {
     # the HDF5 field output: the directory, or its hdf5/, cannot be made
     "hdf5_output_directory_not_creatable": ({"blocker": "a file, not a directory"},
                                             GOOD.replace("Directory = out", "Directory = blocker/out")
-                                            + "subsection Output\n  set Format = hdf5\nend\n", [],
+                                            + "subsection Output\n  set Write VTU = true\n  set Format = hdf5\nend\n", [],
                                             ["Output/Directory", "blocker/out"]),
     "hdf5_subdirectory_not_creatable": ({"out/hdf5": "a file, not a directory"},
-                                        GOOD + "subsection Output\n  set Format = hdf5\nend\n", [],
+                                        GOOD + "subsection Output\n  set Write VTU = true\n  set Format = hdf5\nend\n", [],
                                         ["Output/Directory", "out/hdf5", "cannot create the directory"]),
     "hdf5_file_not_writable": ({"out/hdf5/solution_mesh.h5/": None},
                                GOOD + "subsection Output\n  set Write VTU = true\n  set Format = hdf5\nend\n", [],

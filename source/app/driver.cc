@@ -332,10 +332,12 @@ namespace clbc::app
         log << "Results in "
             << std::filesystem::absolute(prm.output.directory).string()
             << "/ (summary.json"
-            << (prm.output.write_vtu && prm.output.format_vtu ?
+            << (prm.output.write_vtu &&
+                    prm.output.vtu_for(sim.mesh_info.n_cells) ?
                   ", solution.pvd for ParaView" :
                   "")
-            << (prm.output.write_vtu && prm.output.format_hdf5 ?
+            << (prm.output.write_vtu &&
+                    prm.output.hdf5_for(sim.mesh_info.n_cells) ?
                   ", solution.xdmf for ParaView" :
                   "")
             << "); wall time "

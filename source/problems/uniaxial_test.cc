@@ -251,7 +251,7 @@ namespace clbc::problems
         << std::endl;
     if (prm.output.write_vtu)
       {
-        io::FieldOutput vtu(prm.output, sim.comm);
+        io::FieldOutput vtu(prm.output, sim.comm, sim.mesh_info.n_cells);
         auto          ug = sim.layout->make_ghosted_vector();
         ug               = u;
         vtu.write(*sim.lattice, ug, 1, bc.prescribed_displacement);
@@ -273,7 +273,9 @@ namespace clbc::problems
 
     std::unique_ptr<io::FieldOutput> vtu;
     if (prm.output.write_vtu)
-      vtu = std::make_unique<io::FieldOutput>(prm.output, sim.comm);
+      vtu = std::make_unique<io::FieldOutput>(prm.output,
+                                              sim.comm,
+                                              sim.mesh_info.n_cells);
     std::vector<std::pair<double, double>> curve{{0., 0.}};
     double                                 peak = 0., strain_at_peak = 0.;
     bool                                   past_peak   = false;

@@ -9,6 +9,9 @@
 //           forces, scatter, compress of f, accelerations, the per-step
 //           finite-value check (one allreduce); no stability check, crack
 //           check or output
+//   check   ExplicitSolver::stable_time_step(): the stability watch's full
+//           check, every cell's stiffness bound (every 'Stability check
+//           interval' steps in a run)
 // Reports the medians in ns per cell-step and core (time x ranks / cells).
 //
 //   mpirun -np R build/benchmarks/bench_explicit_step <hexes per side |
@@ -137,7 +140,7 @@ main(int argc, char **argv)
              .count() *
            n_ranks / (n_cells * steps);
   };
-  std::vector<double> t_forces, t_step, ratio;
+  std::vector<double> t_forces, t_step, ratio, t_check, check_ratio;
   for (int r = 0; r < rounds; ++r)
     {
       t_forces.push_back(timed([&]() {
@@ -146,6 +149,8 @@ main(int argc, char **argv)
       }));
       t_step.push_back(timed([&]() { solver.step(false); }));
       ratio.push_back(t_step.back() / t_forces.back());
+      t_check.push_back(timed([&]() { solver.stable_time_step(); }));
+      check_ratio.push_back(t_check.back() / t_forces.back());
     }
   auto median = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -184,6 +189,11 @@ main(int argc, char **argv)
               << " ns per cell-step and core (min "
               << *std::min_element(t_step.begin(), t_step.end()) << ")\n"
               << "step / force loop (median of rounds): " << median(ratio)
-              << "\n";
+              << "\n"
+              << "full stability check: " << median(t_check)
+              << " ns per cell and core (min "
+              << *std::min_element(t_check.begin(), t_check.end())
+              << "), in force passes (median of rounds): "
+              << median(check_ratio) << "\n";
   return 0;
 }

@@ -1,11 +1,15 @@
 // The hot loops alone, on flat arrays: (a) the internal-force loop over a
-// ~100,000-cell tetrahedral lattice, (b) the per-cell exact stiffness.
+// ~100,000-cell tetrahedral lattice, (b) the per-cell exact stiffness, (c)
+// the stability watch's bound over all cells (stable_time_step.h), cell by
+// cell and batched (stiffness_bounds.h).
 // Reported per cell: ns/cell = time per iteration / n_cells.
 //
 //   build/benchmarks/bench_kernels --benchmark_counters_tabular=true
 #include <clbc/model/cell_kernel.h>
 #include <clbc/model/force_loop.h>
 #include <clbc/model/fracture_law.h>
+#include <clbc/model/stable_time_step.h>
+#include <clbc/model/stiffness_bounds.h>
 #include <clbc/model/structured_lattice.h>
 
 #include <benchmark/benchmark.h>
@@ -98,6 +102,62 @@ namespace
                            benchmark::Counter::kInvert);
   }
 
+  // the full check of the stability watch: every cell's bound, as the solver
+  // took it cell by cell (gathered, scalar) and batched
+  template <class Pot>
+  void
+  bound_scalar(benchmark::State &state, const Pot &pot)
+  {
+    const Mesh          m(state.range(0));
+    const TetLattice    lat = make_lattice(pot, m);
+    const auto          x   = strained(m.X, 1e-4);
+    std::vector<double> bound(lat.n_cells());
+    for (auto _ : state)
+      {
+        for (unsigned int c = 0; c < lat.n_cells(); ++c)
+          {
+            double xc[12], il[6];
+            lat.gather_cell(c, x.data(), xc, il);
+            bound[c] = cell_stiffness_bound(pot,
+                                            xc,
+                                            il,
+                                            &lat.cell_c0[12 * c],
+                                            lat.cell_a[c],
+                                            lat.cell_b[c]);
+          }
+        benchmark::DoNotOptimize(bound.data());
+        benchmark::ClobberMemory();
+      }
+    state.counters["cells"] = lat.n_cells();
+    state.counters["ns/cell"] =
+      benchmark::Counter(double(lat.n_cells()) * state.iterations(),
+                         benchmark::Counter::kIsRate |
+                           benchmark::Counter::kInvert);
+  }
+
+  template <class Pot>
+  void
+  bound_batched(benchmark::State &state, const Pot &pot)
+  {
+    const Mesh            m(state.range(0));
+    const TetLattice      lat = make_lattice(pot, m);
+    const auto            x   = strained(m.X, 1e-4);
+    std::vector<double>   bound(lat.n_cells());
+    StiffnessBoundScratch scratch;
+    for (auto _ : state)
+      {
+        cell_stiffness_bounds(
+          &pot, lat, x.data(), nullptr, lat.n_cells(), bound.data(), scratch);
+        benchmark::DoNotOptimize(bound.data());
+        benchmark::ClobberMemory();
+      }
+    state.counters["cells"] = lat.n_cells();
+    state.counters["ns/cell"] =
+      benchmark::Counter(double(lat.n_cells()) * state.iterations(),
+                         benchmark::Counter::kIsRate |
+                           benchmark::Counter::kInvert);
+  }
+
   const NonlinearSW nonlinear({12., 6., 1.0114, 0.8});
   // the same law in 'fracture energy' mode (s about 3 on these 0.15 m bonds)
   const NonlinearSW fracture_energy(
@@ -121,6 +181,16 @@ BENCHMARK_CAPTURE(force_loop, linear, linear)
   ->Arg(26)
   ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(stiffness, nonlinear, nonlinear)
+  ->Arg(26)
+  ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bound_scalar, nonlinear, nonlinear)
+  ->Arg(26)
+  ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bound_batched, nonlinear, nonlinear)
+  ->Arg(13)
+  ->Arg(26)
+  ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bound_batched, fracture_energy, fracture_energy)
   ->Arg(26)
   ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

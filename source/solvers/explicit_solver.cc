@@ -1,4 +1,5 @@
 #include <clbc/model/stable_time_step.h>
+#include <clbc/model/stiffness_bounds.h>
 #include <clbc/solvers/explicit_solver.h>
 #include <clbc/solvers/scoped_timer.h>
 
@@ -80,6 +81,7 @@ namespace clbc::solvers
     {
       ScopedTimer timer{time_spent.forces};
       std::fill(f_node.begin(), f_node.end(), 0.);
+      checked_rt_valid = false;
       if (ghosts_in_flight)
         lat.positions(u, x, false);
       else
@@ -265,7 +267,8 @@ namespace clbc::solvers
     dt           = s.dt;
     t            = s.t;
     n_steps      = s.n_steps;
-    finite       = true;
+    finite           = true;
+    checked_rt_valid = false;
     u.update_ghost_values();
     lat.positions(u, x);
   }
@@ -300,24 +303,40 @@ namespace clbc::solvers
     return Utilities::MPI::sum(work_local, lat.layout().communicator());
   }
 
-  double
-  ExplicitSolver::cell_omega2(const unsigned int c) const
+  void
+  ExplicitSolver::cell_omega2(const unsigned int *cells, const unsigned int n)
   {
+    // the bounds batched (model::cell_stiffness_bounds, into cell_w2), then
+    // over the particle masses
     const auto &A = lat.arrays();
-    double      xc[12], il[6];
-    A.gather_cell(c, x.data(), xc, il);
-    const double bound = std::visit(
+    if (!bound_scratch)
+      bound_scratch = std::make_unique<model::StiffnessBoundScratch>();
+    // the full pass keeps its cells' rt for arm_watch (no second pass over
+    // the bonds)
+    if (cells == nullptr)
+      checked_rt.resize(6 * n);
+    std::visit(
       [&](const auto &pots) {
-        return model::cell_stiffness_bound(pots[A.cell_group[c]],
-                                           xc,
-                                           il,
-                                           &A.cell_c0[12 * c],
-                                           A.cell_a[c],
-                                           A.cell_b[c]);
+        model::cell_stiffness_bounds(pots.data(),
+                                     A,
+                                     x.data(),
+                                     cells,
+                                     n,
+                                     cell_w2.data(),
+                                     *bound_scratch,
+                                     cells == nullptr ? checked_rt.data() :
+                                                        nullptr);
       },
       lat.potentials());
-    const double w = bound / lat.cell_particle_mass()[c];
-    return std::isnan(w) ? std::numeric_limits<double>::infinity() : w;
+    if (cells == nullptr)
+      checked_rt_valid = true;
+    const std::vector<double> &m = lat.cell_particle_mass();
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        const unsigned int c = cells != nullptr ? cells[i] : i;
+        const double       w = cell_w2[c] / m[c];
+        cell_w2[c] = std::isnan(w) ? std::numeric_limits<double>::infinity() : w;
+      }
   }
 
   StableStep
@@ -326,14 +345,12 @@ namespace clbc::solvers
     ScopedTimer        timer{time_spent.stability};
     const unsigned int n_cells = lat.arrays().n_cells();
     cell_w2.resize(n_cells);
+    cell_omega2(nullptr, n_cells);
     double       w2    = 0.;
     unsigned int worst = 0;
     for (unsigned int c = 0; c < n_cells; ++c)
-      {
-        cell_w2[c] = cell_omega2(c);
-        if (!(cell_w2[c] <= w2)) // NaN or larger
-          w2 = cell_w2[c], worst = c;
-      }
+      if (!(cell_w2[c] <= w2)) // NaN or larger
+        w2 = cell_w2[c], worst = c;
     return reduce_stable_step(w2, worst);
   }
 
@@ -422,8 +439,17 @@ namespace clbc::solvers
     AssertThrow(cell_w2.size() == n_cells,
                 ExcMessage("arm_watch() needs the bounds of stable_time_step()"));
     prepare_watch();
-    for (unsigned int c = 0; c < n_cells; ++c)
-      set_cell_window(c, omega2_allowed, S);
+    if (checked_rt_valid)
+      {
+        // the rt of stable_time_step() at this state: the same as
+        // cell_stretches() would give (tested to 1e-15)
+        std::copy(checked_rt.begin(), checked_rt.end(), cell_rt0.begin());
+        for (unsigned int c = 0; c < n_cells; ++c)
+          cell_delta[c] = window_halfwidth(omega2_allowed, cell_w2[c], S);
+      }
+    else
+      for (unsigned int c = 0; c < n_cells; ++c)
+        set_cell_window(c, omega2_allowed, S);
     lat.arm_watch();
     for (unsigned int e = 0; e < A.n_edges(); ++e)
       set_edge_window(e);
@@ -526,9 +552,9 @@ namespace clbc::solvers
               }
           }
         cells_rechecked += checked.size();
+        cell_omega2(checked.data(), checked.size());
         for (const unsigned int c : checked)
           {
-            cell_w2[c] = cell_omega2(c);
             if (!(cell_w2[c] <= w2))
               w2 = cell_w2[c], worst = c;
             set_cell_window(c, omega2_allowed, S);

@@ -4,7 +4,10 @@
 // both potentials; its growth in compression against P''; and the time step
 // it gives against central differences on one free cell.
 #include <clbc/model/cell_kernel.h>
+#include <clbc/model/fracture_law.h>
 #include <clbc/model/stable_time_step.h>
+#include <clbc/model/stiffness_bounds.h>
+#include <clbc/model/structured_lattice.h>
 
 #include <gtest/gtest.h>
 
@@ -746,4 +749,240 @@ TEST(StableTimeStep, CompressionSensitivityBoundsTheGrowth)
                   S,
                   worst);
     }
+}
+
+// The batched bound over the cells of a lattice (stiffness_bounds.h) against
+// the scalar one per cell: equal to round-off (libmvec's exp, contractions
+// into FMA) in every state, the same +inf for cells with a degenerate or
+// non-finite bond, and above the exact norm. Two material groups (the
+// paper's law at nu = 0.2 and the 'fracture energy' law, whose bonds past
+// the peak take the stretched pair terms, at nu = 0.3: b < 0).
+namespace
+{
+  struct BatchLattice
+  {
+    std::vector<NonlinearSW> pots;
+    TetLattice               lat;
+  };
+
+  BatchLattice
+  batch_lattice(const int n, const bool two_groups)
+  {
+    const StructuredTetMesh  m(n, 0.15, 3);
+    const NonlinearSW        paper({12., 6., 1.0114, 0.8});
+    std::vector<NonlinearSW> pots = {paper};
+    if (two_groups)
+      pots.push_back(NonlinearSW(
+        {12., 6., 1.0114, 0.8},
+        stretch_for_fracture_energy(paper, 50e9, 0.3, 1000.)));
+    const unsigned int  nc = m.cells.size() / 4;
+    std::vector<double> a(nc), b(nc);
+    std::vector<int>    group(nc, 0);
+    for (unsigned int c = 0; c < nc; ++c)
+      {
+        double Xc[12];
+        for (int v = 0; v < 4; ++v)
+          for (int k = 0; k < 3; ++k)
+            Xc[3 * v + k] = m.X[3 * m.cells[4 * c + v] + k];
+        // groups in runs of varying length: blocks of one and of both
+        group[c] = two_groups && (c / 37) % 3 == 1 ? 1 : 0;
+        pots[group[c]].calibrate(50e9,
+                                 group[c] == 0 ? 0.2 : 0.3,
+                                 std::abs(tetrahedron_volume(Xc)),
+                                 4,
+                                 a[c],
+                                 b[c]);
+      }
+    return {pots,
+            TetLattice::build(m.X.size() / 3, m.X, m.cells, a, b, group)};
+  }
+
+  double
+  scalar_bound(const BatchLattice &L, const unsigned int c, const double *x)
+  {
+    double xc[12], il[6];
+    L.lat.gather_cell(c, x, xc, il);
+    return cell_stiffness_bound(L.pots[L.lat.cell_group[c]],
+                                xc,
+                                il,
+                                &L.lat.cell_c0[12 * c],
+                                L.lat.cell_a[c],
+                                L.lat.cell_b[c]);
+  }
+
+  // x = X (1 + eps along z, -eps/5 across) + noise (absolute, the cells are
+  // of unit size)
+  std::vector<double>
+  batch_state(const std::vector<double> &X,
+              const double               eps,
+              const double               noise,
+              const unsigned int         seed)
+  {
+    std::vector<double>                    x(X);
+    std::mt19937                           rng(seed);
+    std::uniform_real_distribution<double> u(-noise, noise);
+    for (unsigned int i = 0; i < x.size(); ++i)
+      x[i] = X[i] * (1. + (i % 3 == 2 ? eps : -0.2 * eps)) + u(rng);
+    return x;
+  }
+} // namespace
+
+TEST(StableTimeStep, BatchedBoundsEqualScalar)
+{
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  for (const bool two_groups : {false, true})
+    {
+      const BatchLattice L  = batch_lattice(6, two_groups);
+      const unsigned int nc = L.lat.n_cells();
+      StiffnessBoundScratch scratch;
+      // rest, compression (to 1 %), tension to and past the peak and the
+      // cut-off, and noise that mixes them within the lattice
+      struct S
+      {
+        double eps, noise;
+      };
+      unsigned int seed = 5, n_broken = 0, n_post_peak = 0, n_compressed = 0;
+      for (const S s : {S{0., 0.},
+                        S{-1e-4, 0.},
+                        S{-1e-3, 1e-5},
+                        S{-1e-2, 1e-4},
+                        S{5e-3, 1e-4},
+                        S{1e-2, 1e-3},
+                        S{0., 3e-3},
+                        S{0., 1e-2},
+                        S{2e-2, 1e-2}})
+        {
+          std::vector<double> x = batch_state(L.lat.X, s.eps, s.noise, ++seed);
+          if (s.noise == 1e-2)
+            {
+              // not lengths: NaN and inf positions, coincident particles
+              x[3 * 7 + 1]  = std::numeric_limits<double>::quiet_NaN();
+              x[3 * 50]     = inf;
+              x[3 * 90 + 2] = -inf;
+              for (int k = 0; k < 3; ++k)
+                x[3 * L.lat.cell_nodes[4 * 200 + 1] + k] =
+                  x[3 * L.lat.cell_nodes[4 * 200] + k];
+            }
+          std::vector<double> batch(nc, -1.), rt(6 * nc, -1.);
+          cell_stiffness_bounds(L.pots.data(),
+                                L.lat,
+                                x.data(),
+                                nullptr,
+                                nc,
+                                batch.data(),
+                                scratch,
+                                rt.data());
+          unsigned int n_inf = 0;
+          for (unsigned int c = 0; c < nc; ++c)
+            {
+              const double b = scalar_bound(L, c, x.data());
+              if (std::isnan(b) || b == inf)
+                {
+                  EXPECT_EQ(std::isnan(b), std::isnan(batch[c])) << c;
+                  EXPECT_EQ(b == inf, batch[c] == inf) << c;
+                  n_inf += b == inf;
+                }
+              else
+                {
+                  EXPECT_NEAR(batch[c], b, 1e-12 * std::abs(b))
+                    << "cell " << c << ", eps " << s.eps << ", noise "
+                    << s.noise;
+                }
+              double r[6];
+              L.lat.cell_stretches(c, x.data(), r);
+              for (int e = 0; e < 6; ++e)
+                {
+                  if (std::isfinite(r[e]))
+                    {
+                      EXPECT_NEAR(rt[6 * c + e], r[e], 1e-15 * r[e]);
+                    }
+                  else
+                    {
+                      EXPECT_EQ(std::isnan(rt[6 * c + e]), std::isnan(r[e]));
+                    }
+                  const double cut =
+                    L.pots[L.lat.cell_group[c]].cutoff(
+                      L.lat.edge_inv_l0[L.lat.cell_edges[6 * c + e]]);
+                  n_broken += r[e] >= cut;
+                  n_post_peak += r[e] < cut && r[e] > 1.005;
+                  n_compressed += r[e] < 0.999;
+                }
+            }
+          if (s.noise == 1e-2)
+            {
+              EXPECT_GT(n_inf, 0u);
+            }
+          else
+            {
+              EXPECT_EQ(n_inf, 0u);
+            }
+        }
+      // the states reached what they were meant to
+      EXPECT_GT(n_broken, 100u);
+      EXPECT_GT(n_post_peak, 100u);
+      EXPECT_GT(n_compressed, 100u);
+
+      // a list of cells (rechecks): any order, a partial last batch; the
+      // others untouched
+      const std::vector<double> x = batch_state(L.lat.X, -2e-3, 1e-3, 77);
+      for (const unsigned int n_list : {1u, 5u, 13u, 70u, 200u})
+        {
+          std::vector<unsigned int> list;
+          for (unsigned int k = 0; k < n_list; ++k)
+            list.push_back((k * 389 + 11) % nc);
+          std::vector<double> batch(nc, -1.);
+          cell_stiffness_bounds(L.pots.data(),
+                                L.lat,
+                                x.data(),
+                                list.data(),
+                                n_list,
+                                batch.data(),
+                                scratch);
+          std::vector<bool> listed(nc, false);
+          for (const unsigned int c : list)
+            {
+              listed[c]      = true;
+              const double b = scalar_bound(L, c, x.data());
+              EXPECT_NEAR(batch[c], b, 1e-12 * b) << c;
+            }
+          for (unsigned int c = 0; c < nc; ++c)
+            if (!listed[c])
+              {
+                EXPECT_EQ(batch[c], -1.);
+              }
+        }
+    }
+}
+
+TEST(StableTimeStep, BatchedBoundsAboveExactNorm)
+{
+  const BatchLattice L  = batch_lattice(3, true);
+  const unsigned int nc = L.lat.n_cells();
+  StiffnessBoundScratch scratch;
+  std::vector<double>   H(144), batch(nc);
+  unsigned int          seed = 9;
+  for (const double eps : {0., -1e-3, -5e-3, 5e-3, 1.2e-2})
+    for (const double noise : {0., 1e-3, 4e-3})
+      {
+        const std::vector<double> x = batch_state(L.lat.X, eps, noise, ++seed);
+        cell_stiffness_bounds(L.pots.data(),
+                              L.lat,
+                              x.data(),
+                              nullptr,
+                              nc,
+                              batch.data(),
+                              scratch);
+        for (unsigned int c = 0; c < nc; ++c)
+          {
+            evaluate_tet(L.pots[L.lat.cell_group[c]],
+                         L.lat,
+                         c,
+                         x.data(),
+                         nullptr,
+                         H.data());
+            const double exact = spectral_norm(H, 12);
+            EXPECT_GE(batch[c], exact * (1. - 1e-12))
+              << "cell " << c << ", eps " << eps << ", noise " << noise;
+          }
+      }
 }

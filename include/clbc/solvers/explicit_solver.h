@@ -12,10 +12,12 @@
 
 #include <clbc/lattice/lattice.h>
 #include <clbc/loads/dynamic_loads.h>
+#include <clbc/model/stiffness_bounds.h>
 
 #include <deal.II/base/point.h>
 
 #include <limits>
+#include <memory>
 #include <vector>
 
 namespace clbc::solvers
@@ -246,10 +248,16 @@ namespace clbc::solvers
     std::vector<unsigned char> cell_seen;
     std::vector<unsigned int>  seen, checked;
     unsigned long long         cells_rechecked = 0;
-    /// The bound of a cell at the current positions over its particle mass
-    /// (1/s^2; +inf for NaN).
-    double
-    cell_omega2(unsigned int c) const;
+    /// The bounds of cells[0 .. n - 1] (nullptr: cells 0 .. n - 1) at the
+    /// current positions over their particle mass into cell_w2 (1/s^2; +inf
+    /// for NaN), batched.
+    void
+    cell_omega2(const unsigned int *cells, unsigned int n);
+    std::unique_ptr<model::StiffnessBoundScratch> bound_scratch;
+    /// The cells' rt at the last stable_time_step(), while x is unchanged
+    /// since (arm_watch's window centres).
+    std::vector<double> checked_rt;
+    bool                checked_rt_valid = false;
     /// The state into s (its vectors reused).
     void
     copy_state(ExplicitState &s) const;

@@ -842,6 +842,7 @@ TEST(StableTimeStep, BatchedBoundsEqualScalar)
         double eps, noise;
       };
       unsigned int seed = 5, n_broken = 0, n_post_peak = 0, n_compressed = 0;
+      double       largest = 0.; // relative difference
       for (const S s : {S{0., 0.},
                         S{-1e-4, 0.},
                         S{-1e-3, 1e-5},
@@ -884,6 +885,8 @@ TEST(StableTimeStep, BatchedBoundsEqualScalar)
                 }
               else
                 {
+                  if (b > 0.)
+                    largest = std::max(largest, std::abs(batch[c] - b) / b);
                   EXPECT_NEAR(batch[c], b, 1e-12 * std::abs(b))
                     << "cell " << c << ", eps " << s.eps << ", noise "
                     << s.noise;
@@ -917,6 +920,13 @@ TEST(StableTimeStep, BatchedBoundsEqualScalar)
               EXPECT_EQ(n_inf, 0u);
             }
         }
+      std::printf("  %s: batched / scalar - 1 at most %.2g; cell-edges broken "
+                  "%u, past rt = 1.005 %u, compressed past 0.1 %% %u\n",
+                  two_groups ? "two groups" : "one group",
+                  largest,
+                  n_broken,
+                  n_post_peak,
+                  n_compressed);
       // the states reached what they were meant to
       EXPECT_GT(n_broken, 100u);
       EXPECT_GT(n_post_peak, 100u);

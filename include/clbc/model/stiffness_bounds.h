@@ -278,6 +278,8 @@ namespace clbc::model
     /// Gathers cells cell(0 .. n - 1) (n <= block) into the scratch's lanes
     /// [0, n_lanes) (n rounded up to simd::width: the last lanes repeat the
     /// last cell), and with `rt_out` their bonds' rt at rt_out[6 c + e].
+    /// simd::width cells at a time: positions and constants gathered, one
+    /// vector square root and division per edge.
     template <class CellOf>
     inline void
     gather_block(const TetLattice      &lat,
@@ -288,38 +290,55 @@ namespace clbc::model
                  StiffnessBoundScratch &s,
                  double                *rt_out)
     {
-      constexpr unsigned int K   = StiffnessBoundScratch::block;
-      constexpr double       inf = std::numeric_limits<double>::infinity();
-      for (unsigned int l = 0; l < n_lanes; ++l)
+      constexpr unsigned int K = StiffnessBoundScratch::block;
+      constexpr int          W = simd::width;
+      const vdouble inf = vbroadcast(std::numeric_limits<double>::infinity());
+      const vdouble zero{}, one = vbroadcast(1.);
+      for (unsigned int l0 = 0; l0 < n_lanes; l0 += W)
         {
-          const unsigned int c   = cell(std::min(l, n - 1));
-          const int         *cn  = &lat.cell_nodes[4 * c];
-          const int         *ce  = &lat.cell_edges[6 * c];
-          bool               bad = false;
+          alignas(64) int node[4][W], edge[6][W], c12[W], cw[W];
+          for (int l = 0; l < W; ++l)
+            {
+              const unsigned int c = cell(std::min(l0 + l, n - 1));
+              cw[l]                = c;
+              c12[l]               = 12 * c;
+              for (int v = 0; v < 4; ++v)
+                node[v][l] = 3 * lat.cell_nodes[4 * c + v];
+              for (int e = 0; e < 6; ++e)
+                edge[e][l] = lat.cell_edges[6 * c + e];
+            }
+          vdouble X[4][3];
+          for (int v = 0; v < 4; ++v)
+            for (int k = 0; k < 3; ++k)
+              X[v][k] = simd::gather(x + k, node[v]);
+          vmask bad{};
           for (int e = 0; e < 6; ++e)
             {
-              const double *xi = x + 3 * cn[tet_edge_vertices[e][0]];
-              const double *xj = x + 3 * cn[tet_edge_vertices[e][1]];
-              double        d[3];
+              const int i = tet_edge_vertices[e][0], j = tet_edge_vertices[e][1];
+              vdouble   d[3];
               for (int k = 0; k < 3; ++k)
-                d[k] = xj[k] - xi[k];
-              const double L =
-                std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-              bad |= !(L > 0.) || !(L < inf);
-              const double iL = 1. / L, il = lat.edge_inv_l0[ce[e]];
+                d[k] = X[j][k] - X[i][k];
+              const vdouble L =
+                simd::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+              bad |= ~((L > zero) & (L < inf));
+              const vdouble iL = one / L;
+              const vdouble il = simd::gather(lat.edge_inv_l0.data(), edge[e]);
               for (int k = 0; k < 3; ++k)
-                s.u[k][e * K + l] = d[k] * iL;
-              s.iL[e * K + l] = iL;
-              s.il[e * K + l] = il;
-              s.rt[e * K + l] = L * il;
-              if (rt_out != nullptr && l < n)
-                rt_out[6 * c + e] = L * il;
+                simd::store(s.u[k] + e * K + l0, d[k] * iL);
+              simd::store(s.iL + e * K + l0, iL);
+              simd::store(s.il + e * K + l0, il);
+              const vdouble rt = L * il;
+              simd::store(s.rt + e * K + l0, rt);
+              if (rt_out != nullptr)
+                for (int l = 0; l < W && l0 + l < n; ++l)
+                  rt_out[6 * cw[l] + e] = rt[l];
             }
           for (int t = 0; t < 12; ++t)
-            s.c0[t * K + l] = lat.cell_c0[12 * c + t];
-          s.a[l]   = lat.cell_a[c];
-          s.b[l]   = lat.cell_b[c];
-          s.bad[l] = bad ? 1. : 0.;
+            simd::store(s.c0 + t * K + l0,
+                        simd::gather(lat.cell_c0.data() + t, c12));
+          simd::store(s.a + l0, simd::gather(lat.cell_a.data(), cw));
+          simd::store(s.b + l0, simd::gather(lat.cell_b.data(), cw));
+          simd::store(s.bad + l0, bad ? one : zero);
         }
     }
 

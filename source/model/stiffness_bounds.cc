@@ -30,14 +30,14 @@ namespace clbc::model
     // operations in the same order (powers by the same squarings); only
     // exp is libmvec's
     typedef double V __attribute__((vector_size(4 * sizeof(double))));
-    const bool integer_powers = s.p == std::floor(s.p) &&
+    const bool     integer_powers = s.p == std::floor(s.p) &&
                                 s.q == std::floor(s.q) && s.p <= 64. &&
                                 s.q >= 1.;
     if (integer_powers)
       {
-        const int    p_int = static_cast<int>(s.p), q_int = static_cast<int>(s.q);
-        const double B   = potential.B();
-        const double ih0 = 1. / (1. - s.r0);
+        const int p_int = static_cast<int>(s.p), q_int = static_cast<int>(s.q);
+        const double B    = potential.B();
+        const double ih0  = 1. / (1. - s.r0);
         const auto   ipow = [](V x, int k) {
           V r = {1., 1., 1., 1.};
           for (; k > 0; k >>= 1, x *= x)
@@ -64,11 +64,10 @@ namespace clbc::model
             const V    f1 = (-s.p * B * rp + s.q * rq) * irt;
             const V    f2 =
               (s.p * (s.p + 1.) * B * rp - s.q * (s.q + 1.) * rq) * irt * irt;
-            const V ih2 = ih * ih;
-            const V vdP = e * (f1 - f * ih2);
-            const V vd2P =
-              e * (f2 - 2. * f1 * ih2 + f * ih2 * (ih2 + 2. * ih));
-            const V vdG = -s.gamma * ih2 * Gv;
+            const V ih2  = ih * ih;
+            const V vdP  = e * (f1 - f * ih2);
+            const V vd2P = e * (f2 - 2. * f1 * ih2 + f * ih2 * (ih2 + 2. * ih));
+            const V vdG  = -s.gamma * ih2 * Gv;
             const V vd2G =
               Gv * (s.gamma * s.gamma * ih2 * ih2 + 2. * s.gamma * ih2 * ih);
             const V out[5] = {broken ? zero : vdP,

@@ -67,7 +67,7 @@ namespace clbc::model
     // block whose cells are of several groups
     alignas(64) double prt[n_ce], pil[n_ce];
     alignas(64) double pdP[n_ce], pd2P[n_ce], pG[n_ce], pdG[n_ce], pd2G[n_ce];
-    unsigned int idx[n_ce];
+    unsigned int  idx[n_ce];
     unsigned char todo[block];
   };
 
@@ -114,7 +114,7 @@ namespace clbc::model
     {
       const vdouble inf = vbroadcast(std::numeric_limits<double>::infinity());
       const vdouble zero{}, one = vbroadcast(1.);
-      vdouble max_P{}, max_Q{}, sum_P{}, sum_Q{}, row_P{}, row_Q{};
+      vdouble       max_P{}, max_Q{}, sum_P{}, sum_Q{}, row_P{}, row_Q{};
       for (int r = 0; r < 4; ++r)
         {
           vdouble rp{}, rq{};
@@ -131,12 +131,12 @@ namespace clbc::model
           row_P = vmax(row_P, rp);
           row_Q = vmax(row_Q, rq);
         }
-      max_P = sum_P < inf ? max_P : inf;
-      max_Q = sum_Q < inf ? max_Q : inf;
-      const vdouble s_P = max_P > zero ? one / max_P : zero;
-      const vdouble s_Q = max_Q > zero ? one / max_Q : zero;
-      vdouble zp[4] = {one, one, one, one}, zq[4] = {one, one, one, one};
-      vdouble yp[4], yq[4];
+      max_P               = sum_P < inf ? max_P : inf;
+      max_Q               = sum_Q < inf ? max_Q : inf;
+      const vdouble s_P   = max_P > zero ? one / max_P : zero;
+      const vdouble s_Q   = max_Q > zero ? one / max_Q : zero;
+      vdouble       zp[4] = {one, one, one, one}, zq[4] = {one, one, one, one};
+      vdouble       yp[4], yq[4];
       constexpr int n_iterations = 3;
       for (int it = 0;; ++it)
         {
@@ -182,7 +182,7 @@ namespace clbc::model
     block_bounds(const StiffnessBoundScratch &s, const unsigned int l0)
     {
       constexpr unsigned int K = StiffnessBoundScratch::block;
-      const auto ld = [l0](const double *p) { return simd::load(p + l0); };
+      const auto    ld = [l0](const double *p) { return simd::load(p + l0); };
       const vdouble zero{};
       const vdouble a = ld(s.a), b = ld(s.b);
       vdouble       u[6][3], iL[6], D1[6], D2[6], G[6], dG[6], d2G[6];
@@ -204,12 +204,12 @@ namespace clbc::model
         {
           const int     e1 = tet_angle_edges[t][0], e2 = tet_angle_edges[t][1];
           const vdouble c =
-            tet_angle_sign[t] * (u[e1][0] * u[e2][0] + u[e1][1] * u[e2][1] +
-                                 u[e1][2] * u[e2][2]);
+            tet_angle_sign[t] *
+            (u[e1][0] * u[e2][0] + u[e1][1] * u[e2][1] + u[e1][2] * u[e2][2]);
           const vdouble a1 = iL[e1], a2 = iL[e2], G1 = G[e1], G2 = G[e2],
                         dG1 = dG[e1], dG2 = dG[e2];
           // NonlinearSW::angular: F = d^2, F' = 2 d, F'' = 2
-          const vdouble d    = c - ld(s.c0 + t * K);
+          const vdouble d  = c - ld(s.c0 + t * K);
           const vdouble Fv = d * d, F1 = 2. * d;
           const vdouble G12  = G1 * G2;
           const vdouble bF   = b * Fv;
@@ -220,12 +220,12 @@ namespace clbc::model
           const vdouble aWc2 = vabs(b * F1 * G1 * dG2);
           const vdouble s2   = vmax(zero, 1. - c * c);
           const vdouble sn   = simd::sqrt(s2);
-          const vdouble nci  = simd::sqrt(
-            s2 * vmax(zero, a1 * a1 + a2 * a2 - 2. * c * a1 * a2));
+          const vdouble nci =
+            simd::sqrt(s2 * vmax(zero, a1 * a1 + a2 * a2 - 2. * c * a1 * a2));
           const vdouble ncj = sn * a1, nck = sn * a2;
           const vdouble ri = aWc1 + aWc2, rj = aWc1, rk = aWc2;
           const vdouble alpha = 0.5 * (vabs(c) + 2. - 0.75 * c * c);
-          const vdouble h11 = aWc * alpha * a1 * a1,
+          const vdouble h11   = aWc * alpha * a1 * a1,
                         h22 = aWc * alpha * a2 * a2, h12 = aWc * a1 * a2;
           const vdouble ind[6] = {2. * nci * ri + 2. * aW12 + h11 + h22 +
                                     2. * h12,
@@ -260,7 +260,7 @@ namespace clbc::model
         {
           const vdouble mp = vmax(vmax(D2[e], zero), D1[e] * iL[e]);
           const vdouble mn = vmax(vmax(-D2[e], zero), -D1[e] * iL[e]);
-          const int     i = tet_edge_vertices[e][0], j = tet_edge_vertices[e][1];
+          const int i = tet_edge_vertices[e][0], j = tet_edge_vertices[e][1];
           for (const int slot : {sym4[i][i], sym4[j][j], sym4[i][j]})
             {
               Np[slot] += mp;
@@ -314,8 +314,9 @@ namespace clbc::model
           vmask bad{};
           for (int e = 0; e < 6; ++e)
             {
-              const int i = tet_edge_vertices[e][0], j = tet_edge_vertices[e][1];
-              vdouble   d[3];
+              const int i = tet_edge_vertices[e][0],
+                        j = tet_edge_vertices[e][1];
+              vdouble d[3];
               for (int k = 0; k < 3; ++k)
                 d[k] = X[j][k] - X[i][k];
               const vdouble L =

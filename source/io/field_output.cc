@@ -131,14 +131,8 @@ namespace clbc::io
     // largest bond stretch, bonds at or past the potential's cut-off (they
     // carry nothing), bonds past their crack threshold, damage, material
     // id, rank
-    const dealii::Vector<float> *const values[] = {&fields.energy_density,
-                                                   &fields.max_stretch,
-                                                   &fields.n_broken,
-                                                   &fields.n_overstretched,
-                                                   &fields.damage,
-                                                   &fields.material_id,
-                                                   &fields.rank};
-    const auto &names = NodeFieldOutput::cell_field_names();
+    const auto  values = NodeFieldOutput::cell_field_values(fields);
+    const auto &names  = NodeFieldOutput::cell_field_names();
     for (unsigned int f = 0; f < names.size(); ++f)
       data_out.add_data_vector(*values[f],
                                names[f],

@@ -87,6 +87,18 @@ namespace clbc::io
     return names;
   }
 
+  std::array<const dealii::Vector<float> *, 7>
+  NodeFieldOutput::cell_field_values(const lattice::CellFields &fields)
+  {
+    return {&fields.energy_density,
+            &fields.max_stretch,
+            &fields.n_broken,
+            &fields.n_overstretched,
+            &fields.damage,
+            &fields.material_id,
+            &fields.rank};
+  }
+
   std::string
   NodeFieldOutput::write_mesh(const std::string &path) const
   {
@@ -143,16 +155,10 @@ namespace clbc::io
     const auto         &layout = lat.layout();
     std::vector<double> x;
     lat.positions(u, x);
-    const auto fields = lattice::cell_fields(lat, x);
-    x                 = std::vector<double>(); // not held while writing
-    const dealii::Vector<float> *const cell_values[] = {&fields.energy_density,
-                                                        &fields.max_stretch,
-                                                        &fields.n_broken,
-                                                        &fields.n_overstretched,
-                                                        &fields.damage,
-                                                        &fields.material_id,
-                                                        &fields.rank};
-    const auto                        &active        = lat.cell_active_index();
+    const auto fields       = lattice::cell_fields(lat, x);
+    x                       = std::vector<double>(); // not held while writing
+    const auto  cell_values = cell_field_values(fields);
+    const auto &active      = lat.cell_active_index();
 
     Hdf5File   h5(path, Hdf5File::Mode::create, comm);
     const auto node_field = [&](const std::string &name, const VectorType &w) {

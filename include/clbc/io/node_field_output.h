@@ -14,8 +14,10 @@
 #ifndef clbc_io_node_field_output_h
 #define clbc_io_node_field_output_h
 
+#include <clbc/lattice/fields.h>
 #include <clbc/lattice/lattice.h>
 
+#include <array>
 #include <cstdint>
 #include <mpi.h>
 #include <string>
@@ -76,6 +78,9 @@ namespace clbc::io
     /// The cell fields, in the order and with the names the VTU has.
     static const std::vector<std::string> &
     cell_field_names();
+    /// The values of those fields, in the same order.
+    static std::array<const dealii::Vector<float> *, 7>
+    cell_field_values(const lattice::CellFields &fields);
 
   private:
     template <class VectorType>

@@ -172,8 +172,11 @@ namespace clbc::io
         patches->push_back(std::move(p));
       }
     DataOutBase::VtkFlags flags;
-    flags.time   = time;
-    using Ranges = std::vector<
+    flags.time = time;
+    // zlib's fastest level: 2.4 times faster than deal.II's default (best
+    // compression) for 4 % larger files on the beam
+    flags.compression_level = DataOutBase::VtkFlags::best_speed;
+    using Ranges            = std::vector<
       std::tuple<unsigned int,
                  unsigned int,
                  std::string,

@@ -1,12 +1,9 @@
 #include <clbc/io/field_output.h>
 #include <clbc/io/files.h>
 #include <clbc/io/node_field_output.h>
-#include <clbc/lattice/fields.h>
+#include <clbc/io/vtu_piece.h>
 
 #include <deal.II/base/mpi.h>
-#include <deal.II/fe/fe_simplex_p.h>
-#include <deal.II/fe/mapping_fe.h>
-#include <deal.II/numerics/data_out.h>
 
 #include <cstdio>
 #include <type_traits>
@@ -15,40 +12,6 @@
 namespace clbc::io
 {
   using namespace dealii;
-
-  namespace
-  {
-    using Ranges = std::vector<
-      std::tuple<unsigned int,
-                 unsigned int,
-                 std::string,
-                 DataComponentInterpretation::DataComponentInterpretation>>;
-
-    // What the VTU writers need, owned: a DataOut refers to the vectors it
-    // was given, which the time steps go on changing.
-    struct Snapshot
-    {
-      std::vector<DataOutBase::Patch<3, 3>> patches;
-      std::vector<std::string>              names;
-      Ranges                                ranges;
-    };
-
-    class SnapshotDataOut : public DataOut<3>
-    {
-    public:
-      // takes the patches (the DataOut is spent)
-      std::shared_ptr<const Snapshot>
-      take_snapshot()
-      {
-        auto s     = std::make_shared<Snapshot>();
-        s->names   = get_dataset_names();
-        s->ranges  = get_nonscalar_data_ranges();
-        s->patches = std::move(patches);
-        return s;
-      }
-    };
-
-  } // namespace
 
   FieldOutput::FieldOutput(const OutputParameters &prm,
                            MPI_Comm                comm,
@@ -110,46 +73,17 @@ namespace clbc::io
     if (!series.vtu)
       return;
 
-    std::vector<double> x;
-    lat.positions(u, x);
-    const auto fields = lattice::cell_fields(lat, x);
-
-    SnapshotDataOut data_out;
-    data_out.attach_dof_handler(lat.layout().dof_handler());
-    const std::vector<DataComponentInterpretation::DataComponentInterpretation>
-      kinds(3, DataComponentInterpretation::component_is_part_of_vector);
-    data_out.add_data_vector(u,
-                             std::vector<std::string>(3, "displacement"),
-                             DataOut<3>::type_dof_data,
-                             kinds);
-    if (v)
-      data_out.add_data_vector(*v,
-                               std::vector<std::string>(3, "velocity"),
-                               DataOut<3>::type_dof_data,
-                               kinds);
-    // the names NodeFieldOutput gives the HDF5 datasets: energy density,
-    // largest bond stretch, bonds at or past the potential's cut-off (they
-    // carry nothing), bonds past their crack threshold, damage, material
-    // id, rank
-    const auto  values = NodeFieldOutput::cell_field_values(fields);
-    const auto &names  = NodeFieldOutput::cell_field_names();
-    for (unsigned int f = 0; f < names.size(); ++f)
-      data_out.add_data_vector(*values[f],
-                               names[f],
-                               DataOut<3>::type_cell_data);
-    const MappingFE<3> mapping(FE_SimplexP<3>(1));
-    data_out.build_patches(mapping, 1);
-
-    const auto                  s = data_out.take_snapshot();
-    const DataOutBase::VtkFlags flags; // DataOut's default
+    std::shared_ptr<const VtuPiece> piece;
+    if constexpr (std::is_same_v<VectorType, lattice::Vector>)
+      piece = std::make_shared<const VtuPiece>(lat, u);
+    else
+      piece = std::make_shared<const VtuPiece>(lat, u, v);
     series.vtu->write(
       step,
       time,
-      [s, flags](std::ostream &o) {
-        DataOutBase::write_vtu(s->patches, s->names, s->ranges, flags, o);
-      },
-      [s, flags](std::ostream &o, const std::vector<std::string> &pieces) {
-        DataOutBase::write_pvtu_record(o, pieces, s->names, s->ranges, flags);
+      [piece](std::ostream &o) { piece->write(o); },
+      [piece](std::ostream &o, const std::vector<std::string> &pieces) {
+        piece->write_record(o, pieces);
       });
   }
 

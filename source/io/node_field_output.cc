@@ -13,22 +13,6 @@ namespace clbc::io
 
   namespace
   {
-    // One DoF value (3 per particle: index 3 p + c) of a ghosted vector.
-    double
-    dof_value(const lattice::DistributedVector &u,
-              const lattice::DofLayout         &layout,
-              const unsigned int                i)
-    {
-      return u.local_element(layout.node_local_index()[i]);
-    }
-    double
-    dof_value(const lattice::Vector    &u,
-              const lattice::DofLayout &layout,
-              const unsigned int        i)
-    {
-      return u.trilinos_vector()[0][layout.node_trilinos_ghosted_lid()[i]];
-    }
-
     std::string
     data_item(const std::string  &file,
               const std::string  &dataset,
@@ -44,6 +28,39 @@ namespace clbc::io
       return o.str();
     }
   } // namespace
+
+  double
+  dof_value(const lattice::DistributedVector &u,
+            const lattice::DofLayout         &layout,
+            const unsigned int                i)
+  {
+    return u.local_element(layout.node_local_index()[i]);
+  }
+
+  double
+  dof_value(const lattice::Vector    &u,
+            const lattice::DofLayout &layout,
+            const unsigned int        i)
+  {
+    return u.trilinos_vector()[0][layout.node_trilinos_ghosted_lid()[i]];
+  }
+
+  std::array<int, 4>
+  positively_oriented(const std::vector<double> &X, const int *v)
+  {
+    // VTK's tetrahedron is positively oriented: (1 - 0) x (2 - 0) points
+    // towards 3 (the flat arrays keep the nodes sorted, in either sense)
+    double e[3][3];
+    for (unsigned int j = 0; j < 3; ++j)
+      for (unsigned int c = 0; c < 3; ++c)
+        e[j][c] = X[3 * v[j + 1] + c] - X[3 * v[0] + c];
+    const double det = e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
+                       e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+                       e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
+    if (det < 0)
+      return {{v[0], v[2], v[1], v[3]}};
+    return {{v[0], v[1], v[2], v[3]}};
+  }
 
   NodeFieldOutput::NodeFieldOutput(const lattice::Lattice &lattice,
                                    const std::uint64_t     block_rows)
@@ -90,13 +107,13 @@ namespace clbc::io
   std::array<const dealii::Vector<float> *, 7>
   NodeFieldOutput::cell_field_values(const lattice::CellFields &fields)
   {
-    return {&fields.energy_density,
-            &fields.max_stretch,
-            &fields.n_broken,
-            &fields.n_overstretched,
-            &fields.damage,
-            &fields.material_id,
-            &fields.rank};
+    return {{&fields.energy_density,
+             &fields.max_stretch,
+             &fields.n_broken,
+             &fields.n_overstretched,
+             &fields.damage,
+             &fields.material_id,
+             &fields.rank}};
   }
 
   std::string
@@ -125,20 +142,10 @@ namespace clbc::io
           std::uint64_t      *out) {
         for (std::uint64_t k = 0; k < n; ++k)
           {
-            const int *v = &a.cell_nodes[4 * (first + k)];
-            // VTK's tetrahedron is positively oriented: (1 - 0) x (2 - 0)
-            // points towards 3 (the flat arrays keep the nodes sorted)
-            double e[3][3];
-            for (unsigned int j = 0; j < 3; ++j)
-              for (unsigned int c = 0; c < 3; ++c)
-                e[j][c] = X[3 * v[j + 1] + c] - X[3 * v[0] + c];
-            const double det =
-              e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
-              e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
-              e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
-            const int order[2][4] = {{0, 1, 2, 3}, {0, 2, 1, 3}};
+            const auto v =
+              positively_oriented(X, &a.cell_nodes[4 * (first + k)]);
             for (unsigned int j = 0; j < 4; ++j)
-              out[4 * k + j] = node_number[v[order[det < 0][j]]];
+              out[4 * k + j] = node_number[v[j]];
           }
       },
       block);

@@ -34,9 +34,9 @@ namespace clbc::io
       Selection("auto|vtu|hdf5|vtu and hdf5"),
       "File format of the field output (when 'Write VTU' is true). 'vtu': "
       "vtu/<name>_<step>.<rank>.vtu pieces, a .pvtu record per step, "
-      "solution.pvd and crack_surface.pvd (deal.II's patches: each cell its "
-      "own 4 points; about 1.9 KB of memory per cell while writing and 30 us "
-      "per cell and rank per output step). 'hdf5': one HDF5 file per step "
+      "solution.pvd and crack_surface.pvd (each piece holds each vertex of "
+      "its cells once, the cell fields as cell data, float32 raw binary; "
+      "about 60 bytes per cell and output step). 'hdf5': one HDF5 file per step "
       "for all ranks (hdf5/solution_<step>.h5, written collectively; the "
       "static mesh once in hdf5/solution_mesh.h5, each mesh vertex once; "
       "displacement and velocity as node fields, the others as cell fields) "

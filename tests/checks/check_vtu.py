@@ -1,6 +1,7 @@
 """The VTU/PVTU/PVD output read back with VTK's own reader (python3-vtk9):
 array names, sizes and values of a 2-rank calibration check on the box.
 
+Each piece holds its cells' vertices once, the cell fields as cell data.
 The energy check is exact up to storage: the cell field energy_density
 integrated over the mesh (sum of energy_density x cell volume, the volumes
 computed from the cells' points in the file) must give summary.json's
@@ -39,7 +40,7 @@ check(all(grid.GetCellType(i) == vtk.VTK_TETRA for i in range(grid.GetNumberOfCe
 pd, cd = grid.GetPointData(), grid.GetCellData()
 disp = pd.GetArray("displacement")
 check(disp is not None and disp.GetNumberOfComponents() == 3, "displacement is one 3-component array")
-# deal.II writes Float32: compare in float64 to the float32 rounding of delta
+# the pieces are Float32: compare in float64 to the float32 rounding of delta
 u = vtk_to_numpy(disp).astype(np.float64)
 x = vtk_to_numpy(grid.GetPoints().GetData()).astype(np.float64)
 top, bottom = np.isclose(x[:, 2], 1.0), np.isclose(x[:, 2], 0.0)
@@ -48,24 +49,25 @@ check(bottom.any() and np.all(u[bottom, 2] == 0.0), "u_z = 0 on the bottom face"
 # lateral contraction: u_x grows from x = 0 to x = 1 negatively (nu > 0)
 check(u[np.isclose(x[:, 0], 1.0), 0].mean() < u[np.isclose(x[:, 0], 0.0), 0].mean(), "lateral contraction in x")
 
-# deal.II 9.4 writes cell data as point data, values at each cell's own
-# (duplicated) points: one tuple per cell vertex, constant over every cell,
-# which is what ParaView shows.
+# Each piece holds each mesh vertex its cells use once (VtuPiece), the cell
+# fields as cell data: 120 vertices of the 4 x 3 x 5 box, the ones on the
+# ranks' interface once per piece.
 conn = vtk_to_numpy(grid.GetCells().GetConnectivityArray()).reshape(-1, 4)
-n_points = grid.GetNumberOfPoints()
-check(n_points == 4 * n_cells and sorted(conn.ravel()) == list(range(n_points)),
-      f"{n_points} points: each cell has its own 4 (the layout of cell data below)")
+n_points, n_vertices = grid.GetNumberOfPoints(), 5 * 4 * 6
+n_distinct = len(np.unique(x, axis=0))
+check(n_distinct == n_vertices and n_points < 2 * n_vertices,
+      f"{n_points} points, {n_distinct} distinct: each of the {n_vertices} vertices once per piece")
+check(sorted(set(conn.ravel())) == list(range(n_points)), "every point belongs to a cell")
+check([pd.GetArrayName(k) for k in range(pd.GetNumberOfArrays())] == ["displacement"],
+      "the point data is the displacement alone (a static problem)")
 cell_values = {}
 for name in ("energy_density", "max_bond_stretch", "broken_bonds", "overstretched_bonds", "damage",
              "material_id", "mpi_rank"):
-    a = pd.GetArray(name)
-    ok = a is not None and a.GetNumberOfComponents() == 1 and a.GetNumberOfTuples() == n_points
-    check(ok, f"array {name}: 1 component, {n_points} tuples (4 per cell)")
-    if not ok:
-        continue
-    v = vtk_to_numpy(a).astype(np.float64)[conn]
-    check(np.all(v == v[:, :1]), f"{name} is constant on each cell")
-    cell_values[name] = v[:, 0]
+    a = cd.GetArray(name)
+    ok = a is not None and a.GetNumberOfComponents() == 1 and a.GetNumberOfTuples() == n_cells
+    check(ok, f"cell array {name}: 1 component, {n_cells} tuples")
+    if ok:
+        cell_values[name] = vtk_to_numpy(a).astype(np.float64)
 
 # Energy: sum over cells of energy_density x volume against summary.json.
 # Tolerance: both factors are read from float32 storage.
@@ -82,6 +84,7 @@ for name in ("energy_density", "max_bond_stretch", "broken_bonds", "overstretche
 p = x[conn]                                    # (cells, 4 vertices, 3)
 e1, e2, e3 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0], p[:, 3] - p[:, 0]
 det = np.einsum("ij,ij->i", e1, np.cross(e2, e3))
+check((det > 0).all(), "every tetrahedron positively oriented (VTK's convention)")
 V = np.abs(det) / 6.0
 grad = np.empty_like(p)                        # dV/dx_a (signed volume)
 grad[:, 1] = np.cross(e2, e3) / 6.0
@@ -113,6 +116,6 @@ for name in ("broken_bonds", "overstretched_bonds", "damage"):
 if "mpi_rank" in cell_values:
     ranks = set(cell_values["mpi_rank"].astype(int))
     check(ranks == {0, 1}, f"cells from ranks {sorted(ranks)}")
-check(cd.GetNumberOfArrays() == 0, "no VTK cell-data arrays (deal.II 9.4 writes cell data per point)")
+check(cd.GetNumberOfArrays() == 7, f"{cd.GetNumberOfArrays()} cell-data arrays (7 expected)")
 check(not [f for f in os.listdir(os.path.join(out, "vtu")) if ".tmp." in f], "no temporary files left")
 finish()

@@ -222,8 +222,8 @@ def compare(label, ref, got, per_cell_vtu_fields=()):
 
 
 def compare_solution(label, ref, got):
-    """ref: the VTU grid (float32, each cell its own points); got: the XDMF
-    grid (float64, each vertex once). Points are paired by their float32
+    """ref: the VTU grid (float32, each vertex once per piece, the cell
+    fields as cell data); got: the XDMF grid (float64, each vertex once). Points are paired by their float32
     coordinates, cells by their points."""
     ok = len(ref["cells"]) == len(got["cells"]) and ref["types"] == got["types"]
     check(ok, f"{label}: {len(got['cells'])} cells of the VTU's types ({len(ref['cells'])} in the VTU)")
@@ -242,20 +242,17 @@ def compare_solution(label, ref, got):
           f"{label}: every VTU cell's points are those of one XDMF cell")
     if any(k < 0 for k in paired):
         return
+    for name, v in ref["cell"].items():
+        ok = name in CELL_FIELDS and name in got["cell"] and close32(got["cell"][name].ravel()[paired], v.ravel())
+        check(ok, f"{label}: cell field {name} equals the VTU's (to float32)")
     for name, v in ref["point"].items():
-        if name in CELL_FIELDS:
-            first = np.array([v[c[0]] for c in ref["cells"]])
-            check(all(np.all(v[c] == v[c[0]]) for c in ref["cells"]), f"{label}: VTU {name} constant per cell")
-            ok = name in got["cell"] and close32(got["cell"][name].ravel()[paired], first)
-            check(ok, f"{label}: cell field {name} equals the VTU's (to float32)")
-            continue
         ok = name in got["point"]
         if ok:
             w = got["point"][name]
             w = w.reshape(len(w), -1)[to_got]
             ok = close32(w, v.reshape(len(v), -1))
         check(ok, f"{label}: field {name} equals the VTU's at every point (to float32)")
-    extra = set(got["point"]) - set(ref["point"]) | set(got["cell"]) - set(ref["point"])
+    extra = set(got["point"]) - set(ref["point"]) | set(got["cell"]) - set(ref["cell"])
     check(not extra, f"{label}: no fields beyond the VTU's ({sorted(extra)})")
 
 

@@ -25,6 +25,22 @@
 
 namespace clbc::io
 {
+  /// Local DoF i (3 per particle: 3 p + c) of a ghosted vector.
+  double
+  dof_value(const lattice::DistributedVector &u,
+            const lattice::DofLayout         &layout,
+            unsigned int                      i);
+  double
+  dof_value(const lattice::Vector    &u,
+            const lattice::DofLayout &layout,
+            unsigned int              i);
+
+  /// The 4 particles v of a tetrahedron (reference positions X, 3 per
+  /// particle) in an order VTK calls positive: (1 - 0) x (2 - 0) points
+  /// towards 3.
+  std::array<int, 4>
+  positively_oriented(const std::vector<double> &X, const int *v);
+
   class NodeFieldOutput
   {
   public:

@@ -62,8 +62,13 @@ namespace clbc::fracture
     st.facets.clear();
     std::fill(cracked.begin(), cracked.end(), 0);
     double local_area = 0.;
+    // a cell needs 3 bonds past their thresholds: only the cells with 3
+    // flagged bonds can have them (the same cells, far fewer evaluated)
+    lat.flag_crack_candidates(x.data(), candidate);
     for (unsigned int c = 0; c < A.n_cells(); ++c)
       {
+        if (lat.n_flagged_bonds(c, candidate) < 3)
+          continue;
         double rt[6], threshold[6];
         lat.reduced_stretches(c, x.data(), rt);
         lat.crack_thresholds(c, threshold);

@@ -23,6 +23,8 @@ namespace clbc::lattice
                     &F.rank})
       v->reinit(n_active);
     F.rank = Utilities::MPI::this_mpi_process(lattice.layout().communicator());
+    std::vector<std::uint8_t> flagged;
+    lattice.flag_crack_candidates(x.data(), flagged);
     std::visit(
       [&](const auto &pots) {
         for (unsigned int c = 0; c < lat.n_cells(); ++c)
@@ -40,12 +42,15 @@ namespace clbc::lattice
             F.n_broken[k]       = d.n_broken;
             F.damage[k]         = d.n_broken / 6.;
             F.material_id[k]    = lattice.group_material_ids()[g];
-            double rt[6], threshold[6];
-            lattice.reduced_stretches(c, x.data(), rt);
-            lattice.crack_thresholds(c, threshold);
             unsigned int n_over = 0;
-            for (unsigned int e = 0; e < 6; ++e)
-              n_over += rt[e] > threshold[e];
+            if (lattice.n_flagged_bonds(c, flagged) > 0)
+              {
+                double rt[6], threshold[6];
+                lattice.reduced_stretches(c, x.data(), rt);
+                lattice.crack_thresholds(c, threshold);
+                for (unsigned int e = 0; e < 6; ++e)
+                  n_over += rt[e] > threshold[e];
+              }
             F.n_overstretched[k] = n_over;
           }
       },

@@ -402,6 +402,44 @@ namespace clbc::lattice
               model::crack_threshold((*nonlinear)[g], lat.edge_inv_l0[e], w_o) :
               m.overstretch_threshold();
       }
+    // the squared length at the threshold, a relative 1e-6 lower: rt' is
+    // increasing in L, and the margin covers the round-off of rt = L / l0
+    // and of the law (amplified by its stretch s, far below 1e9)
+    edge_crack_L2_bound.resize(lat.n_edges());
+    std::visit(
+      [&](const auto &p) {
+        for (unsigned int g = 0; g < groups.size(); ++g)
+          for (unsigned int e = lat.group_edge_begin[g];
+               e < lat.group_edge_begin[g + 1];
+               ++e)
+            {
+              const double il = lat.edge_inv_l0[e];
+              const double rt = p[g].unreduced(edge_crack_threshold[e], il);
+              const double L  = rt / il;
+              edge_crack_L2_bound[e] = std::isnan(rt) ? rt :
+                                       rt > 0.        ? L * L * (1. - 1e-6) :
+                                                        -1.;
+            }
+      },
+      pots);
+  }
+
+  void
+  Lattice::flag_crack_candidates(const double              *xs,
+                                 std::vector<std::uint8_t> &flags) const
+  {
+    const unsigned int n = lat.n_edges();
+    flags.resize(n);
+    const int    *nodes = lat.edge_nodes.data();
+    const double *bound = edge_crack_L2_bound.data();
+#pragma omp simd
+    for (unsigned int e = 0; e < n; ++e)
+      {
+        const double *x0 = xs + 3 * nodes[2 * e];
+        const double *x1 = xs + 3 * nodes[2 * e + 1];
+        const double d0 = x1[0] - x0[0], d1 = x1[1] - x0[1], d2 = x1[2] - x0[2];
+        flags[e] = d0 * d0 + d1 * d1 + d2 * d2 > bound[e];
+      }
   }
 
   double
@@ -411,6 +449,9 @@ namespace clbc::lattice
       return 0.;
     const auto &pots_ = std::get<std::vector<model::NonlinearSW>>(pots);
     double      W     = 0.;
+    // the bonds that may be past their thresholds; the exact test below
+    std::vector<std::uint8_t> flagged;
+    flag_crack_candidates(xs, flagged);
     // the two-body terms: per edge record, with its group's a
     for (unsigned int g = 0; g < groups.size(); ++g)
       {
@@ -420,6 +461,8 @@ namespace clbc::lattice
              e < lat.group_edge_begin[g + 1];
              ++e)
           {
+            if (!flagged[e])
+              continue;
             const double *x0 = xs + 3 * lat.edge_nodes[2 * e];
             const double *x1 = xs + 3 * lat.edge_nodes[2 * e + 1];
             double        L2 = 0.;
@@ -436,7 +479,9 @@ namespace clbc::lattice
       {
         const int   g   = lat.cell_group[c];
         const auto &pot = pots_[g];
-        double      rt[6], threshold[6], xc[12], il[6];
+        if (n_flagged_bonds(c, flagged) == 0)
+          continue;
+        double rt[6], threshold[6], xc[12], il[6];
         reduced_stretches(c, xs, rt);
         crack_thresholds(c, threshold);
         bool past[6], any = false;

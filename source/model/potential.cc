@@ -162,6 +162,59 @@ namespace clbc::model
   }
 
   void
+  NonlinearSW::pair_values_batch(const double      *rt,
+                                 const unsigned int n,
+                                 const double      *il,
+                                 double            *P) const
+  {
+    unsigned int e = 0;
+#if defined(__AVX2__) && defined(CLBC_HAVE_LIBMVEC)
+    if (p_int > 0)
+      {
+        const __m256d r0 = _mm256_set1_pd(s.r0), one = _mm256_set1_pd(1.),
+                      vih0 = _mm256_set1_pd(ih0), B = _mm256_set1_pd(B_),
+                      zero      = _mm256_setzero_pd(),
+                      minus_one = _mm256_set1_pd(-1.),
+                      peak      = _mm256_set1_pd(st.rt_p);
+        const int pq_int        = p_int - q_int;
+        auto      ipow          = [](__m256d x, int k) {
+          __m256d r = _mm256_set1_pd(1.);
+          for (; k > 0; k >>= 1, x = _mm256_mul_pd(x, x))
+            if (k & 1)
+              r = _mm256_mul_pd(r, x);
+          return r;
+        };
+        for (; e + 4 <= n; e += 4)
+          {
+            const __m256d r = _mm256_loadu_pd(rt + e);
+            // lanes pair() takes itself: no length, or past the peak
+            const __m256d own =
+              _mm256_or_pd(_mm256_cmp_pd(r, zero, _CMP_NGT_UQ),
+                           _mm256_cmp_pd(r, peak, _CMP_GT_OQ));
+            const __m256d broken = _mm256_cmp_pd(r, r0, _CMP_GE_OQ);
+            const __m256d h =
+              _mm256_blendv_pd(_mm256_sub_pd(r, r0), minus_one, broken);
+            const __m256d ex =
+              _ZGVdN4v_exp(_mm256_sub_pd(_mm256_div_pd(one, h), vih0));
+            const __m256d irt = _mm256_div_pd(one, r);
+            const __m256d rq  = ipow(irt, q_int);
+            const __m256d rpq = ipow(irt, pq_int);
+            // P = rt^-q (B rt^-(p-q) - 1) exp(1/h - 1/h0), as in edge_terms()
+            const __m256d Pv = _mm256_mul_pd(_mm256_mul_pd(ex, rq),
+                                             _mm256_fmsub_pd(B, rpq, one));
+            _mm256_storeu_pd(P + e, _mm256_andnot_pd(broken, Pv));
+            if (_mm256_movemask_pd(own) != 0)
+              for (unsigned int k = e; k < e + 4; ++k)
+                if (!(rt[k] > 0.) || rt[k] > st.rt_p)
+                  P[k] = pair(rt[k], il[k]).v;
+          }
+      }
+#endif
+    for (; e < n; ++e)
+      P[e] = pair(rt[e], il[e]).v;
+  }
+
+  void
   NonlinearSW::calibrate(const double E,
                          const double nu,
                          const double V,

@@ -378,3 +378,35 @@ TEST(FractureLaw, CrackThresholdIsOneOpeningOnEveryBond)
   for (const double l0 : lengths_of_every_regime(st))
     EXPECT_EQ(crack_threshold(pot, 1. / l0, 1.), paper_III.r0);
 }
+
+// unreduced() inverts reduced() on every piece of the law (the crack scan's
+// bound on the squared length comes from it): rt -> rt' -> rt returns rt to
+// round-off, and the paper's law (no stretch) is the identity.
+TEST(FractureLaw, UnreducedInvertsReduced)
+{
+  const NonlinearSW pot = stretched(4.1);
+  const auto       &st  = pot.stretch();
+  for (const double l0 : lengths_of_every_regime(st))
+    {
+      const double il = 1. / l0;
+      for (const double rt : {0.99,
+                              1.,
+                              0.5 * (1. + st.rt_p),
+                              st.rt_p,
+                              st.rt_p + 1e-6,
+                              0.5 * (st.rt_p + pot.cutoff(il)),
+                              pot.cutoff(il),
+                              1.5 * pot.cutoff(il)})
+        {
+          const double rtp = pot.reduced(rt, il);
+          EXPECT_NEAR(pot.unreduced(rtp, il), rt, 1e-13 * rt)
+            << "l0 = " << l0 << ", rt = " << rt;
+          // increasing: a larger rt' comes from a larger rt
+          EXPECT_GT(pot.unreduced(rtp + 1e-9, il), rt) << "l0 = " << l0;
+        }
+    }
+  const NonlinearSW paper(paper_III);
+  EXPECT_EQ(paper.unreduced(1.0123, 1e3), 1.0123);
+  EXPECT_TRUE(std::isinf(pot.unreduced(
+    std::numeric_limits<double>::infinity(), 1. / 2e-3)));
+}

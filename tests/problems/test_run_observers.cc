@@ -15,6 +15,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <random>
 #include <sstream>
 
 using namespace dealii;
@@ -387,5 +388,71 @@ TEST(RunObservers, FractureEnergyOfASplitBlock)
       if (mode == "paper")
         std::cout << "  split block, paper mode: G = " << G << " J/m^2"
                   << std::endl;
+    }
+}
+
+// The crack scan evaluates the law only on cells with 3 bonds flagged by
+// Lattice::flag_crack_candidates: every bond past its threshold must be
+// flagged (else a crack would be missed), and a flagged bond short of it
+// lies within the bound's margin (else the filter would filter nothing).
+// Random displacements spread the bonds' stretches across the thresholds of
+// both modes.
+TEST(RunObservers, CrackCandidatesHoldEveryBondPastItsThreshold)
+{
+  for (const std::string mode : {"paper", "fracture energy"})
+    {
+      Box box("subsection Material\n  set Fracture model = " + mode +
+              "\n  set Fracture energy = 20\n  set Tensile strength = "
+              "3.05e6\nend\n");
+      auto                                   s = box.solver->state();
+      std::mt19937                           random(7);
+      std::uniform_real_distribution<double> d(-2e-5, 2e-5);
+      for (unsigned int i = 0; i < s.u.size(); ++i)
+        s.u[i] = d(random);
+      box.solver->set_state(s);
+      const auto         &lattice = *box.sim->lattice;
+      const auto         &A       = lattice.arrays();
+      const auto         &x       = box.solver->positions();
+      std::vector<uint8_t> flags;
+      lattice.flag_crack_candidates(x.data(), flags);
+      ASSERT_EQ(flags.size(), A.n_edges());
+      unsigned int n_past = 0, n_flagged_short = 0, n_bonds = 0;
+      for (unsigned int c = 0; c < A.n_cells(); ++c)
+        {
+          double rt[6], thr[6];
+          lattice.reduced_stretches(c, x.data(), rt);
+          lattice.crack_thresholds(c, thr);
+          unsigned int n_over = 0;
+          for (int e = 0; e < 6; ++e)
+            {
+              const int  edge = A.cell_edges[6 * c + e];
+              const bool past = rt[e] > thr[e];
+              n_over += past;
+              ++n_bonds;
+              n_past += past;
+              if (past)
+                EXPECT_TRUE(flags[edge]) << mode << ": cell " << c;
+              else if (flags[edge])
+                {
+                  ++n_flagged_short;
+                  // the bound is 1e-6 under the threshold in L^2: within
+                  // about 5e-7 in rt (times the law's stretch in rt')
+                  const double rt_raw =
+                    std::get<std::vector<model::NonlinearSW>>(
+                      lattice.potentials())[A.cell_group[c]]
+                      .unreduced(rt[e], A.edge_inv_l0[edge]);
+                  const double rt_thr =
+                    std::get<std::vector<model::NonlinearSW>>(
+                      lattice.potentials())[A.cell_group[c]]
+                      .unreduced(thr[e], A.edge_inv_l0[edge]);
+                  EXPECT_GT(rt_raw, rt_thr * (1. - 1e-6)) << mode;
+                }
+            }
+          EXPECT_GE(lattice.n_flagged_bonds(c, flags), n_over) << mode;
+        }
+      // not vacuous: a part of the bonds past, most short of it
+      EXPECT_GT(n_past, n_bonds / 50) << mode;
+      EXPECT_LT(n_past, n_bonds / 2) << mode;
+      EXPECT_LE(n_flagged_short, n_bonds / 1000 + 1) << mode;
     }
 }

@@ -10,6 +10,7 @@
 #include <clbc/model/force_loop.h>
 #include <clbc/model/potential.h>
 
+#include <cstdint>
 #include <variant>
 #include <vector>
 
@@ -134,6 +135,25 @@ namespace clbc::lattice
         threshold[e] = edge_crack_threshold[lat.cell_edges[6 * c + e]];
     }
 
+    /// A cheap superset of the bonds past their crack threshold at
+    /// positions x: flags[e] = 1 for every edge whose squared length is
+    /// above a bound a relative 1e-6 under its threshold's (no square root,
+    /// no law); every bond past its threshold is flagged. A cell with fewer
+    /// than k flagged bonds has fewer than k bonds past their thresholds,
+    /// so a scan needs reduced_stretches() only on cells with enough flags.
+    void
+    flag_crack_candidates(const double              *x,
+                          std::vector<std::uint8_t> &flags) const;
+    /// The number of cell c's 6 bonds that flags (flag_crack_candidates) marks.
+    unsigned int
+    n_flagged_bonds(const unsigned int               c,
+                    const std::vector<std::uint8_t> &flags) const
+    {
+      const int *e = &lat.cell_edges[6 * c];
+      return flags[e[0]] + flags[e[1]] + flags[e[2]] + flags[e[3]] +
+             flags[e[4]] + flags[e[5]];
+    }
+
     /// The energy the cracks hold (J, this rank's cells; summed over ranks
     /// it is energy.csv's `fracture`): the two-body terms of the bonds past
     /// their over-stretch threshold (broken or not) and the three-body terms
@@ -248,10 +268,11 @@ namespace clbc::lattice
     std::vector<unsigned int>      active_index;
     std::vector<double>            volume, particle_mass;
     std::vector<double>            edge_crack_threshold; // rt', per edge
-    std::vector<double>            min_scale;            // per group, all ranks
-    std::vector<FractureLawFit>    law_fit;              // per group, all ranks
-    std::vector<unsigned int>      owned_nodes, ghost_nodes;
-    std::vector<double>            x, f; // scratch of gradient()
+    std::vector<double> edge_crack_L2_bound; // flag_crack_candidates, m^2
+    std::vector<double> min_scale;           // per group, all ranks
+    std::vector<FractureLawFit> law_fit;     // per group, all ranks
+    std::vector<unsigned int>   owned_nodes, ghost_nodes;
+    std::vector<double>         x, f; // scratch of gradient()
     // scatter of gradient(): DoFs owned elsewhere
     std::vector<global_dof_index> ghost_dofs;
     std::vector<unsigned int>     ghost_entries;

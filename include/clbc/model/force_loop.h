@@ -620,10 +620,18 @@ namespace clbc::model
       double energy = 0.;
       if constexpr (compute_energy)
         {
-          const double P_rest = potential.pair(1.).v;
+          double *P = B.dG; // spent: the records are written
+          potential.pair_values_batch(B.rt, n, il, P);
+          // the energy at rest the same way, so that a bond at rest adds 0
+          // exactly (the batch's lanes of 4 and its scalar tail round
+          // differently)
+          const double ones[4] = {1., 1., 1., 1.};
+          double       rest[4];
+          potential.pair_values_batch(ones, 4, ones, rest);
+          const double       P_tail = potential.pair(1., 1.).v;
+          const unsigned int n4     = n - n % 4;
           for (j = 0; j < n; ++j)
-            energy +=
-              lat.edge_a[e0 + j] * (potential.pair(B.rt[j], il[j]).v - P_rest);
+            energy += lat.edge_a[e0 + j] * (P[j] - (j < n4 ? rest[0] : P_tail));
         }
       if constexpr (!Potential::cosine_squared_angles)
         for (j = 0; j < n; ++j)

@@ -163,6 +163,19 @@ namespace clbc::model
       double slope;
       return reduced(rt, il, slope);
     }
+    /// The inverse of reduced(): the stretch rt whose rt' is `rtp` (rt' is
+    /// increasing and piecewise linear in rt).
+    double
+    unreduced(const double rtp, const double il) const
+    {
+      if (!(rtp > st.rt_p))
+        return rtp;
+      const double s1 = st.peak_scale(il);
+      if (!(rtp > st.rt_q))
+        return st.rt_p + (rtp - st.rt_p) * s1;
+      return st.rt_p + s1 * (st.rt_q - st.rt_p) +
+             (rtp - st.rt_q) * st.scale(il);
+    }
 
     /// The law of a bond with 1 / l0 = il: pair(rt) up to the peak, beyond it
     /// P(rt_p) + s1 (P(rt') - P(rt_p)) up to rt' = rt_q and P(rt_p) + s1 mid
@@ -325,6 +338,17 @@ namespace clbc::model
                      double       *G,
                      double       *dG) const;
 
+    /// P[e] = pair(rt[e], il[e]).v for n bonds (the energy of the force
+    /// loop's series steps): the exponential and the integer powers four
+    /// lanes at a time as in edge_terms_batch(), pair() itself for bonds past
+    /// the post-peak stretch's peak and for rt that is no length (< 0, NaN).
+    /// Agrees with pair() to round-off (libmvec's exp is within 4 ulp).
+    void
+    pair_values_batch(const double *rt,
+                      unsigned int  n,
+                      const double *il,
+                      double       *P) const;
+
     /// d2F/dtheta2 at the reference angle: 2 sin^2(t0).
     static double
     angular_theta_stiffness(const double c0)
@@ -428,6 +452,11 @@ namespace clbc::model
     {
       return rt;
     }
+    static double
+    unreduced(const double rtp, double)
+    {
+      return rtp;
+    }
 
     static constexpr bool cosine_squared_angles = false;
 
@@ -462,6 +491,16 @@ namespace clbc::model
     {
       for (unsigned int e = 0; e < n; ++e)
         edge_terms(rt[e], dP[e], G[e], dG[e]);
+    }
+
+    static void
+    pair_values_batch(const double      *rt,
+                      const unsigned int n,
+                      const double      *il,
+                      double            *P)
+    {
+      for (unsigned int e = 0; e < n; ++e)
+        P[e] = pair(rt[e], il[e]).v;
     }
 
     static double

@@ -20,6 +20,19 @@ namespace clbc::model
       m << name << " = " << value << " is invalid: " << why;
       throw std::invalid_argument(m.str());
     }
+
+#if defined(__AVX2__) && defined(CLBC_HAVE_LIBMVEC)
+    // x^k for an integer k >= 0, by squaring
+    __m256d
+    ipow(__m256d x, int k)
+    {
+      __m256d r = _mm256_set1_pd(1.);
+      for (; k > 0; k >>= 1, x = _mm256_mul_pd(x, x))
+        if (k & 1)
+          r = _mm256_mul_pd(r, x);
+      return r;
+    }
+#endif
   } // namespace
 
   void
@@ -108,13 +121,6 @@ namespace clbc::model
                     _mm256_set1_pd(std::numeric_limits<double>::quiet_NaN());
     const int  pq_int      = p_int - q_int;
     const bool same_powers = pq_int == q_int;
-    auto       ipow        = [](__m256d x, int k) {
-      __m256d r = _mm256_set1_pd(1.);
-      for (; k > 0; k >>= 1, x = _mm256_mul_pd(x, x))
-        if (k & 1)
-          r = _mm256_mul_pd(r, x);
-      return r;
-    };
     if (p_int > 0)
       for (; e + 4 <= n; e += 4)
         {
@@ -177,13 +183,6 @@ namespace clbc::model
                       minus_one = _mm256_set1_pd(-1.),
                       peak      = _mm256_set1_pd(st.rt_p);
         const int pq_int        = p_int - q_int;
-        auto      ipow          = [](__m256d x, int k) {
-          __m256d r = _mm256_set1_pd(1.);
-          for (; k > 0; k >>= 1, x = _mm256_mul_pd(x, x))
-            if (k & 1)
-              r = _mm256_mul_pd(r, x);
-          return r;
-        };
         for (; e + 4 <= n; e += 4)
           {
             const __m256d r = _mm256_loadu_pd(rt + e);

@@ -7,6 +7,10 @@
 #  include <immintrin.h>
 // glibc's vector exp (libmvec), 4 doubles, AVX2 ABI
 extern "C" __m256d _ZGVdN4v_exp(__m256d);
+#  if defined(__AVX512F__)
+// 8 doubles, AVX-512 ABI
+extern "C" __m512d _ZGVeN8v_exp(__m512d);
+#  endif
 #endif
 
 namespace clbc::model
@@ -32,6 +36,17 @@ namespace clbc::model
           r = _mm256_mul_pd(r, x);
       return r;
     }
+#  if defined(__AVX512F__)
+    __m512d
+    ipow(__m512d x, int k)
+    {
+      __m512d r = _mm512_set1_pd(1.);
+      for (; k > 0; k >>= 1, x = _mm512_mul_pd(x, x))
+        if (k & 1)
+          r = _mm512_mul_pd(r, x);
+      return r;
+    }
+#  endif
 #endif
   } // namespace
 
@@ -121,6 +136,54 @@ namespace clbc::model
                     _mm256_set1_pd(std::numeric_limits<double>::quiet_NaN());
     const int  pq_int      = p_int - q_int;
     const bool same_powers = pq_int == q_int;
+#  if defined(__AVX512F__)
+    // 8 lanes first, the same terms and special values as the 4-lane loop
+    if (p_int > 0)
+      {
+        const __m512d r0v = _mm512_set1_pd(s.r0), onev = _mm512_set1_pd(1.),
+                      ih0v = _mm512_set1_pd(ih0), gv = _mm512_set1_pd(s.gamma),
+                      Bv = _mm512_set1_pd(B_), pv = _mm512_set1_pd(s.p),
+                      qv = _mm512_set1_pd(s.q), zerov = _mm512_setzero_pd(),
+                      nanv = _mm512_set1_pd(
+                        std::numeric_limits<double>::quiet_NaN());
+        for (; e + 8 <= n; e += 8)
+          {
+            const __m512d  rt_in  = _mm512_loadu_pd(rt + e);
+            const __mmask8 broken = _mm512_cmp_pd_mask(rt_in, r0v, _CMP_GE_OQ);
+            const __mmask8 invalid =
+              _mm512_cmp_pd_mask(rt_in, zerov, _CMP_NGE_UQ);
+            const __m512d r    = _mm512_abs_pd(rt_in);
+            const __m512d h    = _mm512_mask_blend_pd(broken,
+                                                   _mm512_sub_pd(r, r0v),
+                                                   _mm512_set1_pd(-1.));
+            const __m512d ih   = _mm512_div_pd(onev, h);
+            const __m512d x    = _mm512_sub_pd(ih, ih0v);
+            const __m512d ex   = _ZGVeN8v_exp(x);
+            const __m512d Gv   = _ZGVeN8v_exp(_mm512_mul_pd(gv, x));
+            const __m512d irt  = _mm512_div_pd(onev, r);
+            const __m512d rq   = ipow(irt, q_int);
+            const __m512d rpq  = same_powers ? rq : ipow(irt, pq_int);
+            const __m512d Brpq = _mm512_mul_pd(Bv, rpq);
+            const __m512d ih2  = _mm512_mul_pd(ih, ih);
+            const __m512d t1 =
+              _mm512_mul_pd(_mm512_fnmadd_pd(pv, Brpq, qv), irt);
+            const __m512d br =
+              _mm512_fnmadd_pd(_mm512_sub_pd(Brpq, onev), ih2, t1);
+            const __m512d dPv = _mm512_mul_pd(_mm512_mul_pd(ex, rq), br);
+            const __m512d dGv =
+              _mm512_mul_pd(_mm512_mul_pd(_mm512_sub_pd(zerov, gv), ih2), Gv);
+            // broken: 0; not a length: NaN
+            const auto out = [&](const __m512d v) {
+              return _mm512_mask_blend_pd(invalid,
+                                          _mm512_maskz_mov_pd(~broken, v),
+                                          nanv);
+            };
+            _mm512_storeu_pd(dP + e, out(dPv));
+            _mm512_storeu_pd(G + e, out(Gv));
+            _mm512_storeu_pd(dG + e, out(dGv));
+          }
+      }
+#  endif
     if (p_int > 0)
       for (; e + 4 <= n; e += 4)
         {

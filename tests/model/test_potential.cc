@@ -331,15 +331,15 @@ TEST(Validation, MessagesNameTheConstant)
 
 TEST(NonlinearSW, BatchedEdgeTermsMatchScalar)
 {
-  // the vectorised pass (4 lanes + a scalar tail: 25 bonds) against the
-  // scalar one, from compression (rt = 0.9) through tension, the cut-off and
-  // beyond
+  // the vectorised pass (8 lanes with AVX-512, then 4 lanes, then a scalar
+  // tail: 29 bonds reach all three) against the scalar one, from
+  // compression (rt = 0.9) through tension, the cut-off and beyond
   for (double r0 : {1.05, 1.0114})
     {
       NonlinearSW         pot({12., 6., r0, 0.8});
       std::vector<double> rt;
-      for (int i = 0; i < 24; ++i)
-        rt.push_back(0.9 + i * (r0 + 0.01 - 0.9) / 23.);
+      for (int i = 0; i < 28; ++i)
+        rt.push_back(0.9 + i * (r0 + 0.01 - 0.9) / 27.);
       rt.push_back(r0);
       const unsigned int n = rt.size();
       ASSERT_NE(n % 4, 0u);
@@ -453,8 +453,8 @@ TEST(NonlinearSW, CollapsedBrokenAndInvalidEdges)
             expect_class(rt[e], dP[e], G[e], dG[e]);
           }
       };
-      for (double rt : all)
-        run(std::vector<double>(5, rt));
+      for (double rt : all) // 13: 8 lanes (AVX-512), 4 lanes and the tail
+        run(std::vector<double>(13, rt));
       run(all);
     }
 }

@@ -63,7 +63,8 @@ namespace clbc::fracture
     set_lengths(mesh_h);
     s.position = nan();
     s.first_branch_time     = nan();
-    s.first_branch_position = Point<3>(nan(), nan(), nan());
+    s.first_branch_position     = Point<3>(nan(), nan(), nan());
+    s.branch_candidate_position = Point<3>(nan(), nan(), nan());
   }
 
   void
@@ -154,32 +155,49 @@ namespace clbc::fracture
                                       nullptr);
       }
     s.max_branches = std::max(s.max_branches, s.n_branches);
-    if (s.n_branches >= 2 && std::isnan(s.first_branch_time))
+    if (s.n_branches < 2)
+      s.branch_candidate_time = nan();
+    else if (std::isnan(s.first_branch_time))
       {
-        // bands backwards from the section to the last one with one branch
-        // (or none); the branch point is the centroid of it and the band
-        // after it
-        s.first_branch_time = t;
-        double nearest      = std::numeric_limits<double>::infinity();
-        for (const auto &f : facets)
-          nearest = std::min(nearest, reach(f.geometry.centroid));
-        nearest         = Utilities::MPI::min(nearest, comm);
-        double hi       = s.position - lag + 0.5 * width;
-        double lo_found = hi - width;
-        // at most 10^4 bands (a width far below the crack's length would
-        // otherwise take as many collective rounds; every rank stops alike)
-        unsigned int n_bands = 0;
-        for (double lo = hi - width; hi > nearest && n_bands < 10000;
-             hi        = lo, lo -= width, ++n_bands)
+        if (std::isnan(s.branch_candidate_time))
           {
-                   lo_found = lo;
-                   if (count_branches(facets, lo, hi, nullptr) <= 1)
-              break;
+            s.branch_candidate_time     = t;
+            s.branch_candidate_front    = s.position;
+            s.branch_candidate_position = branch_point(facets);
           }
-        Point<3> centroid;
-        count_branches(facets, lo_found, lo_found + 2. * width, &centroid);
-        s.first_branch_position = centroid;
+        if (s.position >= s.branch_candidate_front + width)
+          {
+            s.first_branch_time     = s.branch_candidate_time;
+            s.first_branch_position = s.branch_candidate_position;
+          }
       }
+  }
+
+  Point<3>
+  CrackFront::branch_point(const std::vector<Facet> &facets) const
+  {
+    // bands backwards from the section to the last one with one branch (or
+    // none); the branch point is the centroid of it and the band after it
+    const MPI_Comm comm    = lat.layout().communicator();
+    double         nearest = std::numeric_limits<double>::infinity();
+    for (const auto &f : facets)
+      nearest = std::min(nearest, reach(f.geometry.centroid));
+    nearest         = Utilities::MPI::min(nearest, comm);
+    double hi       = s.position - lag + 0.5 * width;
+    double lo_found = hi - width;
+    // at most 10^4 bands (a width far below the crack's length would
+    // otherwise take as many collective rounds; every rank stops alike)
+    unsigned int n_bands = 0;
+    for (double lo = hi - width; hi > nearest && n_bands < 10000;
+         hi        = lo, lo -= width, ++n_bands)
+      {
+        lo_found = lo;
+        if (count_branches(facets, lo, hi, nullptr) <= 1)
+          break;
+      }
+    Point<3> centroid;
+    count_branches(facets, lo_found, lo_found + 2. * width, &centroid);
+    return centroid;
   }
 
   unsigned int

@@ -60,7 +60,11 @@ namespace clbc::fracture
       Double(0.),
       "How far (m) behind the crack front position the band is centred; 0: "
       "6 h. A branch is counted once its crack has run this far past the "
-      "branch point.");
+      "branch point. The first branch (summary first_branch_time, "
+      "first_branch_position) is the first section with two branches or "
+      "more that stays so at every check while the front runs on by one "
+      "section width: two pieces that join again while the front stands "
+      "are a crack with a bridge, not two arms.");
     prm.declare_entry(
       "Minimum branch width",
       "0",

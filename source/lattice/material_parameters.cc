@@ -1,5 +1,6 @@
 #include <clbc/io/parameter_parsing.h>
 #include <clbc/lattice/material_parameters.h>
+#include <clbc/model/box_lattice_strength.h>
 #include <clbc/model/fracture_law.h>
 #include <clbc/utilities/agreed_error.h>
 
@@ -67,9 +68,12 @@ namespace clbc::lattice
   } // namespace
 
   void
-  MaterialConstants::derive_fracture_law(const std::string &where)
+  MaterialConstants::derive_fracture_law(
+    const std::string                          &where,
+    const std::optional<std::array<double, 3>> &box_hex)
   {
-    stretch = {};
+    stretch         = {};
+    strength_factor = 0.;
     if (fracture_model == FractureModel::paper)
       return;
     if (!(fracture_energy > 0.) || !std::isfinite(fracture_energy))
@@ -84,8 +88,21 @@ namespace clbc::lattice
                  "number > 0 (Pa; about 2e6 to 5e6 for concrete)");
     try
       {
-        shape.r0 =
-          model::cutoff_for_strength(shape, young_modulus, tensile_strength);
+        if (box_hex)
+          {
+            shape.r0        = model::box_lattice_cutoff_for_strength(
+              shape, young_modulus, poisson_ratio, *box_hex, tensile_strength);
+            strength_factor = model::box_lattice_strength_factor(
+              shape, young_modulus, poisson_ratio, *box_hex);
+          }
+        else
+          {
+            strength_factor = model::relaxed_strength_factor;
+            shape.r0        = model::cutoff_for_strength(shape,
+                                                  young_modulus,
+                                                  tensile_strength,
+                                                  strength_factor);
+          }
         crack_strain = model::bond_peak_stretch(shape) - 1.;
         stretch = model::stretch_for_fracture_energy(model::NonlinearSW(shape),
                                                      young_modulus,
@@ -158,9 +175,14 @@ namespace clbc::lattice
       "0",
       Double(),
       "f_t (Pa, > 0), the uniaxial peak stress of 'Fracture model' = "
-      "fracture energy (unused in paper mode); sets the cut-off r0. With the "
-      "paper's p, q, gamma: f_t / E from about 4e-6 (r0 = 1.001) to 0.03 "
-      "(r0 = 1.25). Concrete: about 2e6 to 5e6.");
+      "fracture energy (unused in paper mode); sets the cut-off r0 through "
+      "the lattice's strength factor kappa (f_t = kappa E m(r0)): 1.261, "
+      "measured, on a mesh from a file; on the built-in box kappa is its "
+      "regular lattice's own, derived from it (about 1.61 for cubes; a bar "
+      "of the box pulled along an axis peaks at f_t, along a face diagonal "
+      "11.6 % lower: doc/theory.md section 10). With the paper's p, q, "
+      "gamma: f_t / E from about 4e-6 (r0 = 1.001) to 0.03 (r0 = 1.25). "
+      "Concrete: about 2e6 to 5e6.");
     prm.declare_entry(
       "Per material id",
       "",
@@ -205,7 +227,9 @@ namespace clbc::lattice
   }
 
   void
-  MaterialParameters::parse_parameters(ParameterHandler &prm)
+  MaterialParameters::parse_parameters(
+    ParameterHandler                           &prm,
+    const std::optional<std::array<double, 3>> &box_hex)
   {
     MaterialConstants &m = default_material;
     prm.enter_subsection("Potential");
@@ -228,7 +252,7 @@ namespace clbc::lattice
     prm.leave_subsection();
     validate(m, potential_type, "Material/");
     MaterialConstants defaults = m; // what 'Per material id' keys override
-    m.derive_fracture_law("Material/");
+    m.derive_fracture_law("Material/", box_hex);
 
     per_id.clear();
     const std::string entry = "Material/Per material id";
@@ -294,7 +318,7 @@ namespace clbc::lattice
                            "Tensile strength, p, q, Cut-off, gamma");
           }
         validate(c, potential_type, entry + " (id " + f[0] + ") ");
-        c.derive_fracture_law(entry + " (id " + f[0] + ") ");
+        c.derive_fracture_law(entry + " (id " + f[0] + ") ", box_hex);
         per_id[id] = c;
       }
   }

@@ -51,12 +51,15 @@ namespace clbc::model
   }
 
   double
-  cutoff_for_strength(NonlinearShape shape, const double E, const double f_t)
+  cutoff_for_strength(NonlinearShape shape,
+                      const double   E,
+                      const double   f_t,
+                      const double   strength_factor)
   {
     validate_elastic_constants(E, 0.2);
     auto strength = [&](const double r0) {
       shape.r0 = r0;
-      return tensile_strength(shape, E);
+      return strength_factor * E * bond_peak_strain(shape);
     };
     const double lo_f = strength(strength_cutoff_min),
                  hi_f = strength(strength_cutoff_max);

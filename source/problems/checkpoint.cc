@@ -477,6 +477,11 @@ namespace clbc::problems
                      t.front.first_branch_position[1],
                      t.front.first_branch_position[2]},
                     3);
+      f.write("front.branch_candidate_time", t.front.branch_candidate_time);
+      f.write("front.branch_candidate_front", t.front.branch_candidate_front);
+      for (unsigned int d = 0; d < 3; ++d)
+        f.write("front.branch_candidate_" + std::string(1, char('x' + d)),
+                t.front.branch_candidate_position[d]);
       // the crack statistics
       f.write("tracker.n_sites", std::uint64_t(t.n_sites));
       f.write("tracker.main_area", t.main_area);
@@ -779,6 +784,17 @@ namespace clbc::problems
       t.front.first_branch_position = Point<3>(branch[0], branch[1], branch[2]);
     else
       f.fail("the first branch position is missing");
+    // a pending branch (absent from checkpoints of builds before it: none)
+    if (f.has_attribute("front.branch_candidate_time"))
+      {
+        t.front.branch_candidate_time =
+          f.read_double("front.branch_candidate_time");
+        t.front.branch_candidate_front =
+          f.read_double("front.branch_candidate_front");
+        for (unsigned int d = 0; d < 3; ++d)
+          t.front.branch_candidate_position[d] = f.read_double(
+            "front.branch_candidate_" + std::string(1, char('x' + d)));
+      }
     // the crack statistics (a checkpoint of a build before them has other
     // crack.csv columns, which the crack observer refuses)
     t.n_sites              = f.read_uint64("tracker.n_sites");

@@ -61,7 +61,16 @@ namespace clbc::problems
                                const std::string &prm_directory)
   {
     mesh.parse_parameters(prm, prm_directory);
-    material.parse_parameters(prm);
+    // the built-in box's lattice has a tensile strength of its own
+    std::optional<std::array<double, 3>> box_hex;
+    if (mesh.input_file.empty())
+      {
+        box_hex.emplace();
+        for (unsigned int d = 0; d < 3; ++d)
+          (*box_hex)[d] = (mesh.box_upper[d] - mesh.box_lower[d]) /
+                          mesh.box_subdivisions[d];
+      }
+    material.parse_parameters(prm, box_hex);
     boundary_conditions.parse_parameters(prm);
     loads.parse_parameters(prm);
     solver.parse_parameters(prm);

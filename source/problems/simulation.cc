@@ -77,7 +77,11 @@ namespace clbc::problems
         log << "  material id " << lattice->group_material_ids()[g]
             << ", fracture energy law: G_f = " << m.fracture_energy
             << " J/m^2, f_t = " << m.tensile_strength
-            << " Pa: cut-off r0 = " << m.shape.r0
+            << " Pa: cut-off r0 = " << m.shape.r0 << " (strength factor "
+            << m.strength_factor
+            << (prm.mesh.input_file.empty() ? ", the built-in box's lattice" :
+                                              ", an unstructured lattice's")
+            << ")"
             << ", crack strain eps_t = " << m.crack_strain
             << ", post-peak stretch s >= " << s_min << " (1: the paper's law)"
             << std::endl;

@@ -26,6 +26,14 @@ are allowed; s >= 2.8 on the finest).
    raise it. Measured -3.5 % and -6.0 %, both lower bounds: Newton stops
    at the limit point (the peak is not passed), as on the coarse meshes of
    the unnotched bar (doc/validation/fracture_energy.md section 3).
+4. The built-in box, whose regular lattice has a strength of its own
+   (doc/theory.md section 10): a 40 x 10 x 10 mm bar of (4k, k, k) cubes
+   pulled along x, k = 2, 3, 4, 5 (cells 5 to 2 mm, 2.5x). Its strength
+   factor is derived (Cauchy-Born, exact on the box), not measured, and
+   with it every bar peaks within 3 % of f_t; with the unstructured
+   lattice's factor they peaked 27 % above. In paper mode the bar's peak is
+   the one the derivation predicts, `box_lattice_peak_stress`, within 1 %
+   (measured -0.2 %: the free surfaces and the fixed end).
 """
 from common import arguments, run, check, finish
 
@@ -52,4 +60,23 @@ for h in (0.25, 0.1):
     check(0.9 * f_t <= peak <= 1.03 * f_t,
           f"h = {h} m, G_f = {G_f:.0f} J/m^2 (bonds softening from the peak): peak {peak / 1e6:.4f} MPa "
           f"within -10/+3 % of f_t ({(peak / f_t - 1) * 100:+.1f} %)")
+box = ["Mesh/Input file=", "Mesh/Box lower corner=0,0,0", "Mesh/Box upper corner=0.04,0.01,0.01",
+       "Boundary conditions/Fixed=0: x", "Boundary conditions/Pinned points=0, 0, 0: yz; 0, 0.01, 0: z",
+       "Boundary conditions/Loaded boundary=1", "Boundary conditions/Loaded component=x",
+       "Boundary conditions/Prescribed displacement=2.4e-5", "Output/Write VTU=false"]
+for k in (2, 3, 4, 5):
+    s = run(args, "parameters/stress_strain_case_III.prm",
+            box + [f"Mesh/Box subdivisions={4 * k},{k},{k}", "Material/Fracture model=fracture energy",
+                   "Material/Fracture energy=100", f"Material/Tensile strength={f_t}"], f"box_k{k}")
+    peak = s["peak_stress"]
+    check(s["past_peak"], f"box bar, {10 / k:.1f} mm cubes ({s['n_cells']} cells): the curve passed its peak")
+    check(abs(peak - f_t) <= 0.03 * f_t,
+          f"box bar, {10 / k:.1f} mm cubes: peak {peak / 1e6:.4f} MPa within 3 % of f_t "
+          f"({(peak / f_t - 1) * 100:+.1f} %)")
+s = run(args, "parameters/stress_strain_case_III.prm", box + ["Mesh/Box subdivisions=16,4,4"], "box_paper")
+predicted = s["box_lattice_peak_stress"]
+check(abs(s["peak_stress"] - predicted) <= 0.01 * predicted,
+      f"box bar, paper mode: peak {s['peak_stress'] / 1e6:.4f} MPa within 1 % of the box lattice's "
+      f"derived {predicted / 1e6:.4f} MPa ({(s['peak_stress'] / predicted - 1) * 100:+.2f} %), "
+      f"{predicted / f_t:.3f} times the unstructured lattice's f_t")
 finish()

@@ -1,7 +1,11 @@
 """Signals as batch systems send them (io::StopSignals).
 
-The run: the breaking bar of check.checkpoint_restart (1280 cells, 190 steps),
-a progress line every 10 steps.
+The run: the breaking bar of check.checkpoint_restart (1280 cells), run on
+for 1900 steps (about 1.3 s of stepping on 2 ranks here), a progress line
+every 10 steps. The signal goes out when the test reads the first progress
+line, which mpirun's output forwarding may deliver late on a loaded
+machine: with the bar's 190 steps (0.13 s) the run was over before the
+signal under ctest -j3 beside two heavy checks; 1900 steps leave a margin.
 
 1. SIGTERM to both ranks at once, then SIGTERM again to both while the
    checkpoint is being written (Slurm signals every process and mpirun
@@ -32,7 +36,7 @@ from common import arguments, check, fail, finish
 
 args = arguments()
 dt = 1.2e-7
-STEPS = 190
+STEPS = 1900
 BAR = [
     "Problem/Type=dynamic fracture",
     "Mesh/Box upper corner=0.04, 0.01, 0.01", "Mesh/Box subdivisions=16, 4, 4",

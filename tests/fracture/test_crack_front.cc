@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 #include <unistd.h>
 
 #include "laid_crack.h"
@@ -17,6 +18,20 @@ using namespace dealii;
 using namespace clbc;
 
 using namespace laid_crack;
+
+// A Y: the crack along y = y_crack up to x = b, beyond it two branches at
+// +-30 degrees (the level set of the pair of lines, by the cell's centre).
+std::function<double(const Point<3> &, const Point<3> &)>
+y_branches(const double b)
+{
+  const double k = std::tan(M_PI / 6.);
+  return [b, k](const Point<3> &p, const Point<3> &centre) -> double {
+    if (centre[0] < b)
+      return p[1] - y_crack;
+    return (p[1] - y_crack) * (p[1] - y_crack) -
+           k * k * (p[0] - b) * (p[0] - b);
+  };
+}
 
 // A straight crack from the notch to x = a: the front is the line x = a,
 // every front side lies within a cell of it, none on the outer faces z = 0,
@@ -75,13 +90,8 @@ TEST(CrackFront, StraightCrackFrontAndOneBranch)
 TEST(CrackFront, BranchedCrackTwoBranchesAndTheBranchPoint)
 {
   Box          box;
-  const double b = 35e-3, a = 60e-3, k = std::tan(M_PI / 6.);
-  const auto   phi = [&](const Point<3> &p, const Point<3> &centre) -> double {
-    if (centre[0] < b)
-      return p[1] - y_crack;
-    return (p[1] - y_crack) * (p[1] - y_crack) -
-           k * k * (p[0] - b) * (p[0] - b);
-  };
+  const double b = 35e-3, a = 60e-3;
+  const auto   phi = y_branches(b);
   std::vector<fracture::Facet> facets;
   std::vector<std::uint8_t>    cracked;
   lay_crack(box, phi, between_notch_and(a), facets, cracked);
@@ -90,6 +100,14 @@ TEST(CrackFront, BranchedCrackTwoBranchesAndTheBranchPoint)
   EXPECT_NEAR(front.position(), a - x_notch, box.max_bond);
   EXPECT_EQ(front.n_branches(), 2u);
   EXPECT_EQ(front.state().max_branches, 2u);
+  // not a branch until the front has run on by a section width with both
+  // arms in the section
+  EXPECT_TRUE(std::isnan(front.state().first_branch_time));
+  const double a2 = a + 1.5 * front.section_width();
+  lay_crack(box, phi, between_notch_and(a2), facets, cracked);
+  front.observe(facets, cracked, 3e-6);
+  EXPECT_EQ(front.n_branches(), 2u);
+  // then it is, from the check that first saw it
   EXPECT_EQ(front.state().first_branch_time, 2e-6);
   const auto &p = front.state().first_branch_position;
   EXPECT_NEAR(p[0], b, front.section_width() + box.max_bond) << p;
@@ -106,6 +124,42 @@ TEST(CrackFront, BranchedCrackTwoBranchesAndTheBranchPoint)
   fracture::CrackFront early(*box.sim->lattice, box.prm.fracture);
   early.observe(facets, cracked, 1e-6);
   EXPECT_EQ(early.n_branches(), 1u);
+}
+
+// Two pieces in the section that join again while the front stands are a
+// crack with a bridge, not a branch (the 0.9 mm slab of issue 16 had one for
+// 0.8 us): the Y seen once, then the straight crack to the same front, is no
+// first branch; the Y that later runs on a section width with both arms is,
+// from the check that saw it first.
+TEST(CrackFront, PiecesThatJoinAgainAreNotAFirstBranch)
+{
+  Box          box;
+  const double b = 35e-3, a = 50e-3;
+  const auto   y = y_branches(b);
+  std::vector<fracture::Facet> facets;
+  std::vector<std::uint8_t>    cracked;
+  fracture::CrackFront         front(*box.sim->lattice, box.prm.fracture);
+  lay_crack(box, y, between_notch_and(a), facets, cracked);
+  front.observe(facets, cracked, 1e-6);
+  EXPECT_EQ(front.n_branches(), 2u);
+  lay_crack(box, flat, between_notch_and(a), facets, cracked);
+  front.observe(facets, cracked, 2e-6);
+  EXPECT_EQ(front.n_branches(), 1u);
+  EXPECT_EQ(front.state().max_branches, 2u);
+  const double w = front.section_width();
+  lay_crack(box, flat, between_notch_and(a + 2. * w), facets, cracked);
+  front.observe(facets, cracked, 3e-6);
+  EXPECT_TRUE(std::isnan(front.state().first_branch_time));
+
+  const double c = a + 2. * w + 4e-3;
+  lay_crack(box, y, between_notch_and(c), facets, cracked);
+  front.observe(facets, cracked, 4e-6);
+  EXPECT_EQ(front.n_branches(), 2u);
+  EXPECT_TRUE(std::isnan(front.state().first_branch_time));
+  lay_crack(box, y, between_notch_and(c + 1.2 * w), facets, cracked);
+  front.observe(facets, cracked, 5e-6);
+  EXPECT_EQ(front.state().first_branch_time, 4e-6);
+  EXPECT_NEAR(front.state().first_branch_position[0], b, w + box.max_bond);
 }
 
 // Over-stretched cells scattered in the section beside a straight crack (the

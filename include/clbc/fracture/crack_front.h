@@ -58,6 +58,14 @@ namespace clbc::fracture
     /// s; NaN: no branch yet
     double first_branch_time = std::numeric_limits<double>::quiet_NaN();
     dealii::Point<3> first_branch_position;
+    /// A section with two branches or more, not yet a branch: it becomes
+    /// the first branch once the front has run on by a section width with
+    /// two branches or more at every check (two pieces that join again
+    /// while the front stands are a bridged crack, not two arms). Its time
+    /// (s; NaN: none pending), the front then (m) and its branch point.
+    double branch_candidate_time  = std::numeric_limits<double>::quiet_NaN();
+    double branch_candidate_front = std::numeric_limits<double>::quiet_NaN();
+    dealii::Point<3> branch_candidate_position;
   };
 
   /// One window of roughness.csv.
@@ -167,6 +175,11 @@ namespace clbc::fracture
                    dealii::Point<3>         *centroid) const;
     double
     reach(const double *p) const;
+    /// Where the branches seen in the section begin: the centroid of the
+    /// last band behind it with one branch (or none) and the band after
+    /// it; collective.
+    dealii::Point<3>
+    branch_point(const std::vector<Facet> &facets) const;
     /// width, lag, min_width and window of h = cell_size
     void
     set_lengths(double cell_size);

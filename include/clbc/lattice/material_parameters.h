@@ -7,7 +7,9 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <array>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,11 +35,19 @@ namespace clbc::lattice
     double tensile_strength = 0.; // f_t (Pa), fracture energy mode
     /// what the fracture model makes of them (inactive in paper mode)
     model::PostPeakStretch stretch;
+    /// kappa in f_t = kappa E m(r0), fracture energy mode: the relaxed
+    /// unstructured lattice's (model::relaxed_strength_factor, measured) or
+    /// the built-in box's (model::box_lattice_strength_factor, derived)
+    double strength_factor = 0.;
 
     /// The fracture energy mode's cut-off, crack strain and stretch from E,
-    /// nu, f_t and G_f; throws std::invalid_argument naming `where`'s entry.
+    /// nu, f_t and G_f, for a mesh from a file or, with `box_hex` (its
+    /// hexahedron's edges, m), the built-in box, whose regular lattice has a
+    /// strength of its own; throws std::invalid_argument naming `where`'s
+    /// entry.
     void
-    derive_fracture_law(const std::string &where);
+    derive_fracture_law(const std::string                          &where,
+                        const std::optional<std::array<double, 3>> &box_hex);
 
     /// A bond is over-stretched beyond rt = 1 + 10 eps_t (paper Eq. 39; in
     /// fracture energy mode from an opening instead:
@@ -76,8 +86,11 @@ namespace clbc::lattice
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);
+    /// `box_hex`: the built-in box's hexahedron (m), if the mesh is the
+    /// box (derive_fracture_law()).
     void
-    parse_parameters(dealii::ParameterHandler &prm);
+    parse_parameters(dealii::ParameterHandler                   &prm,
+                     const std::optional<std::array<double, 3>> &box_hex);
   };
 } // namespace clbc::lattice
 

@@ -64,11 +64,16 @@ namespace clbc::model
   /// The cut-offs r0 this code accepts for a strength: [r0_min, r0_max].
   constexpr double strength_cutoff_min = 1.001, strength_cutoff_max = 1.25;
 
-  /// The cut-off r0 (p, q, gamma of `shape`) whose tensile_strength() is
-  /// f_t, to 1e-12 relative. Throws std::invalid_argument naming
+  /// The cut-off r0 (p, q, gamma of `shape`) whose strength kappa E m(r0)
+  /// is f_t, to 1e-12 relative, kappa = `strength_factor` (the relaxed
+  /// unstructured lattice's by default; box_lattice_strength.h has the
+  /// built-in box's). Throws std::invalid_argument naming
   /// 'Material/Tensile strength' and the range of f_t / E it can give.
   double
-  cutoff_for_strength(NonlinearShape shape, double young_modulus, double f_t);
+  cutoff_for_strength(NonlinearShape shape,
+                      double         young_modulus,
+                      double         f_t,
+                      double         strength_factor = relaxed_strength_factor);
 
   /// The post-peak law of `paper_law` (its cut-off set already) whose
   /// bonds take share / l0 = 2 c1 G_f / (phi E' l0) per unit a to break, E'

@@ -295,6 +295,37 @@ namespace clbc::model
                                                   {4, 5}};
     constexpr double tet_angle_sign[12] =
       {1., 1., 1., -1., -1., 1., 1., -1., -1., 1., 1., 1.};
+
+    /// The sym4 slots of angle t's six blocks (ii, ij, ik, jj, jk, kk; i
+    /// its vertex, j < k the others) and of edge e's three (ii, jj, ij).
+    struct BlockSlots
+    {
+      int angle[12][6];
+      int edge[6][3];
+    };
+    constexpr BlockSlots
+    make_block_slots()
+    {
+      BlockSlots b{};
+      for (int t = 0; t < 12; ++t)
+        {
+          const int i = tet_angle_vertices[t][0], j = tet_angle_vertices[t][1],
+                    k = tet_angle_vertices[t][2];
+          const int s[6] = {
+            sym4[i][i], sym4[i][j], sym4[i][k], sym4[j][j], sym4[j][k], sym4[k][k]};
+          for (int m = 0; m < 6; ++m)
+            b.angle[t][m] = s[m];
+        }
+      for (int e = 0; e < 6; ++e)
+        {
+          const int i = tet_edge_vertices[e][0], j = tet_edge_vertices[e][1];
+          b.edge[e][0] = sym4[i][i];
+          b.edge[e][1] = sym4[j][j];
+          b.edge[e][2] = sym4[i][j];
+        }
+      return b;
+    }
+    constexpr BlockSlots block_slots = make_block_slots();
   } // namespace internal
 
   /// An upper bound (N/m) on the spectral norm of the Hessian d2W_cell/dx2 of
@@ -417,19 +448,11 @@ namespace clbc::model
 #pragma GCC unroll 12
     for (int t = 0; t < 12; ++t)
       {
-        const int i = tet_angle_vertices[t][0], j = tet_angle_vertices[t][1],
-                  k       = tet_angle_vertices[t][2];
-        const int slot[6] = {sym4[i][i],
-                             sym4[i][j],
-                             sym4[i][k],
-                             sym4[j][j],
-                             sym4[j][k],
-                             sym4[k][k]};
 #pragma GCC unroll 6
         for (int m = 0; m < 6; ++m)
           {
-            Np[slot[m]] += blk_p[m][t];
-            Nn[slot[m]] += blk_n[m][t];
+            Np[block_slots.angle[t][m]] += blk_p[m][t];
+            Nn[block_slots.angle[t][m]] += blk_n[m][t];
           }
         const int e1 = tet_angle_edges[t][0], e2 = tet_angle_edges[t][1];
         D1[e1] += bF[t] * dG1[t] * G2[t];
@@ -442,8 +465,7 @@ namespace clbc::model
         // D2 u u^T + D1/L (I - u u^T): its positive and negative parts
         const double mp = std::max(std::max(D2[e], 0.), D1[e] * iL[e]);
         const double mn = std::max(std::max(-D2[e], 0.), -D1[e] * iL[e]);
-        const int    i = tet_edge_vertices[e][0], j = tet_edge_vertices[e][1];
-        for (const int slot : {sym4[i][i], sym4[j][j], sym4[i][j]})
+        for (const int slot : block_slots.edge[e])
           {
             Np[slot] += mp;
             Nn[slot] += mn;

@@ -237,19 +237,11 @@ namespace clbc::model
           const vdouble wp = vmax(Wcc, zero), wn = vmax(-Wcc, zero);
           const vdouble nn[6] = {
             nci * nci, nci * ncj, nci * nck, ncj * ncj, ncj * nck, nck * nck};
-          const int i = tet_angle_vertices[t][0], j = tet_angle_vertices[t][1],
-                    k       = tet_angle_vertices[t][2];
-          const int slot[6] = {sym4[i][i],
-                               sym4[i][j],
-                               sym4[i][k],
-                               sym4[j][j],
-                               sym4[j][k],
-                               sym4[k][k]};
 #pragma GCC unroll 6
           for (int m = 0; m < 6; ++m)
             {
-              Np[slot[m]] += ind[m] + wp * nn[m];
-              Nn[slot[m]] += ind[m] + wn * nn[m];
+              Np[block_slots.angle[t][m]] += ind[m] + wp * nn[m];
+              Nn[block_slots.angle[t][m]] += ind[m] + wn * nn[m];
             }
           D1[e1] += bF * dG1 * G2;
           D1[e2] += bF * G1 * dG2;
@@ -260,8 +252,7 @@ namespace clbc::model
         {
           const vdouble mp = vmax(vmax(D2[e], zero), D1[e] * iL[e]);
           const vdouble mn = vmax(vmax(-D2[e], zero), -D1[e] * iL[e]);
-          const int i = tet_edge_vertices[e][0], j = tet_edge_vertices[e][1];
-          for (const int slot : {sym4[i][i], sym4[j][j], sym4[i][j]})
+          for (const int slot : block_slots.edge[e])
             {
               Np[slot] += mp;
               Nn[slot] += mn;

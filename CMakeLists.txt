@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.13.4)
+cmake_minimum_required(VERSION 3.16)
 
 # Programs are built in Release unless asked otherwise (deal.II would pick Debug).
 if(NOT CMAKE_BUILD_TYPE)
@@ -69,6 +69,19 @@ add_dependencies(clbc_lib clbc_version)
 deal_ii_setup_target(clbc_lib)
 # the force loop and the cell kernel are instantiated here: give them -O3
 set_source_files_properties(source/lattice/lattice.cc PROPERTIES COMPILE_OPTIONS "-O3")
+# Parsing deal.II's headers is half or more of each file's compile time here
+# (a file that includes only <deal.II/base/point.h> takes 8.6 s, a typical
+# file of this layer 14 s): the layer is compiled in batches of 8 files, one
+# parse of the headers each (CMake's unity build; -DCLBC_UNITY_BUILD=OFF for
+# one object per file, e.g. while editing one file often). Files of the
+# layer therefore keep their file-local names distinct.
+option(CLBC_UNITY_BUILD "Compile the deal.II layer in batches of 8 files" ON)
+if(CLBC_UNITY_BUILD)
+  set_target_properties(clbc_lib PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  # the two files with flags of their own are built alone
+  set_source_files_properties(source/lattice/lattice.cc source/utilities/build_info.cc
+    PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
 # the build type in the build string a checkpoint records
 set_source_files_properties(source/utilities/build_info.cc PROPERTIES
   COMPILE_DEFINITIONS "CLBC_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")

@@ -45,10 +45,16 @@ endfunction()
 set(CLBC_MPIEXEC "${DEAL_II_MPIEXEC}")
 set(CLBC_MPI_FLAGS --allow-run-as-root --oversubscribe)
 
+# The shared main() of the GoogleTest programs on deal.II and MPI, compiled
+# once (11 s of deal.II headers per compile here).
+add_library(clbc_mpi_gtest_main OBJECT common/mpi_gtest_main.cc)
+target_link_libraries(clbc_mpi_gtest_main clbc_lib GTest::gtest)
+deal_ii_setup_target(clbc_mpi_gtest_main)
+
 # A GoogleTest program on deal.II and MPI (with the shared main()), run as
 # ctest tests <name> on 1 rank and <name>.mpirun=2 on 2.
 function(clbc_add_mpi_gtest name target timeout)
-  add_executable(${target} ${ARGN} common/mpi_gtest_main.cc)
+  add_executable(${target} ${ARGN} $<TARGET_OBJECTS:clbc_mpi_gtest_main>)
   target_link_libraries(${target} clbc_lib GTest::gtest)
   deal_ii_setup_target(${target})
   add_test(NAME ${name} COMMAND ${target})

@@ -1,6 +1,7 @@
 #include <clbc/loads/dynamic_loads.h>
 #include <clbc/problems/checkpoint.h>
 #include <clbc/problems/dynamic_fracture.h>
+#include <clbc/problems/observer_helpers.h>
 #include <clbc/problems/run_observers.h>
 #include <clbc/solvers/explicit_solver.h>
 #include <clbc/solvers/stability_watch.h>
@@ -21,21 +22,8 @@ namespace clbc::problems
 
   namespace
   {
-    using Clock = std::chrono::steady_clock;
-
-    double
-    seconds_since(const Clock::time_point t0)
-    {
-      return std::chrono::duration<double>(Clock::now() - t0).count();
-    }
-
-    std::string
-    fixed_format(const char *format, double v)
-    {
-      char buf[64];
-      std::snprintf(buf, sizeof(buf), format, v);
-      return buf;
-    }
+    using internal::Clock;
+    using internal::seconds_since;
 
     std::string
     describe_point(const Point<3> &p)

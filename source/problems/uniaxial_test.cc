@@ -19,14 +19,6 @@ namespace clbc::problems
 
   namespace
   {
-    std::string
-    fixed_format(const char *format, double v)
-    {
-      char buf[64];
-      std::snprintf(buf, sizeof(buf), format, v);
-      return buf;
-    }
-
     solvers::DirichletDofs
     dirichlet_dofs(const Simulation &sim)
     {

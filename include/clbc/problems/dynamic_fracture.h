@@ -7,7 +7,7 @@
 
 #include <clbc/io/summary.h>
 #include <clbc/problems/simulation.h>
-#include <clbc/problems/uniaxial_test.h>
+#include <clbc/problems/regression_lines.h>
 
 #include <string>
 

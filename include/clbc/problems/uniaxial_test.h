@@ -4,17 +4,11 @@
 #define clbc_problems_uniaxial_test_h
 
 #include <clbc/io/summary.h>
+#include <clbc/problems/regression_lines.h>
 #include <clbc/problems/simulation.h>
-
-#include <string>
-#include <utility>
-#include <vector>
 
 namespace clbc::problems
 {
-  /// Key results in fixed format for the regression file.
-  using RegressionLines = std::vector<std::pair<std::string, std::string>>;
-
   /// Apparent E* and nu* from one small prescribed displacement (spec §5).
   void
   run_calibration_check(Simulation      &sim,

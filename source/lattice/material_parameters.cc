@@ -88,21 +88,14 @@ namespace clbc::lattice
                  "number > 0 (Pa; about 2e6 to 5e6 for concrete)");
     try
       {
-        if (box_hex)
-          {
-            shape.r0        = model::box_lattice_cutoff_for_strength(
-              shape, young_modulus, poisson_ratio, *box_hex, tensile_strength);
-            strength_factor = model::box_lattice_strength_factor(
-              shape, young_modulus, poisson_ratio, *box_hex);
-          }
-        else
-          {
-            strength_factor = model::relaxed_strength_factor;
-            shape.r0        = model::cutoff_for_strength(shape,
-                                                  young_modulus,
-                                                  tensile_strength,
-                                                  strength_factor);
-          }
+        shape.r0 =
+          box_hex ?
+            model::box_lattice_cutoff_for_strength(
+              shape, young_modulus, poisson_ratio, *box_hex, tensile_strength) :
+            model::cutoff_for_strength(shape, young_modulus, tensile_strength);
+        // kappa of f_t = kappa E m(r0) at the r0 found (the box's to 1e-10)
+        strength_factor =
+          tensile_strength / (young_modulus * model::bond_peak_strain(shape));
         crack_strain = model::bond_peak_stretch(shape) - 1.;
         stretch = model::stretch_for_fracture_energy(model::NonlinearSW(shape),
                                                      young_modulus,

@@ -11,6 +11,17 @@ namespace clbc::mesh
   using namespace dealii::Patterns;
   using dealii::ParameterHandler;
 
+  std::optional<std::array<double, 3>>
+  MeshParameters::box_hexahedron() const
+  {
+    if (!input_file.empty())
+      return std::nullopt;
+    std::array<double, 3> h;
+    for (unsigned int d = 0; d < 3; ++d)
+      h[d] = (box_upper[d] - box_lower[d]) / box_subdivisions[d];
+    return h;
+  }
+
   const NodeSetBox *
   MeshParameters::node_set(const std::string &name) const
   {

@@ -62,15 +62,7 @@ namespace clbc::problems
   {
     mesh.parse_parameters(prm, prm_directory);
     // the built-in box's lattice has a tensile strength of its own
-    std::optional<std::array<double, 3>> box_hex;
-    if (mesh.input_file.empty())
-      {
-        box_hex.emplace();
-        for (unsigned int d = 0; d < 3; ++d)
-          (*box_hex)[d] = (mesh.box_upper[d] - mesh.box_lower[d]) /
-                          mesh.box_subdivisions[d];
-      }
-    material.parse_parameters(prm, box_hex);
+    material.parse_parameters(prm, mesh.box_hexahedron());
     boundary_conditions.parse_parameters(prm);
     loads.parse_parameters(prm);
     solver.parse_parameters(prm);

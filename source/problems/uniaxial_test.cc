@@ -320,21 +320,19 @@ namespace clbc::problems
     write_curve();
     results["peak_stress"] = peak;
     results["strain_at_peak"] = strain_at_peak;
-    if (prm.mesh.input_file.empty() && prm.material.potential_type == "nonlinear")
+    if (const auto hex = prm.mesh.box_hexahedron();
+        hex && prm.material.potential_type == "nonlinear")
       {
         // the built-in box's strength along the load axis, derived from its
         // lattice (model/box_lattice_strength.h): what its peak should be
-        const auto &m = prm.material.default_material;
-        std::array<double, 3> hex, axis{};
-        for (unsigned int d = 0; d < 3; ++d)
-          hex[d] = (prm.mesh.box_upper[d] - prm.mesh.box_lower[d]) /
-                   prm.mesh.box_subdivisions[d];
-        axis[bc.loaded_component] = 1.;
+        const auto           &m = prm.material.default_material;
+        std::array<double, 3> axis{};
+        axis[bc.loaded_component]   = 1.;
         const model::UniaxialPeak p = model::box_lattice_uniaxial_peak(
           model::NonlinearSW(m.shape, m.stretch),
           m.young_modulus,
           m.poisson_ratio,
-          hex,
+          *hex,
           axis);
         results["box_lattice_peak_stress"] = p.stress;
         sim.log << "  the box lattice's homogeneous peak (Cauchy-Born): "

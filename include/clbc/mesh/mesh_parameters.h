@@ -6,6 +6,8 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/point.h>
 
+#include <array>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,6 +37,11 @@ namespace clbc::mesh
     /// "space-filling curve", "Cuthill-McKee" or "none"
     std::string             node_ordering;
     std::vector<NodeSetBox> node_sets;
+
+    /// The edges (m) of the built-in box's hexahedra; empty for a mesh
+    /// from a file.
+    std::optional<std::array<double, 3>>
+    box_hexahedron() const;
 
     /// The node set called `name`, or nullptr.
     const NodeSetBox *

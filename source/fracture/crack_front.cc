@@ -173,6 +173,16 @@ namespace clbc::fracture
       }
   }
 
+  void
+  CrackFront::observe_uncracked()
+  {
+    // no facet: no front side (the position stands), no branch
+    sides.clear();
+    n_sides                 = 0;
+    s.n_branches            = 0;
+    s.branch_candidate_time = nan();
+  }
+
   Point<3>
   CrackFront::branch_point(const std::vector<Facet> &facets) const
   {

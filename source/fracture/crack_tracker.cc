@@ -63,12 +63,10 @@ namespace clbc::fracture
     std::fill(cracked.begin(), cracked.end(), 0);
     double local_area = 0.;
     // a cell needs 3 bonds past their thresholds: only the cells with 3
-    // flagged bonds can have them (the same cells, far fewer evaluated)
-    lat.flag_crack_candidates(x.data(), candidate);
-    for (unsigned int c = 0; c < A.n_cells(); ++c)
+    // flagged bonds can have them (the same cells, far fewer evaluated),
+    // from the list the step's edge passes made
+    for (const unsigned int c : lat.crack_candidate_cells(x.data(), 3))
       {
-        if (lat.n_flagged_bonds(c, candidate) < 3)
-          continue;
         double rt[6], threshold[6];
         lat.reduced_stretches(c, x.data(), rt);
         lat.crack_thresholds(c, threshold);
@@ -110,7 +108,18 @@ namespace clbc::fracture
         st.area += r[0];
         st.n_overstretched += static_cast<unsigned int>(r[1]);
       }
-    find_sites();
+    // without a cracked cell on any rank the sites and the front need no
+    // collective (most checks before a crack starts)
+    const bool uncracked = st.n_overstretched == 0;
+    if (uncracked)
+      {
+        sites = CrackSites();
+        main.clear();
+        st.n_sites   = 0;
+        st.main_area = 0.;
+      }
+    else
+      find_sites();
     if (st.n_overstretched > 0)
       st.tip = sites.tip;
     if (st.n_overstretched > 0 && !st.initiated)
@@ -121,7 +130,10 @@ namespace clbc::fracture
         st.initiation_position  = sites.centroid.front();
       }
 
-    front_.observe(main, cracked, t);
+    if (uncracked)
+      front_.observe_uncracked();
+    else
+      front_.observe(main, cracked, t);
     smooth_front_speed(t);
 
     // speed over the last 15 steps (their actual duration: the time step

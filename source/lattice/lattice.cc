@@ -137,6 +137,20 @@ namespace clbc::lattice
       layout.n_nodes(), X, cell_nodes, a, b, cell_group, node_is_ghost, parts);
     check_fracture_law_fit();
     set_crack_thresholds();
+    // each edge's cells (for the candidates of the edge passes' list)
+    edge_cell_begin.assign(lat.n_edges() + 1, 0);
+    for (const int e : lat.cell_edges)
+      ++edge_cell_begin[e + 1];
+    for (unsigned int e = 0; e < lat.n_edges(); ++e)
+      edge_cell_begin[e + 1] += edge_cell_begin[e];
+    edge_cells.resize(lat.cell_edges.size());
+    {
+      std::vector<unsigned int> next(edge_cell_begin.begin(),
+                                     edge_cell_begin.end() - 1);
+      for (unsigned int i = 0; i < lat.cell_edges.size(); ++i)
+        edge_cells[next[lat.cell_edges[i]]++] = i / 6;
+    }
+    cell_flag_count.assign(lat.n_cells(), 0);
 
     const auto &owned_lid = layout.node_trilinos_owned_lid();
     for (unsigned int i = 0; i < owned_lid.size(); ++i)
@@ -153,6 +167,7 @@ namespace clbc::lattice
   void
   Lattice::positions(const Vector &u, std::vector<double> &xs) const
   {
+    flagged_fresh = false;
     const double *const uv  = u.trilinos_vector()[0];
     const auto         &lid = dof_layout.node_trilinos_ghosted_lid();
     xs.resize(lat.X.size());
@@ -163,6 +178,7 @@ namespace clbc::lattice
   void
   Lattice::positions(const DistributedVector &u, std::vector<double> &xs) const
   {
+    flagged_fresh = false;
     Assert(u.get_partitioner()->is_compatible(*dof_layout.partitioner()),
            ExcMessage("positions() wants a vector of the lattice's layout"));
     Assert(dof_layout.partitioner()->n_ghost_indices() == 0 ||
@@ -180,6 +196,7 @@ namespace clbc::lattice
                      std::vector<double>     &xs,
                      const bool               ghost_particles) const
   {
+    flagged_fresh = false;
     const double *const uv  = u.begin();
     const auto         &lid = dof_layout.node_local_index();
     xs.resize(lat.X.size());
@@ -195,7 +212,9 @@ namespace clbc::lattice
                                const ForceStage stage)
   {
     const unsigned int part = static_cast<unsigned int>(stage);
-    return std::visit(
+    if (stage == ForceStage::without_ghosts)
+      scratch.flagged.clear();
+    const double W = std::visit(
       [&](const auto &p) {
         using P = typename std::decay_t<decltype(p)>::value_type;
         return compute_energy ? model::add_part_forces<P, true>(
@@ -204,6 +223,59 @@ namespace clbc::lattice
                                   p.data(), lat, xs, fs, scratch, part);
       },
       pots);
+    if (stage == ForceStage::after_ghosts)
+      finish_flagged(xs);
+    return W;
+  }
+
+  void
+  Lattice::finish_flagged(const double *xs)
+  {
+    flagged_edges.swap(scratch.flagged);
+    scratch.flagged.clear();
+    flagged_x      = xs;
+    flagged_fresh  = true;
+    flagged_sorted = false;
+  }
+
+  const std::vector<unsigned int> &
+  Lattice::crack_candidate_edges(const double *xs) const
+  {
+    if (flagged_fresh && xs == flagged_x)
+      {
+        // the parts append in their order; sorted (once, when asked), the
+        // candidates come in the order of a pass over every edge
+        if (!flagged_sorted)
+          std::sort(flagged_edges.begin(), flagged_edges.end());
+        flagged_sorted = true;
+        return flagged_edges;
+      }
+    // not the positions of the last force evaluation: a pass of its own
+    flag_crack_candidates(xs, edge_flags);
+    own_candidates.clear();
+    for (unsigned int e = 0; e < edge_flags.size(); ++e)
+      if (edge_flags[e] != 0)
+        own_candidates.push_back(e);
+    return own_candidates;
+  }
+
+  const std::vector<unsigned int> &
+  Lattice::crack_candidate_cells(const double      *xs,
+                                 const unsigned int min_flagged) const
+  {
+    candidate_cells.clear();
+    const std::vector<unsigned int> &edges = crack_candidate_edges(xs);
+    for (const unsigned int e : edges)
+      for (unsigned int k = edge_cell_begin[e]; k < edge_cell_begin[e + 1];
+           ++k)
+        if (++cell_flag_count[edge_cells[k]] == min_flagged)
+          candidate_cells.push_back(edge_cells[k]);
+    for (const unsigned int e : edges)
+      for (unsigned int k = edge_cell_begin[e]; k < edge_cell_begin[e + 1];
+           ++k)
+        cell_flag_count[edge_cells[k]] = 0;
+    std::sort(candidate_cells.begin(), candidate_cells.end());
+    return candidate_cells;
   }
 
   double
@@ -211,7 +283,8 @@ namespace clbc::lattice
                                double       *fs,
                                const bool    compute_energy)
   {
-    return std::visit(
+    scratch.flagged.clear();
+    const double W = std::visit(
       [&](const auto &p) {
         using P = typename std::decay_t<decltype(p)>::value_type;
         return compute_energy ? model::add_internal_forces<P, true>(
@@ -220,6 +293,8 @@ namespace clbc::lattice
                                   p.data(), lat, xs, fs, scratch);
       },
       pots);
+    finish_flagged(xs);
+    return W;
   }
 
   double
@@ -405,7 +480,7 @@ namespace clbc::lattice
     // the squared length at the threshold, a relative 1e-6 lower: rt' is
     // increasing in L, and the margin covers the round-off of rt = L / l0
     // and of the law (amplified by its stretch s, far below 1e9)
-    edge_crack_L2_bound.resize(lat.n_edges());
+    lat.edge_flag_L2.resize(lat.n_edges());
     std::visit(
       [&](const auto &p) {
         for (unsigned int g = 0; g < groups.size(); ++g)
@@ -416,7 +491,7 @@ namespace clbc::lattice
               const double il = lat.edge_inv_l0[e];
               const double rt = p[g].unreduced(edge_crack_threshold[e], il);
               const double L  = rt / il;
-              edge_crack_L2_bound[e] = std::isnan(rt) ? rt :
+              lat.edge_flag_L2[e] = std::isnan(rt) ? rt :
                                        rt > 0.        ? L * L * (1. - 1e-6) :
                                                         -1.;
             }
@@ -431,7 +506,7 @@ namespace clbc::lattice
     const unsigned int n = lat.n_edges();
     flags.resize(n);
     const int    *nodes = lat.edge_nodes.data();
-    const double *bound = edge_crack_L2_bound.data();
+    const double *bound = lat.edge_flag_L2.data();
 #pragma omp simd
     for (unsigned int e = 0; e < n; ++e)
       {
@@ -449,20 +524,19 @@ namespace clbc::lattice
       return 0.;
     const auto &pots_ = std::get<std::vector<model::NonlinearSW>>(pots);
     double      W     = 0.;
-    // the bonds that may be past their thresholds; the exact test below
-    std::vector<std::uint8_t> flagged;
-    flag_crack_candidates(xs, flagged);
+    // the bonds that may be past their thresholds (in increasing order,
+    // group by group); the exact test below
+    const std::vector<unsigned int> &flagged = crack_candidate_edges(xs);
     // the two-body terms: per edge record, with its group's a
+    auto next = flagged.begin();
     for (unsigned int g = 0; g < groups.size(); ++g)
       {
         const auto  &pot = pots_[g];
         const double P1  = pot.pair(1.).v;
-        for (unsigned int e = lat.group_edge_begin[g];
-             e < lat.group_edge_begin[g + 1];
-             ++e)
+        for (; next != flagged.end() && *next < lat.group_edge_begin[g + 1];
+             ++next)
           {
-            if (!flagged[e])
-              continue;
+            const unsigned int e = *next;
             const double *x0 = xs + 3 * lat.edge_nodes[2 * e];
             const double *x1 = xs + 3 * lat.edge_nodes[2 * e + 1];
             double        L2 = 0.;
@@ -475,12 +549,10 @@ namespace clbc::lattice
       }
     // the three-body terms of the angles that hold such a bond
     const auto &topo = model::CellTopology::tetrahedron();
-    for (unsigned int c = 0; c < lat.n_cells(); ++c)
+    for (const unsigned int c : crack_candidate_cells(xs, 1))
       {
         const int   g   = lat.cell_group[c];
         const auto &pot = pots_[g];
-        if (n_flagged_bonds(c, flagged) == 0)
-          continue;
         double rt[6], threshold[6], xc[12], il[6];
         reduced_stretches(c, xs, rt);
         crack_thresholds(c, threshold);
@@ -524,6 +596,11 @@ namespace clbc::lattice
   {
     const double m       = scratch.watch_margin;
     scratch.watch_margin = std::numeric_limits<double>::infinity();
+    // the staged passes append part by part: sorted, a recheck visits the
+    // cells in the order a test of every edge would
+    last_watch_out.swap(scratch.watch_out);
+    scratch.watch_out.clear();
+    std::sort(last_watch_out.begin(), last_watch_out.end());
     return m;
   }
 

@@ -362,6 +362,10 @@ namespace clbc::problems
     results["n_stability_trips"]          = watch.state().n_trips;
     results["n_steps_rolled_back"]        = watch.state().n_rollbacks;
     results["n_stability_backstop_finds"] = watch.state().n_backstop_finds;
+    // the cells the trips gave a full bound, over all ranks (since this
+    // run's start: a restart counts from its checkpoint)
+    results["n_cells_rechecked"] =
+      Utilities::MPI::sum(solver.n_cells_rechecked(), comm);
     results["stable_time_step_initial"]   = initial.dt;
     results["n_time_steps"]               = steps;
     results["end_time"]                   = tp.end_time;
@@ -392,6 +396,24 @@ namespace clbc::problems
     times["output_s"]           = series_time + field.seconds;
     times["checkpoint_s"]       = checkpoints.seconds;
     times["loop_s"]             = loop_s;
+    // the same on the rank that spent longest in each (a rank waiting in a
+    // collective for another shows the wait as its own time: compare the
+    // two to see where the ranks are out of balance)
+    {
+      std::vector<std::string> keys;
+      std::vector<double>      values;
+      for (const auto &[key, value] : times.items())
+        keys.push_back(key), values.push_back(value.get<double>());
+      MPI_Allreduce(MPI_IN_PLACE,
+                    values.data(),
+                    static_cast<int>(values.size()),
+                    MPI_DOUBLE,
+                    MPI_MAX,
+                    comm);
+      auto &max_times = results["timings_max_over_ranks"];
+      for (unsigned int k = 0; k < keys.size(); ++k)
+        max_times[keys[k]] = values[k];
+    }
     const auto &front           = tracker.front().state();
 
     regression.emplace_back("n_time_steps", std::to_string(steps));

@@ -135,45 +135,74 @@ namespace clbc::solvers
       loads.prescribed_accelerations(t, dt, load_at.data());
       loads.traction_forces(t, load_at.data() + held.size());
     }
-    ScopedTimer timer{time_spent.update};
-    // the external forces and their work since the last step (trapezoidal):
-    // reactions R = m a_prescribed - f_int at held DoFs, tractions elsewhere
-    for (unsigned int k = 0; k < work_dofs.size(); ++k)
-      {
-        const unsigned int l = work_dofs[k];
-        const double       F =
-          k < held.size() ? mass[l] * load_at[k] - fl[l] : load_at[k];
-        const double ul = u.local_element(l);
-        if (n_steps > 0)
-          work_local += 0.5 * (work_force[k] + F) * (ul - work_u[k]);
-        work_force[k] = F;
-        work_u[k]     = ul;
-      }
-    // a sum is finite only if every term is: accelerations, velocities (v
-    // of the half step, finite if the whole step's are) and the work
-    double                   sum      = work_local;
-    const std::vector<bool> &held_dof = loads.is_prescribed();
-    const double *const      vv       = v.begin();
-    for (unsigned int l = 0; l < n_owned; ++l)
-      {
-        a[l] = held_dof[l] ? 0. : fl[l] * inv_mass[l];
-        sum += a[l] + vv[l];
-      }
-    for (unsigned int k = held.size(); k < work_dofs.size(); ++k)
-      {
-        const unsigned int l = work_dofs[k];
-        a[l] += work_force[k] * inv_mass[l];
-        sum += a[l];
-      }
-    // One collective per step, a minimum of two: the finite flag (every rank
-    // stops at the same step) and the stability watch's margin (NaN as
-    // -inf: a minimum would drop it).
-    const double m  = lat.take_watch_margin();
-    double       r[2] = {std::isfinite(sum) ? 1. : 0.,
-                         std::isnan(m) ? -std::numeric_limits<double>::infinity() : m};
-    MPI_Allreduce(MPI_IN_PLACE, r, 2, MPI_DOUBLE, MPI_MIN, lat.layout().communicator());
-    finite = r[0] == 1.;
-    margin = r[1];
+    // the update, then the watch's trip (timed as the watch), then the
+    // collective (as the update: a rank waiting for another counts it here)
+    double sum = 0.;
+    {
+      ScopedTimer timer{time_spent.update};
+      // the external forces and their work since the last step (trapezoidal):
+      // reactions R = m a_prescribed - f_int at held DoFs, tractions elsewhere
+      for (unsigned int k = 0; k < work_dofs.size(); ++k)
+        {
+          const unsigned int l = work_dofs[k];
+          const double       F =
+            k < held.size() ? mass[l] * load_at[k] - fl[l] : load_at[k];
+          const double ul = u.local_element(l);
+          if (n_steps > 0)
+            work_local += 0.5 * (work_force[k] + F) * (ul - work_u[k]);
+          work_force[k] = F;
+          work_u[k]     = ul;
+        }
+      // a sum is finite only if every term is: accelerations, velocities (v
+      // of the half step, finite if the whole step's are) and the work
+      sum                               = work_local;
+      const std::vector<bool> &held_dof = loads.is_prescribed();
+      const double *const      vv       = v.begin();
+      for (unsigned int l = 0; l < n_owned; ++l)
+        {
+          a[l] = held_dof[l] ? 0. : fl[l] * inv_mass[l];
+          sum += a[l] + vv[l];
+        }
+      for (unsigned int k = held.size(); k < work_dofs.size(); ++k)
+        {
+          const unsigned int l = work_dofs[k];
+          a[l] += work_force[k] * inv_mass[l];
+          sum += a[l];
+        }
+    }
+    // The stability watch's trip: the cells of this rank that left their
+    // windows get their bound now, so that the step's one collective
+    // carries its verdict too (a rank that did not trip checks no cell, as
+    // when every rank rechecked after a global trip).
+    const double m       = lat.take_watch_margin();
+    double       trip_w2 = 0.;
+    unsigned int worst   = 0;
+    if (!(m >= 0.) && lat.watch_armed())
+      recheck_tripped_cells(4. / (dt * dt), watch_sensitivity, trip_w2, worst);
+    // One collective per step, a minimum of three with the rank that has
+    // it: the finite flag (every rank stops at the same step), the
+    // watch's margin (NaN as -inf: a minimum would drop it) and the step
+    // the rechecked cells allow.
+    const MPI_Comm comm = lat.layout().communicator();
+    const int      rank = Utilities::MPI::this_mpi_process(comm);
+    struct
+    {
+      double value;
+      int    rank;
+    } r[3] = {{std::isfinite(sum) ? 1. : 0., rank},
+              {std::isnan(m) ? -std::numeric_limits<double>::infinity() : m,
+               rank},
+              {local_step(trip_w2), rank}};
+    {
+      ScopedTimer timer{time_spent.update};
+      MPI_Allreduce(MPI_IN_PLACE, r, 3, MPI_DOUBLE_INT, MPI_MINLOC, comm);
+    }
+    finite                = r[0].value == 1.;
+    margin                = r[1].value;
+    trip                  = StableStep();
+    trip.dt               = r[2].value;
+    trip.worst_rank       = r[2].rank;
+    trip.worst_local_cell = worst;
   }
 
   void
@@ -340,7 +369,7 @@ namespace clbc::solvers
   }
 
   StableStep
-  ExplicitSolver::stable_time_step()
+  ExplicitSolver::stable_time_step(const bool locate)
   {
     ScopedTimer        timer{time_spent.stability};
     const unsigned int n_cells = lat.arrays().n_cells();
@@ -351,46 +380,59 @@ namespace clbc::solvers
     for (unsigned int c = 0; c < n_cells; ++c)
       if (!(cell_w2[c] <= w2)) // NaN or larger
         w2 = cell_w2[c], worst = c;
-    return reduce_stable_step(w2, worst);
+    return reduce_stable_step(w2, worst, locate);
   }
 
   StableStep
   ExplicitSolver::reduce_stable_step(const double       w2,
-                                     const unsigned int worst) const
+                                     const unsigned int worst,
+                                     const bool         locate_it) const
   {
-    const auto  &A = lat.arrays();
-    StableStep   s;
-    const double local_dt =
-      w2 > 0. ? 2. / std::sqrt(w2) : std::numeric_limits<double>::max();
     const MPI_Comm comm = lat.layout().communicator();
-    const auto     mm   = Utilities::MPI::min_max_avg(local_dt, comm);
-    s.dt                = mm.min;
+    // the smallest step and the (lowest) rank that has it, in one collective
+    struct
+    {
+      double dt;
+      int    rank;
+    } local{local_step(w2),
+            static_cast<int>(Utilities::MPI::this_mpi_process(comm))};
+    MPI_Allreduce(MPI_IN_PLACE, &local, 1, MPI_DOUBLE_INT, MPI_MINLOC, comm);
+    StableStep s;
+    s.dt               = local.dt;
+    s.worst_rank       = local.rank;
+    s.worst_local_cell = worst;
+    if (locate_it)
+      locate(s);
+    return s;
+  }
+
+  void
+  ExplicitSolver::locate(StableStep &s) const
+  {
+    if (s.located)
+      return;
+    const auto    &A    = lat.arrays();
+    const MPI_Comm comm = lat.layout().communicator();
     // the rank with the smallest step tells where it is
     std::vector<double> where(4, 0.);
-    if (Utilities::MPI::this_mpi_process(comm) == mm.min_index &&
+    if (static_cast<int>(Utilities::MPI::this_mpi_process(comm)) ==
+          s.worst_rank &&
         A.n_cells() > 0)
       {
+        const unsigned int worst = s.worst_local_cell;
         for (int vtx = 0; vtx < 4; ++vtx)
           for (int k = 0; k < 3; ++k)
             where[k] += 0.25 * A.X[3 * A.cell_nodes[4 * worst + vtx] + k];
         where[3] = lat.group_material_ids()[A.cell_group[worst]];
       }
-    where            = Utilities::MPI::broadcast(comm, where, mm.min_index);
+    where            = Utilities::MPI::broadcast(comm, where, s.worst_rank);
     s.worst_cell     = Point<3>(where[0], where[1], where[2]);
     s.worst_material = static_cast<unsigned int>(where[3]);
-    return s;
+    s.located        = true;
   }
 
   namespace
   {
-    double
-    edge_rt(const model::TetLattice &A, const double *x, const unsigned int e)
-    {
-      const double *x0 = x + A.edge_offset[0][e], *x1 = x + A.edge_offset[1][e];
-      const double  d0 = x1[0] - x0[0], d1 = x1[1] - x0[1], d2 = x1[2] - x0[2];
-      return std::sqrt(d0 * d0 + d1 * d1 + d2 * d2) * A.edge_inv_l0[e];
-    }
-
     // ln(allowed / w2) / S: how far an edge may move while the bound of its
     // cells (at most w2 now) stays below the allowed one; 0 where it is not
     // below
@@ -429,6 +471,7 @@ namespace clbc::solvers
   ExplicitSolver::arm_watch(const double omega2_allowed, const double S)
   {
     ScopedTimer timer{time_spent.stability};
+    watch_sensitivity = S;
     if (!(omega2_allowed > 0.))
       {
         lat.disarm_watch();
@@ -476,6 +519,7 @@ namespace clbc::solvers
         cell_rt0.resize(6 * n_cells);
         cell_delta.resize(n_cells);
         cell_seen.assign(n_cells, 0);
+        edge_seen.assign(A.n_edges(), 0);
         checked.reserve(n_cells);
         seen.reserve(n_cells);
       }
@@ -512,59 +556,76 @@ namespace clbc::solvers
       set_edge_window(e);
   }
 
-  StableStep
-  ExplicitSolver::recheck_watch(const double omega2_allowed, const double S)
+  double
+  ExplicitSolver::local_step(const double w2)
   {
-    ScopedTimer        timer{time_spent.stability};
-    const auto        &A       = lat.arrays();
-    double             w2      = 0.;
-    unsigned int       worst   = 0;
-    if (lat.watch_armed())
-      {
-        // the edges out of their windows (NaN: out), then the cells of
-        // those edges that left their own window: each gets a new bound and
-        // a window about its current lengths. A cell decides by its own
-        // window, so the cells checked do not depend on the partition.
-        checked.clear();
-        seen.clear();
-        for (unsigned int e = 0; e < A.n_edges(); ++e)
-          {
-            const double rt = edge_rt(A, x.data(), e);
-            if (rt >= lat.watch_window_lo(e) && rt <= lat.watch_window_hi(e))
-              continue;
-            for (unsigned int k = edge_cell_begin[e];
-                 k < edge_cell_begin[e + 1];
-                 ++k)
-              {
-                const unsigned int c = edge_cells[k] / 6;
-                if (cell_seen[c] != 0)
-                  continue;
-                cell_seen[c] = 1;
-                seen.push_back(c);
-                double rt_c[6];
-                A.cell_stretches(c, x.data(), rt_c);
-                bool out = false;
-                for (int j = 0; j < 6; ++j)
-                  out |= !(std::abs(rt_c[j] - cell_rt0[6 * c + j]) <=
-                           cell_delta[c]);
-                if (out)
-                  checked.push_back(c);
-              }
-          }
-        cells_rechecked += checked.size();
-        cell_omega2(checked.data(), checked.size());
-        for (const unsigned int c : checked)
-          {
-            if (!(cell_w2[c] <= w2))
-              w2 = cell_w2[c], worst = c;
-            set_cell_window(c, omega2_allowed, S);
-          }
-        for (const unsigned int c : checked)
-          for (int j = 0; j < 6; ++j)
-            set_edge_window(A.cell_edges[6 * c + j]);
-        for (const unsigned int c : seen)
-          cell_seen[c] = 0;
-      }
-    return reduce_stable_step(w2, worst);
+    return w2 > 0. ? 2. / std::sqrt(w2) : std::numeric_limits<double>::max();
   }
+
+  void
+  ExplicitSolver::recheck_tripped_cells(const double  omega2_allowed,
+                                        const double  S,
+                                        double       &w2,
+                                        unsigned int &worst)
+  {
+    ScopedTimer timer{time_spent.stability};
+    const auto &A = lat.arrays();
+    w2            = 0.;
+    worst         = 0;
+    // the edges out of their windows at the step's edge pass (NaN: out),
+    // then the cells of those edges that left their own window: each gets a
+    // new bound and a window about its current lengths. A cell decides by
+    // its own window, so the cells checked do not depend on the partition.
+    checked.clear();
+    seen.clear();
+    checked_rt_now.clear();
+    for (const unsigned int e : lat.watch_out_edges())
+      for (unsigned int k = edge_cell_begin[e]; k < edge_cell_begin[e + 1]; ++k)
+        {
+          const unsigned int c = edge_cells[k] / 6;
+          if (cell_seen[c] != 0)
+            continue;
+          cell_seen[c] = 1;
+          seen.push_back(c);
+          double rt_c[6];
+          A.cell_stretches(c, x.data(), rt_c);
+          bool out = false;
+          for (int j = 0; j < 6; ++j)
+            out |= !(std::abs(rt_c[j] - cell_rt0[6 * c + j]) <= cell_delta[c]);
+          if (out)
+            {
+              checked.push_back(c);
+              checked_rt_now.insert(checked_rt_now.end(), rt_c, rt_c + 6);
+            }
+        }
+    cells_rechecked += checked.size();
+    cell_omega2(checked.data(), checked.size());
+    // the checked cells' windows about their current rt (as
+    // set_cell_window), then each of their edges' once
+    window_edges.clear();
+    for (unsigned int i = 0; i < checked.size(); ++i)
+      {
+        const unsigned int c = checked[i];
+        if (!(cell_w2[c] <= w2))
+          w2 = cell_w2[c], worst = c;
+        std::copy(&checked_rt_now[6 * i],
+                  &checked_rt_now[6 * i] + 6,
+                  &cell_rt0[6 * c]);
+        cell_delta[c] = window_halfwidth(omega2_allowed, cell_w2[c], S);
+        for (int j = 0; j < 6; ++j)
+          {
+            const unsigned int e = A.cell_edges[6 * c + j];
+            if (edge_seen[e] == 0)
+              edge_seen[e] = 1, window_edges.push_back(e);
+          }
+      }
+    for (const unsigned int e : window_edges)
+      {
+        set_edge_window(e);
+        edge_seen[e] = 0;
+      }
+    for (const unsigned int c : seen)
+      cell_seen[c] = 0;
+  }
+
 } // namespace clbc::solvers

@@ -33,7 +33,7 @@ namespace clbc::solvers
       "stiffness (dimensionless, 0 to 1).");
     prm.declare_entry(
       "Stability check interval",
-      "20",
+      "200",
       Integer(1),
       "Time steps between full checks of the stable time step over every "
       "cell, the backstop of the stability watch, which tests every bond at "
@@ -42,7 +42,10 @@ namespace clbc::solvers
       "stiffen steeply in compression). A step found unstable is undone and "
       "taken again with a shorter step ('Adapt time step') or the run stops "
       "at the last stable state, naming step, time and cell. The step grows "
-      "back at these checks only.");
+      "back at full checks only: while it is below the nominal step they "
+      "come 10 times as often (every interval / 10 steps, at least 1). A "
+      "full check costs about 5 force evaluations: 2.5 % of the stepping at "
+      "200 (doc/theory.md §8).");
     prm.declare_entry(
       "Limit to stable estimate",
       "false",

@@ -66,6 +66,9 @@ namespace clbc::solvers
                         const bool        armed)
   {
     s = restored;
+    // the windows restored with the solver's arrays; the trips' windows
+    // need S as arm() gives it
+    solver.set_watch_sensitivity(sensitivity);
     if (!armed && !tp.allow_unstable)
       rearm(solver);
   }
@@ -74,7 +77,7 @@ namespace clbc::solvers
   StabilityWatch::rearm(ExplicitSolver &solver)
   {
     ++s.n_full_checks;
-    solver.stable_time_step();
+    solver.stable_time_step(false);
     arm(solver);
   }
 
@@ -91,7 +94,11 @@ namespace clbc::solvers
     const double       margin   = solver.watch_margin();
     const unsigned int step     = solver.step_number();
     const bool         tripped  = !(margin >= 0.);
-    const bool         periodic = step % tp.check_interval == 0;
+    // a reduced step checks 10 times as often, to grow back
+    const unsigned int interval =
+      s.dt < s.dt_nominal ? std::max(1u, tp.check_interval / 10) :
+                            tp.check_interval;
+    const bool periodic = step % interval == 0;
     if (!tripped && !periodic)
       return StepVerdict::keep;
     // a trip: the cells of the edges that left their windows; the periodic
@@ -101,15 +108,16 @@ namespace clbc::solvers
     if (periodic)
       {
         ++s.n_full_checks;
-        b = solver.stable_time_step();
+        b = solver.stable_time_step(false);
       }
     else
-      b = solver.recheck_watch(4. / (dt_used * dt_used), sensitivity);
+      b = solver.recheck_watch(); // reduced in the step's collective
     s.n_trips += tripped;
     const double     t       = solver.time();
     if (!(dt_used <= b.dt) && !tp.allow_unstable)
       {
         s.n_backstop_finds += !tripped;
+        solver.locate(b); // at the state that failed
         solver.roll_back();
         if (tp.adapt && b.dt > 1e-6 * s.dt_nominal)
           {
@@ -155,6 +163,7 @@ namespace clbc::solvers
       s.dt = std::min(s.dt_nominal, round_down(0.8 * tp.safety_factor * b.dt));
     else if (dt_used > 0.97 * b.dt && !s.warned_dt)
       {
+        solver.locate(b);
         log << "  warning: at step " << step << ", t = " << t
             << " s, the time step " << dt_used
             << " s is within 3 % of the stable estimate " << b.dt << " s, "

@@ -397,6 +397,22 @@ TEST(RunObservers, FractureEnergyOfASplitBlock)
 // lies within the bound's margin (else the filter would filter nothing).
 // Random displacements spread the bonds' stretches across the thresholds of
 // both modes.
+namespace
+{
+  // displacements uniform in +-2e-5 m on every DoF: the box's bonds spread
+  // across the crack thresholds
+  void
+  displace_randomly(Box &box, const unsigned int seed)
+  {
+    auto                                   s = box.solver->state();
+    std::mt19937                           random(seed);
+    std::uniform_real_distribution<double> d(-2e-5, 2e-5);
+    for (unsigned int i = 0; i < s.u.size(); ++i)
+      s.u[i] = d(random);
+    box.solver->set_state(s);
+  }
+} // namespace
+
 TEST(RunObservers, CrackCandidatesHoldEveryBondPastItsThreshold)
 {
   for (const std::string mode : {"paper", "fracture energy"})
@@ -404,12 +420,7 @@ TEST(RunObservers, CrackCandidatesHoldEveryBondPastItsThreshold)
       Box box("subsection Material\n  set Fracture model = " + mode +
               "\n  set Fracture energy = 20\n  set Tensile strength = "
               "3.05e6\nend\n");
-      auto                                   s = box.solver->state();
-      std::mt19937                           random(7);
-      std::uniform_real_distribution<double> d(-2e-5, 2e-5);
-      for (unsigned int i = 0; i < s.u.size(); ++i)
-        s.u[i] = d(random);
-      box.solver->set_state(s);
+      displace_randomly(box, 7);
       const auto         &lattice = *box.sim->lattice;
       const auto         &A       = lattice.arrays();
       const auto         &x       = box.solver->positions();
@@ -455,4 +466,58 @@ TEST(RunObservers, CrackCandidatesHoldEveryBondPastItsThreshold)
       EXPECT_LT(n_past, n_bonds / 2) << mode;
       EXPECT_LE(n_flagged_short, n_bonds / 1000 + 1) << mode;
     }
+}
+
+TEST(RunObservers, EdgePassListsTheCrackCandidates)
+{
+  // the list the force evaluation's edge passes make equals the flag pass
+  // of its own (unstaged and staged), and the candidate cells are those
+  // with enough flagged bonds
+  Box box("subsection Material\n  set Fracture model = fracture energy\n"
+          "  set Fracture energy = 20\n  set Tensile strength = 3.05e6\nend\n");
+  displace_randomly(box, 11);
+  auto               &lattice = *box.sim->lattice;
+  const auto         &A       = lattice.arrays();
+  const auto         &x       = box.solver->positions();
+  std::vector<uint8_t> flags;
+  lattice.flag_crack_candidates(x.data(), flags);
+  std::vector<unsigned int> expected_edges, expected_cells[2];
+  for (unsigned int e = 0; e < A.n_edges(); ++e)
+    if (flags[e])
+      expected_edges.push_back(e);
+  for (unsigned int c = 0; c < A.n_cells(); ++c)
+    for (const unsigned int k : {0u, 1u})
+      if (lattice.n_flagged_bonds(c, flags) >= (k == 0 ? 1u : 3u))
+        expected_cells[k].push_back(c);
+  ASSERT_GT(expected_cells[1].size(), 0u);
+  ASSERT_LT(expected_edges.size(), A.n_edges() / 2);
+
+  // positions() since the last evaluation: a pass of its own
+  EXPECT_EQ(lattice.crack_candidate_edges(x.data()), expected_edges);
+  std::vector<double> f(x.size(), 0.);
+  for (const bool staged : {false, true})
+    {
+      if (staged)
+        for (const auto stage : {lattice::ForceStage::without_ghosts,
+                                 lattice::ForceStage::with_ghosts,
+                                 lattice::ForceStage::after_ghosts})
+          lattice.add_internal_forces(x.data(), f.data(), false, stage);
+      else
+        lattice.add_internal_forces(x.data(), f.data(), false);
+      EXPECT_EQ(lattice.crack_candidate_edges(x.data()), expected_edges)
+        << "staged " << staged;
+      EXPECT_EQ(lattice.crack_candidate_cells(x.data(), 1), expected_cells[0]);
+      EXPECT_EQ(lattice.crack_candidate_cells(x.data(), 3), expected_cells[1]);
+    }
+  // other positions than the evaluation's: not its list
+  std::vector<double> y = x;
+  for (auto &v : y)
+    v *= 1. + 1e-3;
+  lattice.flag_crack_candidates(y.data(), flags);
+  std::vector<unsigned int> stretched;
+  for (unsigned int e = 0; e < A.n_edges(); ++e)
+    if (flags[e])
+      stretched.push_back(e);
+  EXPECT_NE(stretched, expected_edges);
+  EXPECT_EQ(lattice.crack_candidate_edges(y.data()), stretched);
 }

@@ -90,6 +90,10 @@ namespace clbc::fracture
     observe(const std::vector<Facet>        &facets,
             const std::vector<std::uint8_t> &cracked,
             double                           t);
+    /// The same when no rank has a facet (every rank knows it): what
+    /// observe() would find, without its collectives.
+    void
+    observe_uncracked();
 
     /// Front position (m along the tip direction from the notch tip); NaN
     /// before the first front side (then the last one seen).

@@ -218,7 +218,6 @@ namespace clbc::fracture
     /// what state() returns, but for `front`, which front_ keeps
     TrackerState              st;
     std::vector<std::uint8_t> cracked;   // per cell, at the last observation
-    std::vector<std::uint8_t> candidate; // per edge: flag_crack_candidates
     CrackSiteFinder           site_finder;
     CrackSites                sites;
     std::vector<Facet>        main; // of st.facets, those of site 0

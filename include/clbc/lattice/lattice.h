@@ -144,6 +144,17 @@ namespace clbc::lattice
     void
     flag_crack_candidates(const double              *x,
                           std::vector<std::uint8_t> &flags) const;
+    /// The same superset as a list of edges in increasing order: the one
+    /// the last force evaluation's edge passes made (no pass of its own)
+    /// when x are its positions and no positions() came since, else from
+    /// flag_crack_candidates(). Valid until the next call.
+    const std::vector<unsigned int> &
+    crack_candidate_edges(const double *x) const;
+    /// The cells with at least `min_flagged` of their 6 bonds in
+    /// crack_candidate_edges(x), in increasing order: a superset of the cells
+    /// with that many bonds past their thresholds. Valid until the next call.
+    const std::vector<unsigned int> &
+    crack_candidate_cells(const double *x, unsigned int min_flagged) const;
     /// The number of cell c's 6 bonds that flags (flag_crack_candidates) marks.
     unsigned int
     n_flagged_bonds(const unsigned int               c,
@@ -221,6 +232,8 @@ namespace clbc::lattice
     {
       lat.edge_watch_lo.clear();
       lat.edge_watch_hi.clear();
+      scratch.watch_out.clear();
+      last_watch_out.clear();
     }
     bool
     watch_armed() const
@@ -249,6 +262,14 @@ namespace clbc::lattice
     /// length was NaN), and a reset.
     double
     take_watch_margin();
+    /// The edges that were out of their windows (or NaN) in the evaluations
+    /// the last take_watch_margin() covered, in increasing order: where a
+    /// trip's recheck starts (no second test of every edge).
+    const std::vector<unsigned int> &
+    watch_out_edges() const
+    {
+      return last_watch_out;
+    }
 
   private:
     /// min_scale, law_fit, and the refusal of a cell too large for its
@@ -268,10 +289,23 @@ namespace clbc::lattice
     std::vector<unsigned int>      active_index;
     std::vector<double>            volume, particle_mass;
     std::vector<double>            edge_crack_threshold; // rt', per edge
-    std::vector<double> edge_crack_L2_bound; // flag_crack_candidates, m^2
+    // the crack candidates: the edge passes' list of the last force
+    // evaluation (at flagged_x, while no positions() came since), each
+    // edge's cells, and scratch of the candidate queries
+    mutable std::vector<unsigned int> flagged_edges;
+    const double                     *flagged_x      = nullptr;
+    mutable bool                      flagged_fresh  = false;
+    mutable bool                      flagged_sorted = false;
+    std::vector<unsigned int>         edge_cell_begin, edge_cells;
+    mutable std::vector<std::uint8_t> edge_flags, cell_flag_count;
+    mutable std::vector<unsigned int> own_candidates, candidate_cells;
+    /// After a whole force evaluation at xs: its list, sorted.
+    void
+    finish_flagged(const double *xs);
     std::vector<double> min_scale;           // per group, all ranks
     std::vector<FractureLawFit> law_fit;     // per group, all ranks
     std::vector<unsigned int>   owned_nodes, ghost_nodes;
+    std::vector<unsigned int>   last_watch_out; // watch_out_edges()
     std::vector<double>         x, f; // scratch of gradient()
     // scatter of gradient(): DoFs owned elsewhere
     std::vector<global_dof_index> ghost_dofs;

@@ -61,7 +61,11 @@ namespace clbc::model
     /// it need no new full stiffness bound; empty: no watch. The edge passes
     /// keep min over their edges of min(rt - lo, hi - rt) in
     /// EdgeScratch::watch_margin (NaN once an rt is NaN).
-    hot_vector<double>        edge_watch_lo, edge_watch_hi;
+    hot_vector<double> edge_watch_lo, edge_watch_hi;
+    /// Per edge a squared length (m^2) above which the edge passes list the
+    /// edge in EdgeScratch::flagged (the crack bookkeeping's candidates:
+    /// lattice::Lattice::crack_candidate_cells); empty: no list.
+    hot_vector<double>        edge_flag_L2;
     std::vector<unsigned int> group_edge_begin; ///< n_groups() + 1 offsets
     /// Per group: its edges with a ghost node (see build()) are the last,
     /// [group_edge_split[g], group_edge_begin[g + 1]).
@@ -273,6 +277,15 @@ namespace clbc::model
     /// the edges evaluated since it was last reset (+inf), NaN if an rt was
     /// NaN.
     double watch_margin = std::numeric_limits<double>::infinity();
+    /// The edges among those that left their windows (rt outside [lo, hi]
+    /// or NaN), in the order evaluated: a trip's recheck starts from them
+    /// instead of testing every edge again. Appended to by the blocks whose
+    /// margin is negative only, so it costs nothing while no bond trips.
+    std::vector<unsigned int> watch_out;
+    /// The edges evaluated since the list was last cleared whose squared
+    /// length is above TetLattice::edge_flag_L2, in the order evaluated
+    /// (blocks without one cost a compare per edge).
+    std::vector<unsigned int> flagged;
 
     void
     resize(const unsigned int n_record_slots, const unsigned int n_nodes)
@@ -548,7 +561,7 @@ namespace clbc::model
         }
       if (watch)
         {
-          double m = scratch.watch_margin;
+          double m = std::numeric_limits<double>::infinity();
           for (int l = 0; l < static_cast<int>(W); ++l)
             if (margin[l] < m || margin[l] != margin[l])
               m = margin[l];
@@ -559,10 +572,27 @@ namespace clbc::model
               if (d < m || d != d)
                 m = d;
             }
+          if (!(m >= 0.)) // rare: a bond of this block left its window
+            for (unsigned int k = 0; k < n; ++k)
+              if (!(B.rt[k] >= watch_lo[k] && B.rt[k] <= watch_hi[k]))
+                scratch.watch_out.push_back(e0 + k);
           // once NaN, the margin stays NaN until reset
-          scratch.watch_margin = scratch.watch_margin != scratch.watch_margin ?
-                                   scratch.watch_margin :
-                                   m;
+          const double before  = scratch.watch_margin;
+          scratch.watch_margin = before != before ? before :
+                                 (m < before || m != m) ? m :
+                                                          before;
+        }
+      if (!lat.edge_flag_L2.empty())
+        {
+          const double *const bound = lat.edge_flag_L2.data() + e0;
+          bool                any   = false;
+#pragma omp simd reduction(| : any)
+          for (unsigned int k = 0; k < n; ++k)
+            any |= B.L2[k] > bound[k];
+          if (any)
+            for (unsigned int k = 0; k < n; ++k)
+              if (B.L2[k] > bound[k])
+                scratch.flagged.push_back(e0 + k);
         }
       // Pass 2: the potential's exponentials, vectorised; with a post-peak
       // law the bonds past the peak (few but in a crack's process zone) take

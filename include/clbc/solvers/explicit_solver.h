@@ -39,6 +39,11 @@ namespace clbc::solvers
     double           dt = 0.;    // 2 / omega_max (s)
     dealii::Point<3> worst_cell; // centroid of the cell with the largest bound
     unsigned int     worst_material = 0;
+    /// Whether worst_cell and worst_material are set (ExplicitSolver::
+    /// locate()); the rank and local cell that set dt.
+    bool         located    = false;
+    int          worst_rank = 0;
+    unsigned int worst_local_cell = 0;
   };
 
   /// The whole integration state, for checkpoints: set_state(state())
@@ -151,8 +156,13 @@ namespace clbc::solvers
 
     /// The stable time step of the current state (collective): 2 / omega_max
     /// with omega_max^2 <= max over cells of (stiffness bound / particle mass).
+    /// With `locate`, where (one more collective; locate() later does the
+    /// same).
     StableStep
-    stable_time_step();
+    stable_time_step(bool locate = true);
+    /// Sets b's worst_cell and worst_material (collective; once).
+    void
+    locate(StableStep &b) const;
 
     /// Saves the current state in buffers of the solver (no allocation
     /// after the first call), for roll_back().
@@ -171,12 +181,25 @@ namespace clbc::solvers
     /// intersection of its cells'. omega2_allowed <= 0 disarms.
     void
     arm_watch(double omega2_allowed, double sensitivity);
-    /// After a step that tripped the test: the bounds of the cells that left
-    /// their window (this rank's cells; collective), their windows set again
-    /// about the current state. Returns the step of the cells checked (+inf
-    /// if none on any rank), with where.
-    StableStep
-    recheck_watch(double omega2_allowed, double sensitivity);
+    /// After a step that tripped the test (on any rank): the step the cells
+    /// that left their window allow (+inf if none on any rank), not located
+    /// (locate()). The step itself gave those cells of each rank their
+    /// bounds and windows about the new state, with omega2_allowed = (2 /
+    /// dt)^2 of the step and the sensitivity of the last arm_watch(), and
+    /// reduced the result in its one collective; the edges out of their
+    /// windows come from its edge pass (Lattice::watch_out_edges).
+    const StableStep &
+    recheck_watch() const
+    {
+      return trip;
+    }
+    /// The sensitivity S (1 per unit rt) the trips' new windows take, as
+    /// arm_watch() sets it (a restart with restored windows sets it here).
+    void
+    set_watch_sensitivity(const double S)
+    {
+      watch_sensitivity = S;
+    }
     /// The watch's per-cell state, and its restoration (the edges' windows
     /// follow from it): a restart trips where the run would have.
     WatchArrays
@@ -245,8 +268,9 @@ namespace clbc::solvers
     // recheck.
     std::vector<double>        cell_w2, cell_rt0, cell_delta;
     std::vector<unsigned int>  edge_cell_begin, edge_cells;
-    std::vector<unsigned char> cell_seen;
-    std::vector<unsigned int>  seen, checked;
+    std::vector<unsigned char> cell_seen, edge_seen;
+    std::vector<unsigned int>  seen, checked, window_edges;
+    std::vector<double>        checked_rt_now; // 6 per checked cell
     unsigned long long         cells_rechecked = 0;
     /// The bounds of cells[0 .. n - 1] (nullptr: cells 0 .. n - 1) at the
     /// current positions over their particle mass into cell_w2 (1/s^2; +inf
@@ -271,10 +295,23 @@ namespace clbc::solvers
     /// arrays, once.
     void
     prepare_watch();
+    /// The bounds of this rank's cells that left their windows (from the
+    /// edges the edge pass found out of theirs), their windows set again:
+    /// the largest omega^2 (w2, at cell `worst`; 0 if none).
+    void
+    recheck_tripped_cells(double        omega2_allowed,
+                          double        sensitivity,
+                          double       &w2,
+                          unsigned int &worst);
+    /// 2 / sqrt(w2), the largest double for w2 = 0.
+    static double
+    local_step(double w2);
+    double     watch_sensitivity = 0.; // S of the last arm_watch()
+    StableStep trip;                   // recheck_watch()
     /// The smallest step over all ranks from the local largest omega^2 (w2
-    /// at cell `worst`), with where.
+    /// at cell `worst`), one collective; where only with `locate`.
     StableStep
-    reduce_stable_step(double w2, unsigned int worst) const;
+    reduce_stable_step(double w2, unsigned int worst, bool locate) const;
     ExplicitTimings           time_spent;
   };
 } // namespace clbc::solvers

@@ -26,27 +26,230 @@ namespace clbc::model
     }
 
 #if defined(__AVX2__) && defined(CLBC_HAVE_LIBMVEC)
-    // x^k for an integer k >= 0, by squaring
-    __m256d
-    ipow(__m256d x, int k)
+    // The vector operations the batched passes use, for one register width
+    // (Lanes4: AVX2, Lanes8: AVX-512), so that each pass is written once.
+    // Masks: m ? a : b is select(m, a, b).
+    struct Lanes4
     {
-      __m256d r = _mm256_set1_pd(1.);
-      for (; k > 0; k >>= 1, x = _mm256_mul_pd(x, x))
-        if (k & 1)
-          r = _mm256_mul_pd(r, x);
-      return r;
-    }
+      using V                       = __m256d;
+      using M                       = __m256d;
+      static constexpr unsigned int n = 4;
+      static V
+      set1(const double a)
+      {
+        return _mm256_set1_pd(a);
+      }
+      static V
+      load(const double *p)
+      {
+        return _mm256_loadu_pd(p);
+      }
+      static void
+      store(double *p, const V v)
+      {
+        _mm256_storeu_pd(p, v);
+      }
+      static M
+      ge(const V a, const V b) // ordered: false for NaN
+      {
+        return _mm256_cmp_pd(a, b, _CMP_GE_OQ);
+      }
+      static M
+      not_ge(const V a, const V b) // unordered: true for NaN
+      {
+        return _mm256_cmp_pd(a, b, _CMP_NGE_UQ);
+      }
+      static V
+      select(const M m, const V a, const V b)
+      {
+        return _mm256_blendv_pd(b, a, m);
+      }
+      static V
+      zero_where(const M m, const V a)
+      {
+        return _mm256_andnot_pd(m, a);
+      }
+      static V
+      abs(const V a)
+      {
+        return _mm256_andnot_pd(_mm256_set1_pd(-0.), a);
+      }
+      static V
+      sub(const V a, const V b)
+      {
+        return _mm256_sub_pd(a, b);
+      }
+      static V
+      mul(const V a, const V b)
+      {
+        return _mm256_mul_pd(a, b);
+      }
+      static V
+      div(const V a, const V b)
+      {
+        return _mm256_div_pd(a, b);
+      }
+      static V
+      fnmadd(const V a, const V b, const V c) // c - a b, one rounding
+      {
+        return _mm256_fnmadd_pd(a, b, c);
+      }
+      static V
+      exp(const V x)
+      {
+        return _ZGVdN4v_exp(x);
+      }
+    };
 #  if defined(__AVX512F__)
-    __m512d
-    ipow(__m512d x, int k)
+    struct Lanes8
     {
-      __m512d r = _mm512_set1_pd(1.);
-      for (; k > 0; k >>= 1, x = _mm512_mul_pd(x, x))
+      using V                       = __m512d;
+      using M                       = __mmask8;
+      static constexpr unsigned int n = 8;
+      static V
+      set1(const double a)
+      {
+        return _mm512_set1_pd(a);
+      }
+      static V
+      load(const double *p)
+      {
+        return _mm512_loadu_pd(p);
+      }
+      static void
+      store(double *p, const V v)
+      {
+        _mm512_storeu_pd(p, v);
+      }
+      static M
+      ge(const V a, const V b)
+      {
+        return _mm512_cmp_pd_mask(a, b, _CMP_GE_OQ);
+      }
+      static M
+      not_ge(const V a, const V b)
+      {
+        return _mm512_cmp_pd_mask(a, b, _CMP_NGE_UQ);
+      }
+      static V
+      select(const M m, const V a, const V b)
+      {
+        return _mm512_mask_blend_pd(m, b, a);
+      }
+      static V
+      zero_where(const M m, const V a)
+      {
+        return _mm512_maskz_mov_pd(static_cast<__mmask8>(~m), a);
+      }
+      static V
+      abs(const V a)
+      {
+        return _mm512_abs_pd(a);
+      }
+      static V
+      sub(const V a, const V b)
+      {
+        return _mm512_sub_pd(a, b);
+      }
+      static V
+      mul(const V a, const V b)
+      {
+        return _mm512_mul_pd(a, b);
+      }
+      static V
+      div(const V a, const V b)
+      {
+        return _mm512_div_pd(a, b);
+      }
+      static V
+      fnmadd(const V a, const V b, const V c)
+      {
+        return _mm512_fnmadd_pd(a, b, c);
+      }
+      static V
+      exp(const V x)
+      {
+        return _ZGVeN8v_exp(x);
+      }
+    };
+#  endif
+
+    // x^k for an integer k >= 0, by squaring
+    template <class L>
+    typename L::V
+    ipow(typename L::V x, int k)
+    {
+      typename L::V r = L::set1(1.);
+      for (; k > 0; k >>= 1, x = L::mul(x, x))
         if (k & 1)
-          r = _mm512_mul_pd(r, x);
+          r = L::mul(r, x);
       return r;
     }
-#  endif
+
+    // What NonlinearSW::edge_terms_batch needs of the potential.
+    struct EdgeConstants
+    {
+      double r0, ih0, gamma, B, p, q;
+      int    p_int, q_int;
+    };
+
+    // The terms of edge_terms() for rt[e..] in vectors of L::n lanes, as
+    // far as whole vectors go; returns the first edge not done. The cases
+    // of edge_terms(): broken (rt >= r0, +inf) gives 0; not a length (rt <
+    // 0, NaN) gives NaN; -0 is +0.
+    template <class L>
+    unsigned int
+    edge_terms_lanes(const EdgeConstants &k,
+                     const double        *rt,
+                     const unsigned int   n,
+                     unsigned int         e,
+                     double              *dP,
+                     double              *G,
+                     double              *dG)
+    {
+      using V         = typename L::V;
+      const V r0      = L::set1(k.r0);
+      const V one     = L::set1(1.);
+      const V ih0     = L::set1(k.ih0);
+      const V g       = L::set1(k.gamma);
+      const V B       = L::set1(k.B);
+      const V p       = L::set1(k.p);
+      const V q       = L::set1(k.q);
+      const V zero    = L::set1(0.);
+      const V nan     = L::set1(std::numeric_limits<double>::quiet_NaN());
+      const int  pq_int      = k.p_int - k.q_int;
+      const bool same_powers = pq_int == k.q_int;
+      for (; e + L::n <= n; e += L::n)
+        {
+          const V    rt_in   = L::load(rt + e);
+          const auto broken  = L::ge(rt_in, r0);
+          const auto invalid = L::not_ge(rt_in, zero);
+          const V    r       = L::abs(rt_in);
+          // broken: any finite h, the results are masked to 0
+          const V h    = L::select(broken, L::set1(-1.), L::sub(r, r0));
+          const V ih   = L::div(one, h);
+          const V x    = L::sub(ih, ih0);
+          const V ex   = L::exp(x);
+          const V Gv   = L::exp(L::mul(g, x));
+          const V irt  = L::div(one, r);
+          const V rq   = ipow<L>(irt, k.q_int);
+          const V rpq  = same_powers ? rq : ipow<L>(irt, pq_int);
+          const V Brpq = L::mul(B, rpq);
+          const V ih2  = L::mul(ih, ih);
+          // (q - p B rpq) / rt - (B rpq - 1) / h^2, as in edge_terms()
+          const V t1  = L::mul(L::fnmadd(p, Brpq, q), irt);
+          const V br  = L::fnmadd(L::sub(Brpq, one), ih2, t1);
+          const V dPv = L::mul(L::mul(ex, rq), br);
+          const V dGv = L::mul(L::mul(L::sub(zero, g), ih2), Gv);
+          const auto out = [&](const V v) {
+            return L::select(invalid, nan, L::zero_where(broken, v));
+          };
+          L::store(dP + e, out(dPv));
+          L::store(G + e, out(Gv));
+          L::store(dG + e, out(dGv));
+        }
+      return e;
+    }
 #endif
   } // namespace
 
@@ -126,105 +329,14 @@ namespace clbc::model
   {
     unsigned int e = 0;
 #if defined(__AVX2__) && defined(CLBC_HAVE_LIBMVEC)
-    const __m256d r0 = _mm256_set1_pd(s.r0), one = _mm256_set1_pd(1.),
-                  vih0 = _mm256_set1_pd(ih0);
-    const __m256d g = _mm256_set1_pd(s.gamma), B = _mm256_set1_pd(B_),
-                  p = _mm256_set1_pd(s.p), q = _mm256_set1_pd(s.q),
-                  minus_one = _mm256_set1_pd(-1.), zero = _mm256_setzero_pd(),
-                  sign = _mm256_set1_pd(-0.),
-                  nan =
-                    _mm256_set1_pd(std::numeric_limits<double>::quiet_NaN());
-    const int  pq_int      = p_int - q_int;
-    const bool same_powers = pq_int == q_int;
-#  if defined(__AVX512F__)
-    // 8 lanes first, the same terms and special values as the 4-lane loop
     if (p_int > 0)
       {
-        const __m512d r0v = _mm512_set1_pd(s.r0), onev = _mm512_set1_pd(1.),
-                      ih0v = _mm512_set1_pd(ih0), gv = _mm512_set1_pd(s.gamma),
-                      Bv = _mm512_set1_pd(B_), pv = _mm512_set1_pd(s.p),
-                      qv = _mm512_set1_pd(s.q), zerov = _mm512_setzero_pd(),
-                      nanv = _mm512_set1_pd(
-                        std::numeric_limits<double>::quiet_NaN());
-        for (; e + 8 <= n; e += 8)
-          {
-            const __m512d  rt_in  = _mm512_loadu_pd(rt + e);
-            const __mmask8 broken = _mm512_cmp_pd_mask(rt_in, r0v, _CMP_GE_OQ);
-            const __mmask8 invalid =
-              _mm512_cmp_pd_mask(rt_in, zerov, _CMP_NGE_UQ);
-            const __m512d r    = _mm512_abs_pd(rt_in);
-            const __m512d h    = _mm512_mask_blend_pd(broken,
-                                                   _mm512_sub_pd(r, r0v),
-                                                   _mm512_set1_pd(-1.));
-            const __m512d ih   = _mm512_div_pd(onev, h);
-            const __m512d x    = _mm512_sub_pd(ih, ih0v);
-            const __m512d ex   = _ZGVeN8v_exp(x);
-            const __m512d Gv   = _ZGVeN8v_exp(_mm512_mul_pd(gv, x));
-            const __m512d irt  = _mm512_div_pd(onev, r);
-            const __m512d rq   = ipow(irt, q_int);
-            const __m512d rpq  = same_powers ? rq : ipow(irt, pq_int);
-            const __m512d Brpq = _mm512_mul_pd(Bv, rpq);
-            const __m512d ih2  = _mm512_mul_pd(ih, ih);
-            const __m512d t1 =
-              _mm512_mul_pd(_mm512_fnmadd_pd(pv, Brpq, qv), irt);
-            const __m512d br =
-              _mm512_fnmadd_pd(_mm512_sub_pd(Brpq, onev), ih2, t1);
-            const __m512d dPv = _mm512_mul_pd(_mm512_mul_pd(ex, rq), br);
-            const __m512d dGv =
-              _mm512_mul_pd(_mm512_mul_pd(_mm512_sub_pd(zerov, gv), ih2), Gv);
-            // broken: 0; not a length: NaN
-            const auto out = [&](const __m512d v) {
-              return _mm512_mask_blend_pd(invalid,
-                                          _mm512_maskz_mov_pd(~broken, v),
-                                          nanv);
-            };
-            _mm512_storeu_pd(dP + e, out(dPv));
-            _mm512_storeu_pd(G + e, out(Gv));
-            _mm512_storeu_pd(dG + e, out(dGv));
-          }
-      }
+        const EdgeConstants k{s.r0, ih0, s.gamma, B_, s.p, s.q, p_int, q_int};
+#  if defined(__AVX512F__)
+        e = edge_terms_lanes<Lanes8>(k, rt, n, e, dP, G, dG); // 8 lanes first
 #  endif
-    if (p_int > 0)
-      for (; e + 4 <= n; e += 4)
-        {
-          const __m256d rt_in = _mm256_loadu_pd(rt + e);
-          // the cases of edge_terms(): broken (rt >= r0, +inf) gives 0; not a
-          // length (rt < 0, NaN) gives NaN; -0 is +0
-          const __m256d broken  = _mm256_cmp_pd(rt_in, r0, _CMP_GE_OQ);
-          const __m256d invalid = _mm256_cmp_pd(rt_in, zero, _CMP_NGE_UQ);
-          const __m256d r       = _mm256_andnot_pd(sign, rt_in);
-          // broken: any finite h, the results are masked to 0
-          const __m256d h =
-            _mm256_blendv_pd(_mm256_sub_pd(r, r0), minus_one, broken);
-          const __m256d ih   = _mm256_div_pd(one, h);
-          const __m256d x    = _mm256_sub_pd(ih, vih0);
-          const __m256d ex   = _ZGVdN4v_exp(x);
-          const __m256d Gv   = _ZGVdN4v_exp(_mm256_mul_pd(g, x));
-          const __m256d irt  = _mm256_div_pd(one, r);
-          const __m256d rq   = ipow(irt, q_int);
-          const __m256d rpq  = same_powers ? rq : ipow(irt, pq_int);
-          const __m256d Brpq = _mm256_mul_pd(B, rpq);
-          const __m256d ih2  = _mm256_mul_pd(ih, ih);
-          // (q - p B rpq) / rt - (B rpq - 1) / h^2, as in edge_terms()
-          const __m256d t1 = _mm256_mul_pd(_mm256_fnmadd_pd(p, Brpq, q), irt);
-          const __m256d br =
-            _mm256_fnmadd_pd(_mm256_sub_pd(Brpq, one), ih2, t1);
-          const __m256d dPv = _mm256_mul_pd(_mm256_mul_pd(ex, rq), br);
-          const __m256d dGv = _mm256_mul_pd(
-            _mm256_mul_pd(_mm256_sub_pd(_mm256_setzero_pd(), g), ih2), Gv);
-          _mm256_storeu_pd(dP + e,
-                           _mm256_blendv_pd(_mm256_andnot_pd(broken, dPv),
-                                            nan,
-                                            invalid));
-          _mm256_storeu_pd(G + e,
-                           _mm256_blendv_pd(_mm256_andnot_pd(broken, Gv),
-                                            nan,
-                                            invalid));
-          _mm256_storeu_pd(dG + e,
-                           _mm256_blendv_pd(_mm256_andnot_pd(broken, dGv),
-                                            nan,
-                                            invalid));
-        }
+        e = edge_terms_lanes<Lanes4>(k, rt, n, e, dP, G, dG);
+      }
 #endif
     for (; e < n; ++e)
       edge_terms(rt[e], dP[e], G[e], dG[e]);
@@ -259,8 +371,8 @@ namespace clbc::model
             const __m256d ex =
               _ZGVdN4v_exp(_mm256_sub_pd(_mm256_div_pd(one, h), vih0));
             const __m256d irt = _mm256_div_pd(one, r);
-            const __m256d rq  = ipow(irt, q_int);
-            const __m256d rpq = ipow(irt, pq_int);
+            const __m256d rq  = ipow<Lanes4>(irt, q_int);
+            const __m256d rpq = ipow<Lanes4>(irt, pq_int);
             // P = rt^-q (B rt^-(p-q) - 1) exp(1/h - 1/h0), as in edge_terms()
             const __m256d Pv = _mm256_mul_pd(_mm256_mul_pd(ex, rq),
                                              _mm256_fmsub_pd(B, rpq, one));

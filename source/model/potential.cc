@@ -1,5 +1,6 @@
 #include <clbc/model/potential.h>
 
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -26,9 +27,10 @@ namespace clbc::model
     }
 
 #if defined(__AVX2__) && defined(CLBC_HAVE_LIBMVEC)
-    // The vector operations the batched passes use, for one register width
-    // (Lanes4: AVX2, Lanes8: AVX-512), so that each pass is written once.
-    // Masks: m ? a : b is select(m, a, b).
+    // The vector operations the batched passes use that differ between
+    // register widths (Lanes4: AVX2, Lanes8: AVX-512; +, -, *, / are GCC's
+    // vector operators, loads and stores unaligned copies), so that each
+    // pass is written once. Masks: m ? a : b is select(m, a, b).
     struct Lanes4
     {
       using V                       = __m256d;
@@ -38,16 +40,6 @@ namespace clbc::model
       set1(const double a)
       {
         return _mm256_set1_pd(a);
-      }
-      static V
-      load(const double *p)
-      {
-        return _mm256_loadu_pd(p);
-      }
-      static void
-      store(double *p, const V v)
-      {
-        _mm256_storeu_pd(p, v);
       }
       static M
       ge(const V a, const V b) // ordered: false for NaN
@@ -75,21 +67,6 @@ namespace clbc::model
         return _mm256_andnot_pd(_mm256_set1_pd(-0.), a);
       }
       static V
-      sub(const V a, const V b)
-      {
-        return _mm256_sub_pd(a, b);
-      }
-      static V
-      mul(const V a, const V b)
-      {
-        return _mm256_mul_pd(a, b);
-      }
-      static V
-      div(const V a, const V b)
-      {
-        return _mm256_div_pd(a, b);
-      }
-      static V
       fnmadd(const V a, const V b, const V c) // c - a b, one rounding
       {
         return _mm256_fnmadd_pd(a, b, c);
@@ -110,16 +87,6 @@ namespace clbc::model
       set1(const double a)
       {
         return _mm512_set1_pd(a);
-      }
-      static V
-      load(const double *p)
-      {
-        return _mm512_loadu_pd(p);
-      }
-      static void
-      store(double *p, const V v)
-      {
-        _mm512_storeu_pd(p, v);
       }
       static M
       ge(const V a, const V b)
@@ -147,21 +114,6 @@ namespace clbc::model
         return _mm512_abs_pd(a);
       }
       static V
-      sub(const V a, const V b)
-      {
-        return _mm512_sub_pd(a, b);
-      }
-      static V
-      mul(const V a, const V b)
-      {
-        return _mm512_mul_pd(a, b);
-      }
-      static V
-      div(const V a, const V b)
-      {
-        return _mm512_div_pd(a, b);
-      }
-      static V
       fnmadd(const V a, const V b, const V c)
       {
         return _mm512_fnmadd_pd(a, b, c);
@@ -174,15 +126,31 @@ namespace clbc::model
     };
 #  endif
 
+    template <class V>
+    V
+    load(const double *p)
+    {
+      V v;
+      std::memcpy(&v, p, sizeof(V));
+      return v;
+    }
+
+    template <class V>
+    void
+    store(double *p, const V v)
+    {
+      std::memcpy(p, &v, sizeof(V));
+    }
+
     // x^k for an integer k >= 0, by squaring
     template <class L>
     typename L::V
     ipow(typename L::V x, int k)
     {
       typename L::V r = L::set1(1.);
-      for (; k > 0; k >>= 1, x = L::mul(x, x))
+      for (; k > 0; k >>= 1, x = x * x)
         if (k & 1)
-          r = L::mul(r, x);
+          r = r * x;
       return r;
     }
 
@@ -221,32 +189,32 @@ namespace clbc::model
       const bool same_powers = pq_int == k.q_int;
       for (; e + L::n <= n; e += L::n)
         {
-          const V    rt_in   = L::load(rt + e);
+          const V    rt_in   = load<V>(rt + e);
           const auto broken  = L::ge(rt_in, r0);
           const auto invalid = L::not_ge(rt_in, zero);
           const V    r       = L::abs(rt_in);
           // broken: any finite h, the results are masked to 0
-          const V h    = L::select(broken, L::set1(-1.), L::sub(r, r0));
-          const V ih   = L::div(one, h);
-          const V x    = L::sub(ih, ih0);
+          const V h    = L::select(broken, L::set1(-1.), r - r0);
+          const V ih   = one / h;
+          const V x    = ih - ih0;
           const V ex   = L::exp(x);
-          const V Gv   = L::exp(L::mul(g, x));
-          const V irt  = L::div(one, r);
+          const V Gv   = L::exp(g * x);
+          const V irt  = one / r;
           const V rq   = ipow<L>(irt, k.q_int);
           const V rpq  = same_powers ? rq : ipow<L>(irt, pq_int);
-          const V Brpq = L::mul(B, rpq);
-          const V ih2  = L::mul(ih, ih);
+          const V Brpq = B * rpq;
+          const V ih2  = ih * ih;
           // (q - p B rpq) / rt - (B rpq - 1) / h^2, as in edge_terms()
-          const V t1  = L::mul(L::fnmadd(p, Brpq, q), irt);
-          const V br  = L::fnmadd(L::sub(Brpq, one), ih2, t1);
-          const V dPv = L::mul(L::mul(ex, rq), br);
-          const V dGv = L::mul(L::mul(L::sub(zero, g), ih2), Gv);
+          const V t1  = L::fnmadd(p, Brpq, q) * irt;
+          const V br  = L::fnmadd(Brpq - one, ih2, t1);
+          const V dPv = ex * rq * br;
+          const V dGv = (zero - g) * ih2 * Gv;
           const auto out = [&](const V v) {
             return L::select(invalid, nan, L::zero_where(broken, v));
           };
-          L::store(dP + e, out(dPv));
-          L::store(G + e, out(Gv));
-          L::store(dG + e, out(dGv));
+          store(dP + e, out(dPv));
+          store(G + e, out(Gv));
+          store(dG + e, out(dGv));
         }
       return e;
     }

@@ -212,9 +212,7 @@ namespace clbc::lattice
                                const ForceStage stage)
   {
     const unsigned int part = static_cast<unsigned int>(stage);
-    if (stage == ForceStage::without_ghosts)
-      scratch.flagged.clear();
-    const double W = std::visit(
+    const double       W = std::visit(
       [&](const auto &p) {
         using P = typename std::decay_t<decltype(p)>::value_type;
         return compute_energy ? model::add_part_forces<P, true>(
@@ -234,7 +232,7 @@ namespace clbc::lattice
     flagged_edges.swap(scratch.flagged);
     scratch.flagged.clear();
     flagged_x      = xs;
-    flagged_fresh  = true;
+    flagged_fresh  = scratch.list_flagged;
     flagged_sorted = false;
   }
 
@@ -263,8 +261,14 @@ namespace clbc::lattice
   Lattice::crack_candidate_cells(const double      *xs,
                                  const unsigned int min_flagged) const
   {
+    return cells_of_flagged(crack_candidate_edges(xs), min_flagged);
+  }
+
+  const std::vector<unsigned int> &
+  Lattice::cells_of_flagged(const std::vector<unsigned int> &edges,
+                            const unsigned int               min_flagged) const
+  {
     candidate_cells.clear();
-    const std::vector<unsigned int> &edges = crack_candidate_edges(xs);
     for (const unsigned int e : edges)
       for (unsigned int k = edge_cell_begin[e]; k < edge_cell_begin[e + 1];
            ++k)
@@ -283,7 +287,6 @@ namespace clbc::lattice
                                double       *fs,
                                const bool    compute_energy)
   {
-    scratch.flagged.clear();
     const double W = std::visit(
       [&](const auto &p) {
         using P = typename std::decay_t<decltype(p)>::value_type;
@@ -549,7 +552,7 @@ namespace clbc::lattice
       }
     // the three-body terms of the angles that hold such a bond
     const auto &topo = model::CellTopology::tetrahedron();
-    for (const unsigned int c : crack_candidate_cells(xs, 1))
+    for (const unsigned int c : cells_of_flagged(flagged, 1))
       {
         const int   g   = lat.cell_group[c];
         const auto &pot = pots_[g];

@@ -68,7 +68,7 @@ namespace clbc::problems
       return "";
     const unsigned int step = s.solver.step_number();
     const double       t    = s.solver.time();
-    if (step % check_interval == 0 || s.series || s.output)
+    if (scans(step, s.series, s.output))
       {
         const auto t0 = Clock::now();
         crack.observe(s.solver.positions(), t, step);

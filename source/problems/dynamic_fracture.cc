@@ -284,6 +284,9 @@ namespace clbc::problems
         const bool is_series = next % series == 0 || last;
         const bool is_output =
           field.due(next, solver.time() + step_dt, last);
+        // the crack candidates listed by the force pass where they are read
+        sim.lattice->list_crack_candidates(
+          crack.scans(next, is_series, is_output));
         solver.keep_state();
         solver.set_time_step(step_dt);
         solver.step(is_series || is_output);

@@ -63,7 +63,8 @@ namespace clbc::solvers
 
   void
   ExplicitSolver::compute_accelerations(const bool compute_energy,
-                                        const bool ghosts_in_flight)
+                                        const bool ghosts_in_flight,
+                                        const bool watch_trips)
   {
     using lattice::ForceStage;
     // The forces in the three stages of ForceStage, the ghost exchanges in
@@ -170,14 +171,15 @@ namespace clbc::solvers
           sum += a[l];
         }
     }
-    // The stability watch's trip: the cells of this rank that left their
-    // windows get their bound now, so that the step's one collective
-    // carries its verdict too (a rank that did not trip checks no cell, as
-    // when every rank rechecked after a global trip).
+    // The stability watch's trip, after a step (watch_trips; not for the
+    // energy of a state the watch has already judged): the cells of this
+    // rank that left their windows get their bound now, so that the step's
+    // one collective carries its verdict too (a rank that did not trip
+    // checks no cell, as when every rank rechecked after a global trip).
     const double m       = lat.take_watch_margin();
     double       trip_w2 = 0.;
     unsigned int worst   = 0;
-    if (!(m >= 0.) && lat.watch_armed())
+    if (watch_trips && !(m >= 0.) && lat.watch_armed())
       recheck_tripped_cells(4. / (dt * dt), watch_sensitivity, trip_w2, worst);
     // One collective per step, a minimum of three with the rank that has
     // it: the finite flag (every rank stops at the same step), the
@@ -263,7 +265,7 @@ namespace clbc::solvers
       ScopedTimer timer{time_spent.communication};
       u.update_ghost_values_start();
     }
-    compute_accelerations(compute_energy, true);
+    compute_accelerations(compute_energy, true, true);
     ScopedTimer   timer{time_spent.update};
     double *const vv = v.begin();
     for (unsigned int l = 0; l < n_owned; ++l)

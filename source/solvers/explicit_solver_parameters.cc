@@ -43,7 +43,8 @@ namespace clbc::solvers
       "taken again with a shorter step ('Adapt time step') or the run stops "
       "at the last stable state, naming step, time and cell. The step grows "
       "back at full checks only: while it is below the nominal step they "
-      "come 10 times as often (every interval / 10 steps, at least 1). A "
+      "come 10 times as often (every interval / 10 steps; every step for "
+      "an interval below 20). A "
       "full check costs about 5 force evaluations: 2.5 % of the stepping at "
       "200 (doc/theory.md §8).");
     prm.declare_entry(

@@ -94,7 +94,8 @@ namespace clbc::solvers
     const double       margin   = solver.watch_margin();
     const unsigned int step     = solver.step_number();
     const bool         tripped  = !(margin >= 0.);
-    // a reduced step checks 10 times as often, to grow back
+    // a reduced step checks 10 times as often, to grow back (every step
+    // for an interval below 20)
     const unsigned int interval =
       s.dt < s.dt_nominal ? std::max(1u, tp.check_interval / 10) :
                             tp.check_interval;
@@ -117,7 +118,6 @@ namespace clbc::solvers
     if (!(dt_used <= b.dt) && !tp.allow_unstable)
       {
         s.n_backstop_finds += !tripped;
-        solver.locate(b); // at the state that failed
         solver.roll_back();
         if (tp.adapt && b.dt > 1e-6 * s.dt_nominal)
           {
@@ -127,6 +127,7 @@ namespace clbc::solvers
           }
         if (!tp.adapt || !(b.dt > 1e-6 * s.dt_nominal))
           {
+            solver.locate(b); // (the cells' reference positions: any state)
             reason =
               "at step " + std::to_string(step) + ", t = " +
               format("%.6e", t) + " s, the stable time step fell to " +
@@ -142,15 +143,20 @@ namespace clbc::solvers
             return StepVerdict::stop;
           }
         const double reduced = round_down(tp.safety_factor * b.dt);
+        // (a condition the same on every rank: without a message, no
+        // broadcast of where)
         if (s.n_reductions == 0 || verbosity >= 2)
-          log << "  step " << step << ", t = " << t
-              << " s: the stable time step fell to " << b.dt << " s, "
-              << where(b) << "; the step is taken again from step "
-              << solver.step_number() << " with time step " << reduced << " s"
-              << (s.n_reductions == 0 && verbosity < 2 ?
-                    " (further changes: Output/Verbosity = 2)" :
-                    "")
-              << std::endl;
+          {
+            solver.locate(b);
+            log << "  step " << step << ", t = " << t
+                << " s: the stable time step fell to " << b.dt << " s, "
+                << where(b) << "; the step is taken again from step "
+                << solver.step_number() << " with time step " << reduced << " s"
+                << (s.n_reductions == 0 && verbosity < 2 ?
+                      " (further changes: Output/Verbosity = 2)" :
+                      "")
+                << std::endl;
+          }
         s.dt = std::min(reduced, dt_used);
         ++s.n_reductions;
         ++s.n_rollbacks;

@@ -146,8 +146,12 @@ namespace clbc::lattice
                           std::vector<std::uint8_t> &flags) const;
     /// The same superset as a list of edges in increasing order: the one
     /// the last force evaluation's edge passes made (no pass of its own)
-    /// when x are its positions and no positions() came since, else from
-    /// flag_crack_candidates(). Valid until the next call.
+    /// when x is the array it read, no positions() came since and the
+    /// listing was on (list_crack_candidates), else from
+    /// flag_crack_candidates(). The array is known by its address: a caller
+    /// that changes its own x in place after an evaluation must not ask
+    /// with it (the lattice's positions() calls mark the list stale). Valid
+    /// until the next call.
     const std::vector<unsigned int> &
     crack_candidate_edges(const double *x) const;
     /// The cells with at least `min_flagged` of their 6 bonds in
@@ -155,6 +159,15 @@ namespace clbc::lattice
     /// with that many bonds past their thresholds. Valid until the next call.
     const std::vector<unsigned int> &
     crack_candidate_cells(const double *x, unsigned int min_flagged) const;
+    /// Whether the force evaluations list the crack candidates (on by
+    /// default): the time loop turns it on for the steps the crack
+    /// bookkeeping or the series look at, and off for the others (8 bytes
+    /// per edge less to read).
+    void
+    list_crack_candidates(const bool on)
+    {
+      scratch.list_flagged = on;
+    }
     /// The number of cell c's 6 bonds that flags (flag_crack_candidates) marks.
     unsigned int
     n_flagged_bonds(const unsigned int               c,
@@ -299,9 +312,14 @@ namespace clbc::lattice
     std::vector<unsigned int>         edge_cell_begin, edge_cells;
     mutable std::vector<std::uint8_t> edge_flags, cell_flag_count;
     mutable std::vector<unsigned int> own_candidates, candidate_cells;
-    /// After a whole force evaluation at xs: its list, sorted.
+    /// After a whole force evaluation at xs: its list (sorted when asked).
     void
     finish_flagged(const double *xs);
+    /// The cells with at least min_flagged of their bonds in `edges`, in
+    /// increasing order (into candidate_cells).
+    const std::vector<unsigned int> &
+    cells_of_flagged(const std::vector<unsigned int> &edges,
+                     unsigned int                     min_flagged) const;
     std::vector<double> min_scale;           // per group, all ranks
     std::vector<FractureLawFit> law_fit;     // per group, all ranks
     std::vector<unsigned int>   owned_nodes, ghost_nodes;

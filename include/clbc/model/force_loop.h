@@ -282,10 +282,12 @@ namespace clbc::model
     /// instead of testing every edge again. Appended to by the blocks whose
     /// margin is negative only, so it costs nothing while no bond trips.
     std::vector<unsigned int> watch_out;
-    /// The edges evaluated since the list was last cleared whose squared
-    /// length is above TetLattice::edge_flag_L2, in the order evaluated
-    /// (blocks without one cost a compare per edge).
+    /// The edges evaluated whose squared length is above
+    /// TetLattice::edge_flag_L2, in the order evaluated (blocks without one
+    /// cost a compare per edge), while list_flagged. Both lists are emptied
+    /// when an evaluation starts (part 0).
     std::vector<unsigned int> flagged;
+    bool                      list_flagged = true;
 
     void
     resize(const unsigned int n_record_slots, const unsigned int n_nodes)
@@ -574,15 +576,20 @@ namespace clbc::model
             }
           if (!(m >= 0.)) // rare: a bond of this block left its window
             for (unsigned int k = 0; k < n; ++k)
-              if (!(B.rt[k] >= watch_lo[k] && B.rt[k] <= watch_hi[k]))
-                scratch.watch_out.push_back(e0 + k);
+              {
+                // the margin's own test, NaN included
+                const double lo = B.rt[k] - watch_lo[k];
+                const double hi = watch_hi[k] - B.rt[k];
+                if (!((lo < hi ? lo : hi) >= 0.))
+                  scratch.watch_out.push_back(e0 + k);
+              }
           // once NaN, the margin stays NaN until reset
           const double before  = scratch.watch_margin;
           scratch.watch_margin = before != before ? before :
                                  (m < before || m != m) ? m :
                                                           before;
         }
-      if (!lat.edge_flag_L2.empty())
+      if (scratch.list_flagged && !lat.edge_flag_L2.empty())
         {
           const double *const bound = lat.edge_flag_L2.data() + e0;
           bool                any   = false;
@@ -840,6 +847,11 @@ namespace clbc::model
                   const unsigned int part)
   {
     scratch.resize(lat.n_record_slots, lat.n_nodes);
+    if (part == 0)
+      {
+        scratch.watch_out.clear();
+        scratch.flagged.clear();
+      }
     const unsigned int i_begin = lat.part_chunk_begin[part];
     const unsigned int i_end   = lat.part_chunk_begin[part + 1];
     if (i_begin == i_end)

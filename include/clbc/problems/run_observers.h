@@ -50,6 +50,13 @@ namespace clbc::problems
     {
       return crack;
     }
+    /// Whether observe() scans for cracks at `step` (every 'Check
+    /// interval' steps, and at series and output steps).
+    bool
+    scans(const unsigned int step, const bool series, const bool output) const
+    {
+      return step % check_interval == 0 || series || output;
+    }
     std::string
     observe(const StepState &state) override;
     void

@@ -239,7 +239,9 @@ namespace clbc::solvers
     /// Forces and accelerations at the current u; `ghosts_in_flight`: u's
     /// ghost import was started and is finished in here.
     void
-    compute_accelerations(bool compute_energy, bool ghosts_in_flight);
+    compute_accelerations(bool compute_energy,
+                          bool ghosts_in_flight,
+                          bool watch_trips = false);
 
     lattice::Lattice          &lat;
     const loads::DynamicLoads &loads;

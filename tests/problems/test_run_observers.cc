@@ -495,6 +495,11 @@ TEST(RunObservers, EdgePassListsTheCrackCandidates)
   // positions() since the last evaluation: a pass of its own
   EXPECT_EQ(lattice.crack_candidate_edges(x.data()), expected_edges);
   std::vector<double> f(x.size(), 0.);
+  // without the listing (the default), an evaluation leaves no list: the
+  // candidates still come right (from a pass of their own)
+  lattice.add_internal_forces(x.data(), f.data(), false);
+  EXPECT_EQ(lattice.crack_candidate_edges(x.data()), expected_edges);
+  lattice.list_crack_candidates(true);
   for (const bool staged : {false, true})
     {
       if (staged)

@@ -159,10 +159,11 @@ namespace clbc::lattice
     /// with that many bonds past their thresholds. Valid until the next call.
     const std::vector<unsigned int> &
     crack_candidate_cells(const double *x, unsigned int min_flagged) const;
-    /// Whether the force evaluations list the crack candidates (on by
+    /// Whether the force evaluations list the crack candidates (off by
     /// default): the time loop turns it on for the steps the crack
     /// bookkeeping or the series look at, and off for the others (8 bytes
-    /// per edge less to read).
+    /// per edge less to read); without the list the candidates take a pass
+    /// of their own.
     void
     list_crack_candidates(const bool on)
     {

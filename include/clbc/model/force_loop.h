@@ -284,10 +284,11 @@ namespace clbc::model
     std::vector<unsigned int> watch_out;
     /// The edges evaluated whose squared length is above
     /// TetLattice::edge_flag_L2, in the order evaluated (blocks without one
-    /// cost a compare per edge), while list_flagged. Both lists are emptied
-    /// when an evaluation starts (part 0).
+    /// cost a compare per edge), while list_flagged (off by default: the
+    /// time loop asks for it on the steps that read it). Both lists are
+    /// emptied when an evaluation starts (part 0).
     std::vector<unsigned int> flagged;
-    bool                      list_flagged = true;
+    bool                      list_flagged = false;
 
     void
     resize(const unsigned int n_record_slots, const unsigned int n_nodes)

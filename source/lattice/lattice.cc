@@ -137,18 +137,19 @@ namespace clbc::lattice
       layout.n_nodes(), X, cell_nodes, a, b, cell_group, node_is_ghost, parts);
     check_fracture_law_fit();
     set_crack_thresholds();
-    // each edge's cells (for the candidates of the edge passes' list)
+    // each edge's cell-edges 6 c + k (the crack candidates, the stability
+    // watch's windows)
     edge_cell_begin.assign(lat.n_edges() + 1, 0);
     for (const int e : lat.cell_edges)
       ++edge_cell_begin[e + 1];
     for (unsigned int e = 0; e < lat.n_edges(); ++e)
       edge_cell_begin[e + 1] += edge_cell_begin[e];
-    edge_cells.resize(lat.cell_edges.size());
+    edge_cell_edges.resize(lat.cell_edges.size());
     {
       std::vector<unsigned int> next(edge_cell_begin.begin(),
                                      edge_cell_begin.end() - 1);
       for (unsigned int i = 0; i < lat.cell_edges.size(); ++i)
-        edge_cells[next[lat.cell_edges[i]]++] = i / 6;
+        edge_cell_edges[next[lat.cell_edges[i]]++] = i;
     }
     cell_flag_count.assign(lat.n_cells(), 0);
 
@@ -272,12 +273,12 @@ namespace clbc::lattice
     for (const unsigned int e : edges)
       for (unsigned int k = edge_cell_begin[e]; k < edge_cell_begin[e + 1];
            ++k)
-        if (++cell_flag_count[edge_cells[k]] == min_flagged)
-          candidate_cells.push_back(edge_cells[k]);
+        if (++cell_flag_count[edge_cell_edges[k] / 6] == min_flagged)
+          candidate_cells.push_back(edge_cell_edges[k] / 6);
     for (const unsigned int e : edges)
       for (unsigned int k = edge_cell_begin[e]; k < edge_cell_begin[e + 1];
            ++k)
-        cell_flag_count[edge_cells[k]] = 0;
+        cell_flag_count[edge_cell_edges[k] / 6] = 0;
     std::sort(candidate_cells.begin(), candidate_cells.end());
     return candidate_cells;
   }

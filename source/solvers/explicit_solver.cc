@@ -459,10 +459,12 @@ namespace clbc::solvers
   {
     // the intersection of its (local) cells' windows
     double lo = -std::numeric_limits<double>::infinity(), hi = -lo;
-    for (unsigned int k = edge_cell_begin[e]; k < edge_cell_begin[e + 1]; ++k)
+    const auto &begin = lat.edge_cell_begin_offsets();
+    const auto &slots = lat.edge_cell_edge_list();
+    for (unsigned int k = begin[e]; k < begin[e + 1]; ++k)
       {
-        const unsigned int c  = edge_cells[k] / 6;
-        const double       r0 = cell_rt0[edge_cells[k]];
+        const unsigned int c  = slots[k] / 6;
+        const double       r0 = cell_rt0[slots[k]];
         lo                    = std::max(lo, r0 - cell_delta[c]);
         hi                    = std::min(hi, r0 + cell_delta[c]);
       }
@@ -505,19 +507,8 @@ namespace clbc::solvers
   {
     const auto        &A       = lat.arrays();
     const unsigned int n_cells = A.n_cells();
-    if (edge_cell_begin.empty())
+    if (cell_rt0.empty())
       {
-        // each edge's cell-edges (6 c + k), built once
-        edge_cell_begin.assign(A.n_edges() + 1, 0);
-        for (unsigned int i = 0; i < 6 * n_cells; ++i)
-          ++edge_cell_begin[A.cell_edges[i] + 1];
-        for (unsigned int e = 0; e < A.n_edges(); ++e)
-          edge_cell_begin[e + 1] += edge_cell_begin[e];
-        edge_cells.resize(6 * n_cells);
-        std::vector<unsigned int> next(edge_cell_begin.begin(),
-                                       edge_cell_begin.end() - 1);
-        for (unsigned int i = 0; i < 6 * n_cells; ++i)
-          edge_cells[next[A.cell_edges[i]]++] = i;
         cell_rt0.resize(6 * n_cells);
         cell_delta.resize(n_cells);
         cell_seen.assign(n_cells, 0);
@@ -582,9 +573,11 @@ namespace clbc::solvers
     seen.clear();
     checked_rt_now.clear();
     for (const unsigned int e : lat.watch_out_edges())
-      for (unsigned int k = edge_cell_begin[e]; k < edge_cell_begin[e + 1]; ++k)
+      for (unsigned int k = lat.edge_cell_begin_offsets()[e];
+           k < lat.edge_cell_begin_offsets()[e + 1];
+           ++k)
         {
-          const unsigned int c = edge_cells[k] / 6;
+          const unsigned int c = lat.edge_cell_edge_list()[k] / 6;
           if (cell_seen[c] != 0)
             continue;
           cell_seen[c] = 1;

@@ -206,6 +206,20 @@ namespace clbc::lattice
     const FractureLawFit &
     fracture_law_fit(unsigned int g) const;
 
+    /// Each edge's cell-edges 6 c + k (cell c's bond k is the edge), in
+    /// increasing order: those of edge e are edge_cell_edges()[i] for i in
+    /// [edge_cell_begin()[e], edge_cell_begin()[e + 1]).
+    const std::vector<unsigned int> &
+    edge_cell_begin_offsets() const
+    {
+      return edge_cell_begin;
+    }
+    const std::vector<unsigned int> &
+    edge_cell_edge_list() const
+    {
+      return edge_cell_edges;
+    }
+
     /// The particles owned by this rank and the others (ghosts).
     const std::vector<unsigned int> &
     owned_particles() const
@@ -310,7 +324,7 @@ namespace clbc::lattice
     const double                     *flagged_x      = nullptr;
     mutable bool                      flagged_fresh  = false;
     mutable bool                      flagged_sorted = false;
-    std::vector<unsigned int>         edge_cell_begin, edge_cells;
+    std::vector<unsigned int>         edge_cell_begin, edge_cell_edges;
     mutable std::vector<std::uint8_t> edge_flags, cell_flag_count;
     mutable std::vector<unsigned int> own_candidates, candidate_cells;
     /// After a whole force evaluation at xs: its list (sorted when asked).

@@ -265,11 +265,9 @@ namespace clbc::solvers
     double                    margin  = std::numeric_limits<double>::infinity();
     ExplicitState             kept; // keep_state()
     // The stability watch: each cell's omega^2 bound at its last check, the
-    // rt of its 6 edges then and the half-width of its window; each edge's
-    // cell-edges (6 c + k) as offsets, and the cells seen and checked in a
-    // recheck.
+    // rt of its 6 edges then and the half-width of its window, and the
+    // cells seen and checked in a recheck.
     std::vector<double>        cell_w2, cell_rt0, cell_delta;
-    std::vector<unsigned int>  edge_cell_begin, edge_cells;
     std::vector<unsigned char> cell_seen, edge_seen;
     std::vector<unsigned int>  seen, checked, window_edges;
     std::vector<double>        checked_rt_now; // 6 per checked cell
@@ -293,8 +291,8 @@ namespace clbc::solvers
     set_cell_window(unsigned int c, double omega2_allowed, double sensitivity);
     void
     set_edge_window(unsigned int e);
-    /// The edges' cells (edge_cell_begin, edge_cells) and the watch's work
-    /// arrays, once.
+    /// The watch's work arrays, once (each edge's cells come from
+    /// Lattice::edge_cell_edge_list()).
     void
     prepare_watch();
     /// The bounds of this rank's cells that left their windows (from the

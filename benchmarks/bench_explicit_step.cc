@@ -15,7 +15,8 @@
 // Reports the medians in ns per cell-step and core (time x ranks / cells).
 //
 //   mpirun -np R build/benchmarks/bench_explicit_step <hexes per side |
-//   mesh.msh> [steps] [rounds] [node ordering]
+//   mesh.msh | NAME_*.msh> [steps] [rounds] [node ordering]
+// (NAME_*.msh: a mesh split by gmsh -part N -part_split, read part by part)
 // (node ordering: a Mesh/Node ordering value, default space-filling curve)
 #include <clbc/io/files.h>
 #include <clbc/lattice/dof_layout.h>
@@ -23,6 +24,7 @@
 #include <clbc/loads/dynamic_loads.h>
 #include <clbc/mesh/mesh_builder.h>
 #include <clbc/mesh/mesh_distribution.h>
+#include <clbc/mesh/mesh_parts.h>
 #include <clbc/problems/problem_parameters.h>
 #include <clbc/solvers/explicit_solver.h>
 #include <clbc/utilities/memory_usage.h>
@@ -93,21 +95,29 @@ main(int argc, char **argv)
                 << " s, " << clbc::utilities::to_string(m, n_ranks_) << "\n"
                 << std::flush;
   };
-  clbc::mesh::SerialMesh serial;
-  clbc::mesh::MeshInfo   info;
-  // on_root: a mesh that cannot be read ends every rank, not rank 0 alone
-  clbc::io::on_root(comm, [&]() {
-    serial = clbc::mesh::make_serial_mesh(prm.mesh, ".");
-  });
-  stage("serial mesh read");
-  clbc::io::on_root(comm, [&]() {
-    info = clbc::mesh::check_cells(serial, 0., "benchmark");
-  });
-  info = Utilities::MPI::broadcast(comm, info, 0);
-  stage("cells checked");
+  clbc::mesh::SerialMesh                       serial;
+  clbc::mesh::MeshInfo                         info;
   parallel::fullydistributed::Triangulation<3> tria(comm);
-  clbc::mesh::distribute(serial, tria, prm.mesh.partitioner);
-  stage("distributed");
+  if (clbc::mesh::is_part_pattern(what)) // split by Gmsh: read part by part
+    {
+      clbc::mesh::read_parts(prm.mesh, tria, info);
+      stage("parts read and distributed");
+    }
+  else
+    {
+      // on_root: a mesh that cannot be read ends every rank, not rank 0
+      clbc::io::on_root(comm, [&]() {
+        serial = clbc::mesh::make_serial_mesh(prm.mesh, ".");
+      });
+      stage("serial mesh read");
+      clbc::io::on_root(comm, [&]() {
+        info = clbc::mesh::check_cells(serial, 0., "benchmark");
+      });
+      info = Utilities::MPI::broadcast(comm, info, 0);
+      stage("cells checked");
+      clbc::mesh::distribute(serial, tria, prm.mesh.partitioner);
+      stage("distributed");
+    }
   const clbc::lattice::DofLayout layout(
     tria, clbc::lattice::node_ordering(prm.mesh.node_ordering));
   stage("DoFs numbered");

@@ -43,7 +43,14 @@ namespace clbc::mesh
       "physical groups become boundary ids on faces and material ids on cells) "
       "or a Gmsh geometry (.geo, meshed here through the Gmsh API at "
       "'Characteristic length'). A relative path is relative to the directory "
-      "of the .prm file. Empty: the built-in box below.");
+      "of the .prm file. Empty: the built-in box below. A * in the file name "
+      "reads a mesh that Gmsh has split into one file per part (gmsh MESH.msh "
+      "-part N -part_split -format msh41 -o NAME.msh gives NAME_1.msh ... "
+      "NAME_N.msh; set NAME_*.msh): each rank reads its own parts (N >= the "
+      "number of ranks, consecutive parts per rank), so no rank holds the "
+      "whole mesh; Gmsh's partition replaces 'Partitioner'. Use it for meshes "
+      "of millions of cells (a whole file is read and partitioned by rank 0 "
+      "alone).");
     prm.declare_entry("Box lower corner",
                       "0, 0, 0",
                       List(Double(), 3, 3),
@@ -143,7 +150,21 @@ namespace clbc::mesh
             "Mesh/Input file",
             input_file,
             "the file must end in .msh (Gmsh mesh) or .geo (Gmsh geometry)");
-        if (!std::filesystem::is_regular_file(p))
+        if (is_part_pattern(p.string()))
+          {
+            if (ext != ".msh")
+              reject("Mesh/Input file",
+                     input_file,
+                     "a split mesh (a * in the name) is a set of .msh files");
+            const std::string first = part_file(p.string(), 1);
+            if (!std::filesystem::is_regular_file(first))
+              reject("Mesh/Input file",
+                     input_file,
+                     "no such file: " + first +
+                       " (the first part of a mesh split by gmsh -part N "
+                       "-part_split)");
+          }
+        else if (!std::filesystem::is_regular_file(p))
           reject("Mesh/Input file", input_file, "no such file: " + p.string());
       }
     box_lower =
@@ -236,4 +257,19 @@ namespace clbc::mesh
       }
     prm.leave_subsection();
   }
+  bool
+  is_part_pattern(const std::string &file)
+  {
+    return std::filesystem::path(file).filename().string().find('*') !=
+           std::string::npos;
+  }
+
+  std::string
+  part_file(const std::string &pattern, const unsigned int k)
+  {
+    const auto star = pattern.rfind('*');
+    return pattern.substr(0, star) + std::to_string(k) +
+           pattern.substr(star + 1);
+  }
+
 } // namespace clbc::mesh

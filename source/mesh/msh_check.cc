@@ -321,9 +321,13 @@ namespace clbc::mesh
     class Checker
     {
     public:
-      Checker(std::string_view text, const std::string &name, MshEntries *e)
+      Checker(std::string_view   text,
+              const std::string &name,
+              MshEntries        *e,
+              const bool         part)
         : s(text, name)
         , size(text.size())
+        , part(part)
         , entries(e)
       {}
 
@@ -348,8 +352,15 @@ namespace clbc::mesh
             s.need("the $Nodes section");
           }
         if (s.is("$PartitionedEntities"))
-          s.fail("a partitioned mesh ($PartitionedEntities) is not "
-                 "supported: save the whole mesh unpartitioned");
+          {
+            if (!part)
+              s.fail("a partitioned mesh ($PartitionedEntities): save the "
+                     "whole mesh unpartitioned, or one file per part (gmsh "
+                     "-part N -part_split) and name them with a * for the "
+                     "part number in Mesh/Input file");
+            partitioned_entities();
+            s.need("the $Nodes section");
+          }
         if (!s.is("$Nodes"))
           {
             if (s.is_section_marker() && s.size() == 1)
@@ -548,12 +559,123 @@ namespace clbc::mesh
                  s.line_text());
       }
 
+      // $PartitionedEntities of a part file (gmsh -part N -part_split):
+      // 'numPartitions', 'numGhostEntities' (ghost entity lines), the four
+      // counts, then per entity 'tag parentDim parentTag numPartitions
+      // partitionTags... point or box numPhysicalTags physicalTags...
+      // [numBounding tags...]'.
+      void
+      partitioned_entities()
+      {
+        static const char *kind[] = {"point", "curve", "surface", "volume"};
+        if (!v4 || v40)
+          s.fail("$PartitionedEntities in a version " + out.version +
+                 " file: a part file must be format 4.1");
+        s.need("the number of partitions");
+        s.expect_size(1, "the number of partitions");
+        out.n_partitions = s.integer(0, "the number of partitions", 1, INT_MAX);
+        s.need("the number of ghost entities");
+        s.expect_size(1, "the number of ghost entities");
+        if (s.integer(0, "the number of ghost entities", 0, INT_MAX) != 0)
+          s.fail("the part has ghost cells (gmsh -part_ghosts): split the "
+                 "mesh without them (clbc finds each part's neighbours "
+                 "itself)");
+        s.need("the entity counts");
+        s.expect_size(4, "'numPoints numCurves numSurfaces numVolumes'");
+        std::array<std::size_t, 4> n;
+        std::size_t                total = 0;
+        for (unsigned int d = 0; d < 4; ++d)
+          total += n[d] =
+            s.count(d, std::string("the number of ") + kind[d] + "s", 10);
+        const std::size_t announced = s.line();
+        have_entities               = true;
+        for (unsigned int d = 0; d < 4; ++d)
+          for (std::size_t i = 0; i < n[d]; ++i)
+            {
+              s.need(std::string("partitioned ") + kind[d] + " entity " +
+                     str(i + 1) + " of " + str(n[d]));
+              if (s.is_section_marker())
+                s.fail("line " + str(announced) + " announces " + str(n[d]) +
+                       " partitioned " + kind[d] + " entities, but only " +
+                       str(i) + " precede " + s.line_text());
+              if (s.size() < 5)
+                s.fail(std::string("expected a partitioned ") + kind[d] +
+                       " entity 'tag parentDim parentTag numPartitions "
+                       "partitionTags...', found " +
+                       s.line_text());
+              PartEntity  e;
+              const int   tag = s.integer(0, "the entity tag", 1, INT_MAX);
+              e.parent_dim    = s.integer(1, "the parent dimension", -1, 3);
+              s.integer(2, "the parent tag", -INT_MAX, INT_MAX);
+              const std::size_t np =
+                s.integer(3, "the number of partitions", 1, s.size());
+              std::size_t k = 4;
+              if (s.size() < k + np)
+                s.fail("expected " + str(np) + " partition tags, found " +
+                       s.line_text());
+              for (std::size_t j = 0; j < np; ++j, ++k)
+                e.partitions.push_back(s.integer(
+                  k, "a partition tag", 1, static_cast<long long>(out.n_partitions)));
+              const std::size_t nb = d == 0 ? 3 : 6; // a point or a box
+              if (s.size() < k + nb + 1)
+                s.fail(std::string("expected the ") +
+                       (d == 0 ? "point" : "bounding box") +
+                       " and the number of physical tags, found " +
+                       s.line_text());
+              for (std::size_t j = 0; j < nb; ++j, ++k)
+                s.real(k, "a coordinate of the entity");
+              const std::size_t n_phys =
+                s.integer(k, "the number of physical tags", 0, s.size());
+              ++k;
+              if (s.size() < k + n_phys + (d > 0))
+                s.fail("expected " + str(n_phys) + " physical tags" +
+                       (d > 0 ? std::string(" and the number of bounding "
+                                            "entities") :
+                                std::string()) +
+                       ", found " + s.line_text());
+              if (n_phys > 1)
+                s.fail(std::string("the partitioned ") + kind[d] + " entity " +
+                       str(tag) + " belongs to " + str(n_phys) +
+                       " physical groups: deal.II's reader takes one "
+                       "physical tag per entity");
+              for (std::size_t j = 0; j < n_phys; ++j, ++k)
+                e.physical = s.integer(k, "the physical tag", 0, INT_MAX);
+              if (d > 0)
+                {
+                  const std::size_t n_bounding =
+                    s.integer(k, "the number of bounding entities", 0, s.size());
+                  ++k;
+                  for (std::size_t j = 0; j < n_bounding; ++j, ++k)
+                    s.integer(k, "a bounding entity tag", -INT_MAX, INT_MAX);
+                }
+              if (s.size() != k)
+                s.fail(std::string("expected ") + str(k) +
+                       " numbers for this partitioned " + kind[d] +
+                       " entity, found " + str(s.size()) + ": " +
+                       s.line_text());
+              if (!part_entity[d].emplace(tag, std::move(e)).second)
+                s.fail(std::string("the partitioned ") + kind[d] + " entity " +
+                       str(tag) + " is declared twice");
+            }
+        s.need("$EndPartitionedEntities");
+        if (!s.is("$EndPartitionedEntities"))
+          s.fail("expected $EndPartitionedEntities after the " + str(total) +
+                 " entities announced at line " + str(announced) +
+                 ", found " + s.line_text());
+      }
+
       // The physical tag of an entity (0 if it has none, as deal.II takes it).
       int
       physical_of(const int dim, const int tag) const
       {
         if (!have_entities)
           return 0;
+        if (out.n_partitions > 0)
+          {
+            const auto e = part_entity[dim].find(tag);
+            if (e != part_entity[dim].end())
+              return e->second.physical;
+          }
         const auto e = entity_physical[dim].find(tag);
         if (e == entity_physical[dim].end())
           s.fail("the block belongs to entity " + str(tag) + " of dimension " +
@@ -790,6 +912,7 @@ namespace clbc::mesh
                 {
                   entries->tetrahedra.push_back(tets.back().n);
                   entries->tetrahedron_physical.push_back(physical);
+                  entries->tetrahedron_tags.push_back(tag);
                 }
               break;
             case 3:
@@ -910,8 +1033,31 @@ namespace clbc::mesh
                      ", its elements (" +
                      (type_dim == 3 ? std::string("tetrahedra") : name + "s") +
                      ") have dimension " + str(type_dim));
-            const int         physical = physical_of(dim, entity);
-            const std::size_t left     = n - total;
+            const int physical = physical_of(dim, entity);
+            // in a part file: the part of the tetrahedra, and the triangles
+            // of the boundaries between parts left out (interior faces)
+            bool skip = false;
+            if (out.n_partitions > 0)
+              {
+                const auto e = part_entity[dim].find(entity);
+                if (e == part_entity[dim].end())
+                  s.fail("the block belongs to entity " + str(entity) +
+                         " of dimension " + str(dim) +
+                         ", which $PartitionedEntities does not declare");
+                if (dim == 3)
+                  {
+                    if (e->second.partitions.size() != 1 ||
+                        (out.partition != 0 &&
+                         static_cast<int>(out.partition) !=
+                           e->second.partitions[0]))
+                      s.fail("the tetrahedra of this file belong to more "
+                             "than one part: split the mesh into one file "
+                             "per part (gmsh -part N -part_split)");
+                    out.partition = e->second.partitions[0];
+                  }
+                skip = dim == 2 && e->second.parent_dim == 3;
+              }
+            const std::size_t left = n - total;
             const std::size_t m =
               s.integer(3, "the number of elements in the block", 0, INT_MAX);
             if (m > left)
@@ -935,7 +1081,10 @@ namespace clbc::mesh
                          " is outside minElementTag " + str(min_tag) +
                          " to maxElementTag " + str(max_tag) + " of line " +
                          str(announced));
-                element(n_nodes, 1, tag, physical);
+                if (skip)
+                  element_nodes<3>(1, tag), ++out.n_other;
+                else
+                  element(n_nodes, 1, tag, physical);
               }
             total += m;
           }
@@ -966,6 +1115,7 @@ namespace clbc::mesh
             for (const char *known : {"MeshFormat",
                                       "PhysicalNames",
                                       "Entities",
+                                      "PartitionedEntities",
                                       "Nodes",
                                       "Elements"})
               if (section == known)
@@ -1089,6 +1239,14 @@ namespace clbc::mesh
       bool                                       v4  = false;
       bool                                       v40 = false; // 4.0, not 4.1
       bool                                       have_entities = false;
+      const bool                                 part; // a part file allowed
+      struct PartEntity
+      {
+        int              parent_dim = -1;
+        int              physical   = 0;
+        std::vector<int> partitions;
+      };
+      std::array<std::map<int, PartEntity>, 4>   part_entity;
       MshContents                                out;
       std::array<std::map<int, int>, 4>          entity_physical;
       std::vector<std::pair<int, std::uint32_t>> nodes; // tag, line
@@ -1101,13 +1259,18 @@ namespace clbc::mesh
   } // namespace
 
   MshContents
-  check_msh(std::string_view text, const std::string &name, MshEntries *entries)
+  check_msh(std::string_view   text,
+            const std::string &name,
+            MshEntries        *entries,
+            const bool         part)
   {
-    return Checker(text, name, entries).run();
+    return Checker(text, name, entries, part).run();
   }
 
   MshEntries
-  read_msh_entries(const std::string &file)
+  read_msh_entries(const std::string &file,
+                   MshContents       *contents,
+                   const bool         part)
   {
     MshEntries  entries;
     std::string text;
@@ -1126,7 +1289,9 @@ namespace clbc::mesh
       if (!in && !(size == 0 && in.eof()))
         throw std::runtime_error("cannot read mesh file '" + file + "'");
     }
-    check_msh(text, file, &entries);
+    const MshContents c = check_msh(text, file, &entries, part);
+    if (contents)
+      *contents = c;
     return entries;
   }
 } // namespace clbc::mesh

@@ -200,7 +200,15 @@ namespace clbc::mesh
   set_bounding_box_boundary_ids(SerialMesh &mesh)
   {
     const auto [lo, hi] = mesh.bounding_box();
-    const double tol    = 1e-8 * lo.distance(hi);
+    set_bounding_box_boundary_ids(mesh, lo, hi);
+  }
+
+  void
+  set_bounding_box_boundary_ids(SerialMesh     &mesh,
+                                const Point<3> &lo,
+                                const Point<3> &hi)
+  {
+    const double tol = 1e-8 * lo.distance(hi);
     for (std::size_t c = 0; c < mesh.n_cells(); ++c)
       for (unsigned int f = 0; f < 4; ++f)
         {

@@ -1,5 +1,6 @@
 #include <clbc/io/files.h>
 #include <clbc/mesh/mesh_distribution.h>
+#include <clbc/mesh/mesh_parts.h>
 #include <clbc/model/fracture_law.h>
 #include <clbc/problems/simulation.h>
 #include <clbc/utilities/agreed_error.h>
@@ -41,22 +42,35 @@ namespace clbc::problems
         log << " (meshing with Gmsh at characteristic length "
             << prm.mesh.characteristic_length << " m)";
       log << std::endl;
-      // rank 0 alone reads (or meshes) and checks the whole mesh
-      io::on_root(comm, [&]() {
-        serial = mesh::make_serial_mesh(prm.mesh, prm.output.directory);
-        mesh_info =
-          mesh::check_cells(serial, prm.mesh.degenerate_tolerance, source);
-      });
-      mesh_info = Utilities::MPI::broadcast(comm, mesh_info, 0);
+      const bool split = mesh::is_part_pattern(prm.mesh.input_file);
+      if (split) // each rank reads its own parts
+        mesh::read_parts(prm.mesh, tria, mesh_info);
+      else // rank 0 alone reads (or meshes) and checks the whole mesh
+        {
+          io::on_root(comm, [&]() {
+            serial = mesh::make_serial_mesh(prm.mesh, prm.output.directory);
+            mesh_info =
+              mesh::check_cells(serial, prm.mesh.degenerate_tolerance, source);
+          });
+          mesh_info = Utilities::MPI::broadcast(comm, mesh_info, 0);
+        }
       log << "  " << mesh_info.n_cells << " tetrahedra, "
           << mesh_info.n_vertices << " vertices, volume "
           << mesh_info.total_volume << " m^3, bounding box " << mesh_info.lower
           << " to " << mesh_info.upper << " (" << timer.wall_time() << " s, "
           << memory() << ")" << std::endl;
-      mesh::distribute(serial, tria, prm.mesh.partitioner);
-      log << "  partitioned over " << Utilities::MPI::n_mpi_processes(comm)
-          << " rank(s) with " << prm.mesh.partitioner << " ("
-          << timer.wall_time() << " s, " << memory() << ")" << std::endl;
+      if (split)
+        log << "  read in " << mesh::part_count(mesh::part_file(source, 1))
+            << " parts (Gmsh's partition) by "
+            << Utilities::MPI::n_mpi_processes(comm) << " rank(s)"
+            << std::endl;
+      else
+        {
+          mesh::distribute(serial, tria, prm.mesh.partitioner);
+          log << "  partitioned over " << Utilities::MPI::n_mpi_processes(comm)
+              << " rank(s) with " << prm.mesh.partitioner << " ("
+              << timer.wall_time() << " s, " << memory() << ")" << std::endl;
+        }
     }
     layout = std::make_unique<lattice::DofLayout>(
       tria, lattice::node_ordering(prm.mesh.node_ordering));

@@ -53,6 +53,14 @@ namespace clbc::mesh
     parse_parameters(dealii::ParameterHandler &prm,
                      const std::string        &prm_directory);
   };
+  /// Whether `file` names the parts of a mesh split by Gmsh: a '*' in its
+  /// file name, which stands for the part number 1, 2, ..., N.
+  bool
+  is_part_pattern(const std::string &file);
+
+  /// The file of part k (1 to N): the last '*' of `pattern` replaced by k.
+  std::string
+  part_file(const std::string &pattern, unsigned int k);
 } // namespace clbc::mesh
 
 #endif

@@ -20,6 +20,11 @@ namespace clbc::mesh
     std::size_t n_tetrahedra = 0;
     std::size_t n_triangles  = 0;
     std::size_t n_other      = 0; // lines and points
+    /// a part of a mesh split by Gmsh (gmsh -part N -part_split): the
+    /// number of parts N and the part this file holds (1 to N); 0 and 0
+    /// for a whole mesh
+    unsigned int n_partitions = 0;
+    unsigned int partition    = 0;
   };
 
   /// The entries of a checked msh file as deal.II's GridIn::read_msh takes
@@ -33,6 +38,8 @@ namespace clbc::mesh
     /// their physical tag (GridIn's material id; 0 without one)
     std::vector<std::array<int, 4>> tetrahedra;
     std::vector<int>                tetrahedron_physical;
+    /// their element tags
+    std::vector<long long> tetrahedron_tags;
     /// the triangles (boundary faces), node tags sorted, duplicates removed,
     /// with their physical tag (GridIn's boundary id)
     std::vector<std::array<int, 3>> triangles;
@@ -53,7 +60,11 @@ namespace clbc::mesh
   /// - every number parses entirely ("12a" is an error); coordinates finite;
   /// - format 4 entity blocks: dimension 0 to 3, a declared entity, parametric
   ///   flag 0 (parametric coordinates are refused: deal.II misreads them),
-  ///   tags within the header's bounds (4.1); partitioned meshes refused;
+  ///   tags within the header's bounds (4.1); partitioned meshes refused
+  ///   unless `part` (then a file of gmsh -part N -part_split: format 4.1,
+  ///   $PartitionedEntities with N and no ghost entities, the tetrahedra of
+  ///   one part; the triangles of the partition boundaries, which Gmsh adds
+  ///   to the part, are left out);
   /// - element types that deal.II reads and clbc uses: points, lines,
   ///   triangles, tetrahedra (other volume cells, quadrangles and higher-order
   ///   elements are refused by name), each with its number of nodes, in an
@@ -71,12 +82,17 @@ namespace clbc::mesh
   MshContents
   check_msh(std::string_view   text,
             const std::string &name,
-            MshEntries        *entries = nullptr);
+            MshEntries        *entries = nullptr,
+            bool               part    = false);
 
   /// Reads the whole of `file`, checks it with check_msh and returns its
-  /// entries; the text is freed before the return.
+  /// entries; the text is freed before the return. With `contents`, also
+  /// what check_msh reports; with `part`, the file may be one part of a mesh
+  /// split by Gmsh.
   MshEntries
-  read_msh_entries(const std::string &file);
+  read_msh_entries(const std::string &file,
+                   MshContents       *contents = nullptr,
+                   bool               part     = false);
 } // namespace clbc::mesh
 
 #endif

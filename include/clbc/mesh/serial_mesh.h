@@ -70,6 +70,13 @@ namespace clbc::mesh
   /// y-max, 4 z-min, 5 z-max; any other boundary face gets 6.
   void
   set_bounding_box_boundary_ids(SerialMesh &mesh);
+
+  /// The same for the box from `lo` to `hi` (of a whole mesh of which `mesh`
+  /// is a part).
+  void
+  set_bounding_box_boundary_ids(SerialMesh             &mesh,
+                                const dealii::Point<3> &lo,
+                                const dealii::Point<3> &hi);
 } // namespace clbc::mesh
 
 #endif

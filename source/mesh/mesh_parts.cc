@@ -1,0 +1,532 @@
+#include <clbc/mesh/mesh_parts.h>
+#include <clbc/mesh/msh_check.h>
+#include <clbc/utilities/agreed_error.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/grid/grid_tools.h>
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <climits>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <new>
+#include <stdexcept>
+#include <type_traits>
+
+namespace clbc::mesh
+{
+  using namespace dealii;
+
+  unsigned int
+  part_count(const std::string &file)
+  {
+    std::ifstream in(file, std::ios::binary);
+    if (!in)
+      throw std::runtime_error("cannot open mesh file '" + file +
+                               "' (a part of the split mesh)");
+    std::string line;
+    std::size_t number = 0;
+    const auto  trimmed = [](std::string &s) {
+      while (!s.empty() && (s.back() == '\r' || s.back() == ' '))
+        s.pop_back();
+      return s;
+    };
+    while (std::getline(in, line))
+      {
+        ++number;
+        trimmed(line);
+        if (line == "$PartitionedEntities")
+          {
+            std::string  count;
+            unsigned int n = 0;
+            if (std::getline(in, count))
+              {
+                trimmed(count);
+                const auto r =
+                  std::from_chars(count.data(), count.data() + count.size(), n);
+                if (r.ec == std::errc() && r.ptr == count.data() + count.size() &&
+                    n > 0)
+                  return n;
+              }
+            throw std::runtime_error(file + ":" + std::to_string(number + 1) +
+                                     ": expected the number of parts after "
+                                     "$PartitionedEntities");
+          }
+        if (line == "$Nodes" || line == "$Elements")
+          break;
+      }
+    throw std::runtime_error(
+      "'" + file +
+      "' is not a part of a mesh split by Gmsh (no $PartitionedEntities "
+      "before $Nodes): split the mesh with 'gmsh MESH.msh -part N "
+      "-part_split -format msh41 -o NAME.msh' (files NAME_1.msh ... "
+      "NAME_N.msh) and set Mesh/Input file = NAME_*.msh, or name a whole "
+      "mesh without a *");
+  }
+
+  std::pair<unsigned int, unsigned int>
+  parts_of_rank(const unsigned int rank,
+                const unsigned int n_ranks,
+                const unsigned int n_parts)
+  {
+    const auto first = [&](const std::uint64_t r) {
+      return static_cast<unsigned int>((r * n_parts + n_ranks - 1) / n_ranks);
+    };
+    return {first(rank), first(rank + 1)};
+  }
+
+  namespace
+  {
+    constexpr int exchange_tag = 3148; // distinct from deal.II's and 3147
+
+    // Collective: send[q] to rank q, what each rank sent here back (by
+    // rank), as bytes in messages of at most 1 GiB (MPI counts are int).
+    template <typename T>
+    std::vector<std::vector<T>>
+    exchange_with_ranks(const std::vector<std::vector<T>> &send, const MPI_Comm comm)
+    {
+      static_assert(std::is_trivially_copyable_v<T>);
+      const unsigned int         n = Utilities::MPI::n_mpi_processes(comm);
+      std::vector<std::uint64_t> n_send(n), n_receive(n);
+      for (unsigned int q = 0; q < n; ++q)
+        n_send[q] = send[q].size();
+      MPI_Alltoall(n_send.data(),
+                   1,
+                   MPI_UINT64_T,
+                   n_receive.data(),
+                   1,
+                   MPI_UINT64_T,
+                   comm);
+      std::vector<std::vector<T>> received(n);
+      std::vector<MPI_Request>    requests;
+      constexpr std::size_t       chunk = std::size_t(1) << 30;
+      for (unsigned int q = 0; q < n; ++q)
+        {
+          received[q].resize(n_receive[q]);
+          char             *p     = reinterpret_cast<char *>(received[q].data());
+          const std::size_t bytes = n_receive[q] * sizeof(T);
+          for (std::size_t b = 0; b < bytes; b += chunk)
+            {
+              requests.emplace_back();
+              MPI_Irecv(p + b,
+                        static_cast<int>(std::min(chunk, bytes - b)),
+                        MPI_BYTE,
+                        q,
+                        exchange_tag,
+                        comm,
+                        &requests.back());
+            }
+        }
+      for (unsigned int q = 0; q < n; ++q)
+        {
+          const char *p = reinterpret_cast<const char *>(send[q].data());
+          const std::size_t bytes = send[q].size() * sizeof(T);
+          for (std::size_t b = 0; b < bytes; b += chunk)
+            {
+              requests.emplace_back();
+              MPI_Isend(p + b,
+                        static_cast<int>(std::min(chunk, bytes - b)),
+                        MPI_BYTE,
+                        q,
+                        exchange_tag,
+                        comm,
+                        &requests.back());
+            }
+        }
+      MPI_Waitall(static_cast<int>(requests.size()),
+                  requests.data(),
+                  MPI_STATUSES_IGNORE);
+      return received;
+    }
+
+    // A cell as its owner sends it to the ranks that share one of its nodes.
+    struct GhostCell
+    {
+      long long tag; // Gmsh element tag
+      int       nodes[4];
+      int       physical;
+      double    x[12];
+    };
+
+    template <typename T>
+    T
+    sorted(T v)
+    {
+      std::sort(v.begin(), v.end());
+      return v;
+    }
+  } // namespace
+
+  MeshPart
+  read_mesh_part(const std::string &pattern,
+                 const double       degenerate_tolerance,
+                 const bool         boundary_ids_from_bounding_box,
+                 const MPI_Comm     comm,
+                 MeshInfo          &info)
+  {
+    const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
+    const unsigned int rank    = Utilities::MPI::this_mpi_process(comm);
+    std::string        error;
+
+    // 1. This rank's parts: nodes (by tag), tetrahedra (oriented as
+    // read_msh turns them), boundary triangles.
+    std::vector<std::pair<int, Point<3>>> nodes; // tag, position
+    std::vector<GhostCell>                owned;
+    std::vector<std::array<int, 3>>       triangles; // sorted node tags
+    std::vector<int>                      triangle_physical;
+    std::string                           source = pattern;
+    try
+      {
+        const unsigned int n_parts = part_count(part_file(pattern, 1));
+        if (n_parts < n_ranks)
+          throw std::runtime_error(
+            "Mesh/Input file '" + pattern + "': the mesh is split into " +
+            std::to_string(n_parts) + " parts, fewer than the " +
+            std::to_string(n_ranks) +
+            " MPI ranks: run on at most as many ranks as parts, or split it "
+            "into more (gmsh -part N -part_split)");
+        const auto [first, last] = parts_of_rank(rank, n_ranks, n_parts);
+        for (unsigned int k = first + 1; k <= last; ++k)
+          {
+            const std::string file = part_file(pattern, k);
+            source                 = file;
+            MshContents c;
+            MshEntries  e = read_msh_entries(file, &c, true);
+            if (c.n_partitions != n_parts || c.partition != k)
+              throw std::runtime_error(
+                file + ": holds part " + std::to_string(c.partition) + " of " +
+                std::to_string(c.n_partitions) + ", where part " +
+                std::to_string(k) + " of " + std::to_string(n_parts) +
+                " (as in " + part_file(pattern, 1) +
+                ") belongs: the files come from different splits");
+            std::vector<std::pair<int, unsigned int>> index(e.node_tags.size());
+            for (std::size_t i = 0; i < e.node_tags.size(); ++i)
+              index[i] = {e.node_tags[i], static_cast<unsigned int>(i)};
+            std::sort(index.begin(), index.end());
+            const auto position = [&](const int tag) {
+              const auto &x = e.coordinates[std::lower_bound(
+                                              index.begin(),
+                                              index.end(),
+                                              std::make_pair(tag, 0u))
+                                              ->second];
+              return Point<3>(x[0], x[1], x[2]);
+            };
+            std::vector<Point<3>>             X(4);
+            const std::array<unsigned int, 4> local = {{0, 1, 2, 3}};
+            for (std::size_t c = 0; c < e.tetrahedra.size(); ++c)
+              {
+                GhostCell cell;
+                cell.tag      = e.tetrahedron_tags[c];
+                cell.physical = e.tetrahedron_physical[c];
+                for (unsigned int v = 0; v < 4; ++v)
+                  X[v] = position(e.tetrahedra[c][v]);
+                // as read_msh (GridTools::invert_cells_with_negative_measure)
+                const bool turn =
+                  GridTools::cell_measure<3>(
+                    X, ArrayView<const unsigned int>(local.data(), 4)) < 0.;
+                std::array<int, 4> n = e.tetrahedra[c];
+                if (turn)
+                  std::swap(n[2], n[3]), std::swap(X[2], X[3]);
+                for (unsigned int v = 0; v < 4; ++v)
+                  {
+                    cell.nodes[v] = n[v];
+                    for (unsigned int d = 0; d < 3; ++d)
+                      cell.x[3 * v + d] = X[v][d];
+                    nodes.emplace_back(n[v], X[v]);
+                  }
+                owned.push_back(cell);
+              }
+            triangles.insert(triangles.end(),
+                             e.triangles.begin(),
+                             e.triangles.end());
+            triangle_physical.insert(triangle_physical.end(),
+                                     e.triangle_physical.begin(),
+                                     e.triangle_physical.end());
+          }
+      }
+    catch (const std::bad_alloc &)
+      {
+        error = source + ": no memory to read this rank's part of the mesh";
+      }
+    catch (const std::exception &e)
+      {
+        error = e.what();
+      }
+    throw_if_any(comm, error);
+
+    // the nodes of this rank's cells, once each, by tag
+    const auto by_tag = [](const auto &a, const auto &b) {
+      return a.first < b.first;
+    };
+    const auto same_tag = [](const auto &a, const auto &b) {
+      return a.first == b.first;
+    };
+    std::sort(nodes.begin(), nodes.end(), by_tag);
+    nodes.erase(std::unique(nodes.begin(), nodes.end(), same_tag), nodes.end());
+
+    // 2. Which ranks share each node: a directory, node tag t on rank
+    // t mod n_ranks, collects the ranks that have t and tells each of them
+    // the others.
+    std::uint64_t n_distinct_nodes = 0; // of the whole mesh, summed below
+    std::vector<std::pair<int, int>> sharers; // (node tag, other rank)
+    {
+      std::vector<std::vector<int>> to_directory(n_ranks);
+      for (const auto &n : nodes)
+        to_directory[n.first % n_ranks].push_back(n.first);
+      const auto at_directory = exchange_with_ranks(to_directory, comm);
+      std::vector<std::vector<int>>().swap(to_directory);
+      std::vector<std::pair<int, int>> holders; // (tag, rank)
+      for (unsigned int q = 0; q < n_ranks; ++q)
+        for (const int t : at_directory[q])
+          holders.emplace_back(t, static_cast<int>(q));
+      std::sort(holders.begin(), holders.end());
+      std::vector<std::vector<std::array<int, 2>>> reply(n_ranks);
+      for (std::size_t i = 0; i < holders.size();)
+        {
+          std::size_t j = i + 1;
+          while (j < holders.size() && holders[j].first == holders[i].first)
+            ++j;
+          ++n_distinct_nodes;
+          for (std::size_t a = i; j - i > 1 && a < j; ++a)
+            for (std::size_t b = i; b < j; ++b)
+              if (a != b)
+                reply[holders[a].second].push_back(
+                  {{holders[i].first, holders[b].second}});
+          i = j;
+        }
+      for (auto &from : exchange_with_ranks(reply, comm))
+        for (const auto &[t, q] : from)
+          sharers.emplace_back(t, q);
+      std::sort(sharers.begin(), sharers.end());
+    }
+
+    // 3. The ghost layer: each rank sends each cell to the ranks that share
+    // one of its nodes.
+    std::vector<std::vector<GhostCell>> sent(n_ranks);
+    {
+      std::vector<int> to;
+      for (const auto &cell : owned)
+        {
+          to.clear();
+          for (const int t : cell.nodes)
+            for (auto s = std::lower_bound(sharers.begin(),
+                                           sharers.end(),
+                                           std::make_pair(t, INT_MIN));
+                 s != sharers.end() && s->first == t;
+                 ++s)
+              to.push_back(s->second);
+          std::sort(to.begin(), to.end());
+          to.erase(std::unique(to.begin(), to.end()), to.end());
+          for (const int q : to)
+            sent[q].push_back(cell);
+        }
+      std::vector<std::pair<int, int>>().swap(sharers);
+    }
+    const auto ghosts = exchange_with_ranks(sent, comm);
+
+    // 4. The part: its vertices and cells (owned and ghost) by tag.
+    MeshPart part;
+    for (const auto &from : ghosts)
+      for (const auto &cell : from)
+        for (unsigned int v = 0; v < 4; ++v)
+          nodes.emplace_back(cell.nodes[v],
+                             Point<3>(cell.x[3 * v],
+                                      cell.x[3 * v + 1],
+                                      cell.x[3 * v + 2]));
+    std::stable_sort(nodes.begin(), nodes.end(), by_tag);
+    nodes.erase(std::unique(nodes.begin(), nodes.end(), same_tag), nodes.end());
+    part.vertices.reserve(nodes.size());
+    for (const auto &n : nodes)
+      part.vertices.push_back(n.second);
+    const auto vertex = [&](const int tag) {
+      return static_cast<unsigned int>(
+        std::lower_bound(nodes.begin(),
+                         nodes.end(),
+                         std::make_pair(tag, Point<3>()),
+                         by_tag) -
+        nodes.begin());
+    };
+    // (element tag, owner, index in owned or in ghosts[owner])
+    std::vector<std::array<long long, 3>> order;
+    order.reserve(owned.size());
+    for (std::size_t i = 0; i < owned.size(); ++i)
+      order.push_back({{owned[i].tag, rank, static_cast<long long>(i)}});
+    for (unsigned int q = 0; q < n_ranks; ++q)
+      for (std::size_t i = 0; i < ghosts[q].size(); ++i)
+        order.push_back({{ghosts[q][i].tag, q, static_cast<long long>(i)}});
+    std::sort(order.begin(), order.end());
+    std::vector<unsigned int> owned_index(owned.size()); // in the part
+    for (std::size_t c = 0; c < order.size(); ++c)
+      {
+        if (c > 0 && order[c][0] == order[c - 1][0] && error.empty())
+          error = pattern + ": the element tag " + std::to_string(order[c][0]) +
+                  " is a tetrahedron of two parts (" +
+                  part_file(pattern, static_cast<unsigned int>(order[c][1]) + 1) +
+                  " and another): the files come from different splits";
+        const unsigned int q    = static_cast<unsigned int>(order[c][1]);
+        const auto        &cell = q == rank ? owned[order[c][2]] :
+                                              ghosts[q][order[c][2]];
+        if (q == rank)
+          owned_index[order[c][2]] = static_cast<unsigned int>(c);
+        std::array<unsigned int, 4> v;
+        for (unsigned int k = 0; k < 4; ++k)
+          v[k] = vertex(cell.nodes[k]);
+        part.cells.push_back(v);
+        part.material_ids.push_back(cell.physical);
+        part.global_ids.push_back(static_cast<types::coarse_cell_id>(cell.tag));
+        part.owners.push_back(q);
+      }
+    part.face_boundary_ids.assign(
+      part.cells.size(),
+      {{numbers::internal_face_boundary_id,
+        numbers::internal_face_boundary_id,
+        numbers::internal_face_boundary_id,
+        numbers::internal_face_boundary_id}});
+
+    // 5. Boundary ids of the owned cells (all their face neighbours are in
+    // the part): a triangle's physical tag, else 0, as read_msh.
+    SerialMesh mine; // the owned cells, for check_cells
+    try
+      {
+        SerialMesh all;
+        all.vertices = part.vertices;
+        all.cells    = part.cells;
+        const auto neighbour = face_neighbours(all);
+        std::vector<std::pair<std::array<unsigned int, 3>, int>> tagged;
+        tagged.reserve(triangles.size());
+        for (std::size_t t = 0; t < triangles.size(); ++t)
+          tagged.push_back({sorted(std::array<unsigned int, 3>{
+                              {vertex(triangles[t][0]),
+                               vertex(triangles[t][1]),
+                               vertex(triangles[t][2])}}),
+                            triangle_physical[t]});
+        std::sort(tagged.begin(), tagged.end());
+        std::vector<char> matched(tagged.size(), 0);
+        mine.vertices = std::move(all.vertices);
+        for (std::size_t i = 0; i < owned.size(); ++i)
+          {
+            const unsigned int c = owned_index[i];
+            for (unsigned int f = 0; f < 4; ++f)
+              {
+                if (neighbour[c][f] != numbers::invalid_unsigned_int)
+                  continue;
+                const auto key = sorted(face_vertices(part.cells[c], f));
+                const auto t   = std::lower_bound(tagged.begin(),
+                                                tagged.end(),
+                                                std::make_pair(key, INT_MIN));
+                auto      &id  = part.face_boundary_ids[c][f];
+                id             = 0;
+                for (auto u = t; u != tagged.end() && u->first == key; ++u)
+                  matched[u - tagged.begin()] = 1,
+                                     id = static_cast<types::boundary_id>(
+                                       u->second);
+              }
+          }
+        for (std::size_t t = 0; t < tagged.size(); ++t)
+          if (!matched[t] && error.empty())
+            error = pattern +
+                    ": a triangle with physical tag " +
+                    std::to_string(tagged[t].second) +
+                    " is the interior face between tetrahedra of two parts: "
+                    "deal.II reads triangles as boundary faces only (define "
+                    "physical groups that leave the inner surface out)";
+        for (std::size_t i = 0; i < owned.size(); ++i)
+          {
+            const unsigned int c = owned_index[i];
+            mine.cells.push_back(part.cells[c]);
+            mine.material_ids.push_back(part.material_ids[c]);
+            mine.face_boundary_ids.push_back(part.face_boundary_ids[c]);
+          }
+      }
+    catch (const std::exception &e)
+      {
+        if (error.empty())
+          error = source + ": " + e.what();
+      }
+    throw_if_any(comm, error);
+
+    // the statistics of the whole mesh, and the bounding-box boundary ids
+    try
+      {
+        info = check_cells(mine, degenerate_tolerance, source);
+      }
+    catch (const std::exception &e)
+      {
+        error = e.what();
+      }
+    throw_if_any(comm, error);
+    for (unsigned int d = 0; d < 3; ++d)
+      {
+        info.lower[d] = Utilities::MPI::min(info.lower[d], comm);
+        info.upper[d] = Utilities::MPI::max(info.upper[d], comm);
+      }
+    if (boundary_ids_from_bounding_box)
+      {
+        set_bounding_box_boundary_ids(mine, info.lower, info.upper);
+        for (std::size_t i = 0; i < owned.size(); ++i)
+          part.face_boundary_ids[owned_index[i]] = mine.face_boundary_ids[i];
+      }
+    info.source = pattern;
+    info.n_cells =
+      Utilities::MPI::sum(static_cast<std::uint64_t>(info.n_cells), comm);
+    info.n_vertices   = Utilities::MPI::sum(n_distinct_nodes, comm);
+    info.total_volume = Utilities::MPI::sum(info.total_volume, comm);
+    info.min_volume   = Utilities::MPI::min(info.min_volume, comm);
+    info.max_volume   = Utilities::MPI::max(info.max_volume, comm);
+    info.min_shape_quality =
+      Utilities::MPI::min(info.min_shape_quality, comm);
+    {
+      std::vector<unsigned int> ids;
+      for (const auto &from : Utilities::MPI::all_gather(comm, info.material_ids))
+        ids.insert(ids.end(), from.begin(), from.end());
+      std::sort(ids.begin(), ids.end());
+      ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+      info.material_ids = ids;
+    }
+
+    // 6. The ghost cells' boundary ids, from their owners, in the order the
+    // cells were sent.
+    {
+      std::vector<std::vector<std::array<types::boundary_id, 4>>> ids(n_ranks);
+      // the owned cells by tag, to find each sent cell's part index
+      std::vector<std::pair<long long, unsigned int>> by_cell_tag;
+      for (std::size_t i = 0; i < owned.size(); ++i)
+        by_cell_tag.emplace_back(owned[i].tag, owned_index[i]);
+      std::sort(by_cell_tag.begin(), by_cell_tag.end());
+      for (unsigned int q = 0; q < n_ranks; ++q)
+        for (const auto &cell : sent[q])
+          ids[q].push_back(
+            part.face_boundary_ids
+              [std::lower_bound(by_cell_tag.begin(),
+                                by_cell_tag.end(),
+                                std::make_pair(cell.tag, 0u))
+                 ->second]);
+      const auto received = exchange_with_ranks(ids, comm);
+      for (std::size_t c = 0; c < order.size(); ++c)
+        {
+          const unsigned int q = static_cast<unsigned int>(order[c][1]);
+          if (q != rank)
+            part.face_boundary_ids[c] = received[q][order[c][2]];
+        }
+    }
+    return part;
+  }
+
+  void
+  read_parts(const MeshParameters                                 &prm,
+             dealii::parallel::fullydistributed::Triangulation<3> &tria,
+             MeshInfo                                             &info)
+  {
+    MeshPart part = read_mesh_part(prm.input_file_resolved,
+                                   prm.degenerate_tolerance,
+                                   prm.boundary_ids_from_bounding_box,
+                                   tria.get_communicator(),
+                                   info);
+    auto description = make_description(part, tria.get_communicator());
+    part             = MeshPart();
+    tria.create_triangulation(description);
+  }
+} // namespace clbc::mesh

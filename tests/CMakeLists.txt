@@ -68,6 +68,9 @@ endfunction()
 # the flat serial mesh and its distribution against deal.II's own path
 clbc_add_mpi_gtest(mesh.distribution clbc_mesh_tests 120 mesh/test_mesh_distribution.cc)
 target_compile_definitions(clbc_mesh_tests PRIVATE CLBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# a mesh split by Gmsh read part by part against the whole file
+clbc_add_mpi_gtest(mesh.parts clbc_mesh_part_tests 120 mesh/test_mesh_parts.cc)
+target_compile_definitions(clbc_mesh_part_tests PRIVATE CLBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # the crack front, branches and roughness on surfaces laid in by hand
 clbc_add_mpi_gtest(fracture.crack_front clbc_fracture_tests 300 fracture/test_crack_front.cc)
 # the crack sites (the main crack and the others) and the main crack's speeds

@@ -45,7 +45,7 @@ namespace clbc::mesh
       "'Characteristic length'). A relative path is relative to the directory "
       "of the .prm file. Empty: the built-in box below. A * in the file name "
       "reads a mesh that Gmsh has split into one file per part (gmsh MESH.msh "
-      "-part N -part_split -format msh41 -o NAME.msh gives NAME_1.msh ... "
+      "-0 -part N -part_split -format msh41 -o NAME.msh gives NAME_1.msh ... "
       "NAME_N.msh; set NAME_*.msh): each rank reads its own parts (N >= the "
       "number of ranks, consecutive parts per rank), so no rank holds the "
       "whole mesh; Gmsh's partition replaces 'Partitioner'. Use it for meshes "

@@ -61,7 +61,7 @@ namespace clbc::mesh
     throw std::runtime_error(
       "'" + file +
       "' is not a part of a mesh split by Gmsh (no $PartitionedEntities "
-      "before $Nodes): split the mesh with 'gmsh MESH.msh -part N "
+      "before $Nodes): split the mesh with 'gmsh MESH.msh -0 -part N "
       "-part_split -format msh41 -o NAME.msh' (files NAME_1.msh ... "
       "NAME_N.msh) and set Mesh/Input file = NAME_*.msh, or name a whole "
       "mesh without a *");

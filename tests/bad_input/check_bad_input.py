@@ -186,6 +186,13 @@ def beam_geo_case(variable, message):
             ["beam.geo", message])
 
 
+def SPLIT(files):
+    """Copies of the split block's parts under other names."""
+    return {name: Source(f"tests/app/meshes/block_physical_{part}.msh") for name, part in files.items()}
+
+
+SPLIT_PRM = GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = m_*.msh")
+
 CASES = {
     "unknown_entry": ({}, GOOD + "subsection Material\n  set Youngs modulus = 1e9\nend\n", [],
                       ["Youngs modulus", "Line <9>", "input.prm"]),
@@ -341,6 +348,20 @@ CASES = {
                                             ["too coarse", "Fracture energy", "at most", "m long"]),
     "dynamic_thickness_along_tip_direction": ({}, dynamic("Fracture", Thickness_direction="0, 2, 0"), [],
                                               ["Fracture/Thickness direction", "Tip direction"]),
+    # a mesh split by Gmsh (Mesh/Input file with a *): the block of
+    # tests/app/meshes in 3 parts (block_physical_part_K.msh) and in 2
+    # (block_physical_half_K.msh)
+    "split_mesh_part_missing": (SPLIT({"m_1.msh": "part_1", "m_2.msh": "part_2"}), SPLIT_PRM, [],
+                                ["m_3.msh", "cannot open"]),
+    "split_mesh_parts_of_two_splits": (SPLIT({"m_1.msh": "half_1", "m_2.msh": "part_2"}), SPLIT_PRM, [],
+                                       ["m_2.msh", "part 2 of 3", "different splits"]),
+    "split_mesh_first_part_missing": (SPLIT({"m_2.msh": "part_2"}), SPLIT_PRM, [],
+                                      ["Mesh/Input file", "m_*.msh", "m_1.msh"]),
+    "split_mesh_whole_file_as_part": ({"m_1.msh": Source("tests/app/meshes/block_physical_v4.msh")}, SPLIT_PRM, [],
+                                      ["m_1.msh", "not a part of a mesh split by Gmsh", "-part_split"]),
+    "split_mesh_part_read_whole": (SPLIT({"p.msh": "part_1"}),
+                                   GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = p.msh"), [],
+                                   ["p.msh", "partitioned mesh", "-part_split", "*"]),
 }
 
 # Inputs that must run (exit 0; the fragments are looked for on stdout), each
@@ -353,7 +374,8 @@ MPI_CASES = ["degenerate_cell", "broken_geo_file", "pinned_point_off_mesh", "out
              "missing_boundary_id", "summary_not_writable", "regression_file_not_writable",
              "dynamic_dof_prescribed_twice", "dynamic_node_set_selects_nothing", "hdf5_file_not_writable",
              "dynamic_dof_prescribed_twice_on_one_rank", "dynamic_load_not_finite_on_one_rank",
-             "dynamic_load_not_finite_later", "mesh_too_coarse_for_fracture_energy"]
+             "dynamic_load_not_finite_later", "mesh_too_coarse_for_fracture_energy",
+             "split_mesh_part_missing", "split_mesh_parts_of_two_splits"]
 for name in MPI_CASES:
     CASES[name + "_2_ranks"] = CASES[name]
 

@@ -100,8 +100,18 @@ main(int argc, char **argv)
   parallel::fullydistributed::Triangulation<3> tria(comm);
   if (clbc::mesh::is_part_pattern(what)) // split by Gmsh: read part by part
     {
-      clbc::mesh::read_parts(prm.mesh, tria, info);
-      stage("parts read and distributed");
+      // read_parts, stage by stage
+      auto part = clbc::mesh::read_mesh_part(prm.mesh.input_file_resolved,
+                                             0.,
+                                             false,
+                                             comm,
+                                             info);
+      stage("parts read, ghost layers found");
+      auto description = clbc::mesh::make_description(part, comm);
+      part             = clbc::mesh::MeshPart();
+      stage("descriptions made");
+      tria.create_triangulation(description);
+      stage("distributed (deal.II's create_triangulation)");
     }
   else
     {

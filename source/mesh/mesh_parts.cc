@@ -142,13 +142,64 @@ namespace clbc::mesh
       return received;
     }
 
-    // A cell as its owner sends it to the ranks that share one of its nodes.
-    struct GhostCell
+    // A cell of this rank's parts.
+    struct OwnedCell
     {
       long long tag; // Gmsh element tag
       int       nodes[4];
       int       physical;
+    };
+
+    // A cell as its owner sends it to the ranks that share one of its
+    // nodes: with their positions.
+    struct GhostCell
+    {
+      long long tag;
+      int       nodes[4];
+      int       physical;
       double    x[12];
+    };
+
+    // Node tag -> position in a list of distinct tags: a table for the
+    // usual dense tags, else a sorted search.
+    class TagIndex
+    {
+    public:
+      explicit TagIndex(const std::vector<int> &tags)
+      {
+        int max_tag = 0;
+        for (const int t : tags)
+          max_tag = std::max(max_tag, t);
+        if (static_cast<std::size_t>(max_tag) <= 2 * tags.size() + 1024)
+          {
+            dense.assign(static_cast<std::size_t>(max_tag) + 1, 0);
+            for (std::size_t i = 0; i < tags.size(); ++i)
+              dense[tags[i]] = static_cast<unsigned int>(i);
+          }
+        else
+          {
+            sparse.resize(tags.size());
+            for (std::size_t i = 0; i < tags.size(); ++i)
+              sparse[i] = {tags[i], static_cast<unsigned int>(i)};
+            std::sort(sparse.begin(), sparse.end());
+          }
+      }
+
+      // `tag` must be one of the tags
+      unsigned int
+      operator()(const int tag) const
+      {
+        if (!dense.empty())
+          return dense[tag];
+        return std::lower_bound(sparse.begin(),
+                                sparse.end(),
+                                std::make_pair(tag, 0u))
+          ->second;
+      }
+
+    private:
+      std::vector<unsigned int>                 dense;
+      std::vector<std::pair<int, unsigned int>> sparse;
     };
 
     template <typename T>
@@ -174,13 +225,25 @@ namespace clbc::mesh
     // 1. This rank's parts: nodes (by tag), tetrahedra (oriented as
     // read_msh turns them), boundary triangles.
     std::vector<std::pair<int, Point<3>>> nodes; // tag, position
-    std::vector<GhostCell>                owned;
+    std::vector<OwnedCell>                owned;
     std::vector<std::array<int, 3>>       triangles; // sorted node tags
     std::vector<int>                      triangle_physical;
     std::string                           source = pattern;
+    // the number of parts from part 1, read by rank 0 alone
+    unsigned int n_parts = 0;
+    if (rank == 0)
+      try
+        {
+          n_parts = part_count(part_file(pattern, 1));
+        }
+      catch (const std::exception &e)
+        {
+          error = e.what();
+        }
+    throw_if_any(comm, error);
+    n_parts = Utilities::MPI::broadcast(comm, n_parts, 0);
     try
       {
-        const unsigned int n_parts = part_count(part_file(pattern, 1));
         if (n_parts < n_ranks)
           throw std::runtime_error(
             "Mesh/Input file '" + pattern + "': the mesh is split into " +
@@ -202,23 +265,19 @@ namespace clbc::mesh
                 std::to_string(k) + " of " + std::to_string(n_parts) +
                 " (as in " + part_file(pattern, 1) +
                 ") belongs: the files come from different splits");
-            std::vector<std::pair<int, unsigned int>> index(e.node_tags.size());
-            for (std::size_t i = 0; i < e.node_tags.size(); ++i)
-              index[i] = {e.node_tags[i], static_cast<unsigned int>(i)};
-            std::sort(index.begin(), index.end());
-            const auto position = [&](const int tag) {
-              const auto &x = e.coordinates[std::lower_bound(
-                                              index.begin(),
-                                              index.end(),
-                                              std::make_pair(tag, 0u))
-                                              ->second];
+            const TagIndex    index(e.node_tags);
+            std::vector<char> used(e.node_tags.size(), 0); // by a tetrahedron
+            const auto        position = [&](const int tag) {
+              const unsigned int i = index(tag);
+              used[i]              = 1;
+              const auto &x = e.coordinates[i];
               return Point<3>(x[0], x[1], x[2]);
             };
             std::vector<Point<3>>             X(4);
             const std::array<unsigned int, 4> local = {{0, 1, 2, 3}};
             for (std::size_t c = 0; c < e.tetrahedra.size(); ++c)
               {
-                GhostCell cell;
+                OwnedCell cell;
                 cell.tag      = e.tetrahedron_tags[c];
                 cell.physical = e.tetrahedron_physical[c];
                 for (unsigned int v = 0; v < 4; ++v)
@@ -231,14 +290,15 @@ namespace clbc::mesh
                 if (turn)
                   std::swap(n[2], n[3]), std::swap(X[2], X[3]);
                 for (unsigned int v = 0; v < 4; ++v)
-                  {
-                    cell.nodes[v] = n[v];
-                    for (unsigned int d = 0; d < 3; ++d)
-                      cell.x[3 * v + d] = X[v][d];
-                    nodes.emplace_back(n[v], X[v]);
-                  }
+                  cell.nodes[v] = n[v];
                 owned.push_back(cell);
               }
+            for (std::size_t i = 0; i < used.size(); ++i)
+              if (used[i])
+                nodes.emplace_back(e.node_tags[i],
+                                   Point<3>(e.coordinates[i][0],
+                                            e.coordinates[i][1],
+                                            e.coordinates[i][2]));
             triangles.insert(triangles.end(),
                              e.triangles.begin(),
                              e.triangles.end());
@@ -320,8 +380,25 @@ namespace clbc::mesh
               to.push_back(s->second);
           std::sort(to.begin(), to.end());
           to.erase(std::unique(to.begin(), to.end()), to.end());
+          if (to.empty())
+            continue;
+          GhostCell g;
+          g.tag      = cell.tag;
+          g.physical = cell.physical;
+          for (unsigned int v = 0; v < 4; ++v)
+            {
+              g.nodes[v]    = cell.nodes[v];
+              const auto &x = std::lower_bound(nodes.begin(),
+                                               nodes.end(),
+                                               std::make_pair(cell.nodes[v],
+                                                              Point<3>()),
+                                               by_tag)
+                                ->second;
+              for (unsigned int d = 0; d < 3; ++d)
+                g.x[3 * v + d] = x[d];
+            }
           for (const int q : to)
-            sent[q].push_back(cell);
+            sent[q].push_back(g);
         }
       std::vector<std::pair<int, int>>().swap(sharers);
     }
@@ -339,16 +416,12 @@ namespace clbc::mesh
     std::stable_sort(nodes.begin(), nodes.end(), by_tag);
     nodes.erase(std::unique(nodes.begin(), nodes.end(), same_tag), nodes.end());
     part.vertices.reserve(nodes.size());
+    std::vector<int> vertex_tags;
+    vertex_tags.reserve(nodes.size());
     for (const auto &n : nodes)
-      part.vertices.push_back(n.second);
-    const auto vertex = [&](const int tag) {
-      return static_cast<unsigned int>(
-        std::lower_bound(nodes.begin(),
-                         nodes.end(),
-                         std::make_pair(tag, Point<3>()),
-                         by_tag) -
-        nodes.begin());
-    };
+      part.vertices.push_back(n.second), vertex_tags.push_back(n.first);
+    std::vector<std::pair<int, Point<3>>>().swap(nodes);
+    const TagIndex vertex(vertex_tags);
     // (element tag, owner, index in owned or in ghosts[owner])
     std::vector<std::array<long long, 3>> order;
     order.reserve(owned.size());
@@ -363,21 +436,28 @@ namespace clbc::mesh
       {
         if (c > 0 && order[c][0] == order[c - 1][0] && error.empty())
           error = pattern + ": the element tag " + std::to_string(order[c][0]) +
-                  " is a tetrahedron of two parts (" +
-                  part_file(pattern, static_cast<unsigned int>(order[c][1]) + 1) +
-                  " and another): the files come from different splits";
-        const unsigned int q    = static_cast<unsigned int>(order[c][1]);
-        const auto        &cell = q == rank ? owned[order[c][2]] :
-                                              ghosts[q][order[c][2]];
+                  " is a tetrahedron of two parts (read by ranks " +
+                  std::to_string(order[c - 1][1]) + " and " +
+                  std::to_string(order[c][1]) +
+                  "): the files come from different splits";
+        const unsigned int q   = static_cast<unsigned int>(order[c][1]);
+        const auto         add = [&](const auto &cell) {
+          std::array<unsigned int, 4> v;
+          for (unsigned int k = 0; k < 4; ++k)
+            v[k] = vertex(cell.nodes[k]);
+          part.cells.push_back(v);
+          part.material_ids.push_back(cell.physical);
+          part.global_ids.push_back(
+            static_cast<types::coarse_cell_id>(cell.tag));
+          part.owners.push_back(q);
+        };
         if (q == rank)
-          owned_index[order[c][2]] = static_cast<unsigned int>(c);
-        std::array<unsigned int, 4> v;
-        for (unsigned int k = 0; k < 4; ++k)
-          v[k] = vertex(cell.nodes[k]);
-        part.cells.push_back(v);
-        part.material_ids.push_back(cell.physical);
-        part.global_ids.push_back(static_cast<types::coarse_cell_id>(cell.tag));
-        part.owners.push_back(q);
+          {
+            owned_index[order[c][2]] = static_cast<unsigned int>(c);
+            add(owned[order[c][2]]);
+          }
+        else
+          add(ghosts[q][order[c][2]]);
       }
     part.face_boundary_ids.assign(
       part.cells.size(),

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <limits>
 #include <new>
+#include <sstream>
 #include <stdexcept>
 #include <type_traits>
 
@@ -255,7 +256,7 @@ namespace clbc::mesh
         for (unsigned int k = first + 1; k <= last; ++k)
           {
             const std::string file = part_file(pattern, k);
-            source                 = file;
+            source = k == first + 1 ? file : source + ", " + file;
             MshContents c;
             MshEntries  e = read_msh_entries(file, &c, true);
             if (c.n_partitions != n_parts || c.partition != k)
@@ -324,8 +325,29 @@ namespace clbc::mesh
     const auto same_tag = [](const auto &a, const auto &b) {
       return a.first == b.first;
     };
-    std::sort(nodes.begin(), nodes.end(), by_tag);
-    nodes.erase(std::unique(nodes.begin(), nodes.end(), same_tag), nodes.end());
+    // each node once: the copies of one tag (in several parts, or a ghost's)
+    // at one position, else the parts come from different splits
+    const auto merge_nodes = [&](const bool stable) {
+      if (stable)
+        std::stable_sort(nodes.begin(), nodes.end(), by_tag);
+      else
+        std::sort(nodes.begin(), nodes.end(), by_tag);
+      for (std::size_t i = 1; i < nodes.size() && error.empty(); ++i)
+        if (nodes[i].first == nodes[i - 1].first &&
+            nodes[i].second != nodes[i - 1].second)
+          {
+            std::ostringstream m;
+            m << pattern << ": the node tag " << nodes[i].first
+              << " is at (" << nodes[i - 1].second << ") in one part and at ("
+              << nodes[i].second
+              << ") in another: the files come from different splits";
+            error = m.str();
+          }
+      nodes.erase(std::unique(nodes.begin(), nodes.end(), same_tag),
+                  nodes.end());
+    };
+    merge_nodes(false);
+    throw_if_any(comm, error);
 
     // 2. Which ranks share each node: a directory, node tag t on rank
     // t mod n_ranks, collects the ranks that have t and tells each of them
@@ -403,6 +425,14 @@ namespace clbc::mesh
       std::vector<std::pair<int, int>>().swap(sharers);
     }
     const auto ghosts = exchange_with_ranks(sent, comm);
+    // what step 6 needs of the sent cells: their tags
+    std::vector<std::vector<long long>> sent_tags(n_ranks);
+    for (unsigned int q = 0; q < n_ranks; ++q)
+      {
+        for (const auto &cell : sent[q])
+          sent_tags[q].push_back(cell.tag);
+        std::vector<GhostCell>().swap(sent[q]);
+      }
 
     // 4. The part: its vertices and cells (owned and ghost) by tag.
     MeshPart part;
@@ -413,8 +443,7 @@ namespace clbc::mesh
                              Point<3>(cell.x[3 * v],
                                       cell.x[3 * v + 1],
                                       cell.x[3 * v + 2]));
-    std::stable_sort(nodes.begin(), nodes.end(), by_tag);
-    nodes.erase(std::unique(nodes.begin(), nodes.end(), same_tag), nodes.end());
+    merge_nodes(true); // its error is thrown after step 5, on every rank
     part.vertices.reserve(nodes.size());
     std::vector<int> vertex_tags;
     vertex_tags.reserve(nodes.size());
@@ -549,7 +578,8 @@ namespace clbc::mesh
         for (std::size_t i = 0; i < owned.size(); ++i)
           part.face_boundary_ids[owned_index[i]] = mine.face_boundary_ids[i];
       }
-    info.source = pattern;
+    info.source  = pattern;
+    info.n_parts = n_parts;
     info.n_cells =
       Utilities::MPI::sum(static_cast<std::uint64_t>(info.n_cells), comm);
     info.n_vertices   = Utilities::MPI::sum(n_distinct_nodes, comm);
@@ -577,13 +607,12 @@ namespace clbc::mesh
         by_cell_tag.emplace_back(owned[i].tag, owned_index[i]);
       std::sort(by_cell_tag.begin(), by_cell_tag.end());
       for (unsigned int q = 0; q < n_ranks; ++q)
-        for (const auto &cell : sent[q])
+        for (const long long tag : sent_tags[q])
           ids[q].push_back(
-            part.face_boundary_ids
-              [std::lower_bound(by_cell_tag.begin(),
-                                by_cell_tag.end(),
-                                std::make_pair(cell.tag, 0u))
-                 ->second]);
+            part.face_boundary_ids[std::lower_bound(by_cell_tag.begin(),
+                                                    by_cell_tag.end(),
+                                                    std::make_pair(tag, 0u))
+                                     ->second]);
       const auto received = exchange_with_ranks(ids, comm);
       for (std::size_t c = 0; c < order.size(); ++c)
         {
@@ -595,7 +624,7 @@ namespace clbc::mesh
     return part;
   }
 
-  void
+  unsigned int
   read_parts(const MeshParameters                                 &prm,
              dealii::parallel::fullydistributed::Triangulation<3> &tria,
              MeshInfo                                             &info)
@@ -608,5 +637,6 @@ namespace clbc::mesh
     auto description = make_description(part, tria.get_communicator());
     part             = MeshPart();
     tria.create_triangulation(description);
+    return info.n_parts;
   }
 } // namespace clbc::mesh

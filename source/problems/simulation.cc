@@ -60,10 +60,11 @@ namespace clbc::problems
           << " to " << mesh_info.upper << " (" << timer.wall_time() << " s, "
           << memory() << ")" << std::endl;
       if (split)
-        log << "  read in " << mesh::part_count(mesh::part_file(source, 1))
+        log << "  read in " << mesh_info.n_parts
             << " parts (Gmsh's partition) by "
-            << Utilities::MPI::n_mpi_processes(comm) << " rank(s)"
-            << std::endl;
+            << Utilities::MPI::n_mpi_processes(comm) << " rank(s), ghost "
+            << "layers found, triangulation made (" << timer.wall_time()
+            << " s, " << memory() << ")" << std::endl;
       else
         {
           mesh::distribute(serial, tria, prm.mesh.partitioner);

@@ -51,6 +51,34 @@ class Source(str):
     """A file copied from the source tree instead of text."""
 
 
+class Moved(str):
+    """Part 2 of the block's 3-part split with the first node it shares with
+    part 1 moved by 1e-3 (from the source tree, at run time)."""
+
+
+def msh41_nodes(lines):
+    """{tag: index of its coordinate line} of an ASCII msh 4.1 file's lines."""
+    i = lines.index("$Nodes")
+    n_blocks = int(lines[i + 1].split()[0])
+    where, j = {}, i + 2
+    for _ in range(n_blocks):
+        n = int(lines[j].split()[3])
+        for k in range(n):
+            where[int(lines[j + 1 + k])] = j + 1 + n + k
+        j += 1 + 2 * n
+    return where
+
+
+def moved_part(source):
+    read = lambda k: open(os.path.join(source, f"tests/app/meshes/block_physical_part_{k}.msh")).read().split("\n")
+    one, two = read(1), read(2)
+    nodes_two = msh41_nodes(two)
+    tag = min(set(msh41_nodes(one)) & set(nodes_two))
+    x = [float(c) for c in two[nodes_two[tag]].split()]
+    two[nodes_two[tag]] = " ".join(repr(c + 1e-3) for c in x)
+    return "\n".join(two)
+
+
 def msh41_volumes(path):
     """The volumes of the tetrahedra of an ASCII msh 4.1 file."""
     with open(path) as f:
@@ -359,6 +387,12 @@ CASES = {
                                       ["Mesh/Input file", "m_*.msh", "m_1.msh"]),
     "split_mesh_whole_file_as_part": ({"m_1.msh": Source("tests/app/meshes/block_physical_v4.msh")}, SPLIT_PRM, [],
                                       ["m_1.msh", "not a part of a mesh split by Gmsh", "-part_split"]),
+    "split_mesh_node_moved": ({**SPLIT({"m_1.msh": "part_1", "m_3.msh": "part_3"}), "m_2.msh": Moved()},
+                              SPLIT_PRM, [], ["m_*.msh", "the node tag", "in another", "different splits"]),
+    # 1 part announced for 2 ranks (the count is all that is read of it)
+    "split_mesh_fewer_parts_than_ranks": ({"m_1.msh": "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n"
+                                                      "$PartitionedEntities\n1\n"}, SPLIT_PRM, [],
+                                          ["Mesh/Input file", "1 parts", "fewer than the 2 MPI ranks"]),
     "split_mesh_part_read_whole": (SPLIT({"p.msh": "part_1"}),
                                    GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = p.msh"), [],
                                    ["p.msh", "partitioned mesh", "-part_split", "*"]),
@@ -375,9 +409,11 @@ MPI_CASES = ["degenerate_cell", "broken_geo_file", "pinned_point_off_mesh", "out
              "dynamic_dof_prescribed_twice", "dynamic_node_set_selects_nothing", "hdf5_file_not_writable",
              "dynamic_dof_prescribed_twice_on_one_rank", "dynamic_load_not_finite_on_one_rank",
              "dynamic_load_not_finite_later", "mesh_too_coarse_for_fracture_energy",
-             "split_mesh_part_missing", "split_mesh_parts_of_two_splits"]
+             "split_mesh_part_missing", "split_mesh_parts_of_two_splits", "split_mesh_node_moved"]
 for name in MPI_CASES:
     CASES[name + "_2_ranks"] = CASES[name]
+# a case for 2 ranks alone (on 1 rank the input is not wrong)
+CASES["split_mesh_fewer_parts_than_ranks_2_ranks"] = CASES.pop("split_mesh_fewer_parts_than_ranks")
 
 
 def main():
@@ -397,7 +433,9 @@ def main():
         shutil.rmtree(a.work)
     os.makedirs(a.work)
     for name, text in files.items():
-        if isinstance(text, Source):
+        if isinstance(text, Moved):
+            text = moved_part(a.source)
+        elif isinstance(text, Source):
             shutil.copy(os.path.join(a.source, text), os.path.join(a.work, name))
             continue
         path = os.path.join(a.work, name)

@@ -28,8 +28,9 @@ namespace
   // The part the whole-file path gives this rank, with Gmsh's partition of
   // `pattern` (read from its files) as the owners.
   clbc::mesh::MeshPart
-  expected_part(const std::string &whole,
-                const std::string &pattern,
+  expected_part(const std::string      &whole,
+                const std::string      &pattern,
+                const bool              bounding_box,
                 std::vector<long long> &tags_of_serial)
   {
     const MPI_Comm     comm    = MPI_COMM_WORLD;
@@ -51,7 +52,9 @@ namespace
           rank_of_tag[t] = r;
       }
     tags_of_serial = clbc::mesh::read_msh_entries(whole).tetrahedron_tags;
-    const auto                serial = clbc::mesh::read_msh(whole);
+    auto serial = clbc::mesh::read_msh(whole);
+    if (bounding_box)
+      clbc::mesh::set_bounding_box_boundary_ids(serial);
     std::vector<unsigned int> owner;
     for (const long long t : tags_of_serial)
       owner.push_back(rank_of_tag.at(t));
@@ -62,14 +65,15 @@ namespace
   }
 
   void
-  expect_same_as_whole(const std::string &pattern)
+  expect_same_as_whole(const std::string &pattern,
+                       const bool         bounding_box = false)
   {
     const std::string      whole = meshes + "block_physical_v4.msh";
     std::vector<long long> tags;
-    const auto             expected = expected_part(whole, pattern, tags);
-    clbc::mesh::MeshInfo   info;
-    const auto             part = clbc::mesh::read_mesh_part(
-      pattern, 1e-3, false, MPI_COMM_WORLD, info);
+    const auto expected = expected_part(whole, pattern, bounding_box, tags);
+    clbc::mesh::MeshInfo info;
+    const auto           part = clbc::mesh::read_mesh_part(
+      pattern, 1e-3, bounding_box, MPI_COMM_WORLD, info);
 
     ASSERT_EQ(part.vertices.size(), expected.vertices.size());
     for (std::size_t v = 0; v < part.vertices.size(); ++v)
@@ -85,12 +89,12 @@ namespace
                   static_cast<types::coarse_cell_id>(
                     tags[expected.global_ids[c]]));
       }
-    // boundary ids 11, 12, 13 and material 7 from the physical groups: the
-    // test is not empty
+    // boundary ids 11, 12, 13 and material 7 from the physical groups (or
+    // 0 to 5 from the bounding box): the test is not empty
     std::size_t n_tagged = 0;
     for (const auto &f : part.face_boundary_ids)
       for (const auto id : f)
-        n_tagged += id == 11 || id == 12 || id == 13;
+        n_tagged += bounding_box ? id < 6 : id == 11 || id == 12 || id == 13;
     EXPECT_GT(n_tagged, 0u);
 
     const auto whole_info = clbc::mesh::check_cells(
@@ -105,6 +109,8 @@ namespace
     EXPECT_EQ(info.upper, whole_info.upper);
     EXPECT_EQ(info.material_ids, whole_info.material_ids);
     EXPECT_EQ(info.source, pattern);
+    EXPECT_EQ(info.n_parts,
+              clbc::mesh::part_count(clbc::mesh::part_file(pattern, 1)));
   }
 
   // A split of copies: part k of the set is the file `files[k - 1]`.
@@ -177,6 +183,13 @@ TEST(MeshParts, ThreePartsAsTheWholeMesh)
 TEST(MeshParts, TwoPartsAsTheWholeMesh)
 {
   expect_same_as_whole(meshes + "block_physical_half_*.msh");
+}
+
+TEST(MeshParts, BoundingBoxIdsAsTheWholeMesh)
+{
+  // Mesh/Boundary ids = bounding box: the box of the whole mesh, not of a
+  // rank's part
+  expect_same_as_whole(meshes + "block_physical_part_*.msh", true);
 }
 
 TEST(MeshParts, MismatchedSplitsAreRefused)

@@ -25,6 +25,7 @@ namespace clbc::mesh
     double                    min_shape_quality = 0.; // see check_cells
     dealii::Point<3>          lower, upper;           // bounding box
     std::string               source;       // file name or "built-in box"
+    unsigned int              n_parts = 0;  // of a split mesh (else 0)
     std::vector<unsigned int> material_ids; // distinct, sorted
 
     template <class Archive>
@@ -32,7 +33,7 @@ namespace clbc::mesh
     serialize(Archive &ar, const unsigned int)
     {
       ar &n_cells &n_vertices &total_volume &min_volume &max_volume
-        &min_shape_quality &lower &upper &source &material_ids;
+        &min_shape_quality &lower &upper &source &n_parts &material_ids;
     }
   };
 

@@ -44,8 +44,9 @@ namespace clbc::mesh
                  MPI_Comm           comm,
                  MeshInfo          &info);
 
-  /// Collective: read_mesh_part, then `tria` from the part.
-  void
+  /// Collective: read_mesh_part, then `tria` from the part. Returns the
+  /// number of parts.
+  unsigned int
   read_parts(const MeshParameters                                 &prm,
              dealii::parallel::fullydistributed::Triangulation<3> &tria,
              MeshInfo                                             &info);

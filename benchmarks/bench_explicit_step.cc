@@ -15,9 +15,10 @@
 // Reports the medians in ns per cell-step and core (time x ranks / cells).
 //
 //   mpirun -np R build/benchmarks/bench_explicit_step <hexes per side |
-//   mesh.msh | NAME_*.msh> [steps] [rounds] [node ordering]
+//   mesh.msh | NAME_*.msh> [steps] [rounds] [node ordering] [double|single]
 // (NAME_*.msh: a mesh split by gmsh -part N -part_split, read part by part)
-// (node ordering: a Mesh/Node ordering value, default space-filling curve)
+// (node ordering: a Mesh/Node ordering value, default space-filling curve;
+// double|single: Potential/Reference cosine precision, default double)
 #include <clbc/io/files.h>
 #include <clbc/lattice/dof_layout.h>
 #include <clbc/lattice/lattice.h>
@@ -73,6 +74,8 @@ main(int argc, char **argv)
   handler.leave_subsection();
   handler.enter_subsection("Potential");
   handler.set("Cut-off", "1.0114");
+  if (argc > 5) // double or single
+    handler.set("Reference cosine precision", std::string(argv[5]));
   handler.leave_subsection();
   handler.enter_subsection("Loads");
   handler.set(

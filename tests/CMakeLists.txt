@@ -171,6 +171,11 @@ clbc_add_python_test(check.stop_signals checks/check_stop_signals.py)
 clbc_add_python_test(check.load_start checks/check_load_start.py)
 clbc_add_python_test(check.study_driver checks/check_study.py)
 clbc_add_python_test(check.beam_impact checks/check_beam_impact.py)
+# the reduced path (single-precision reference cosines, explicit dynamics
+# only) within the same tolerances: the beam under impact
+clbc_add_python_test(check.beam_impact.single_cosines checks/check_beam_impact.py
+  --set "Potential/Reference cosine precision=single")
+set_tests_properties(check.beam_impact.single_cosines PROPERTIES TIMEOUT 1200)
 # three runs of the coarse beam: about 30 s on this idle 2-core machine
 # (doc/validation/beam.md), 232 s measured beside two other sessions' builds
 # and tests (load 7); 1200 s keeps the slow machine under -j2 within half

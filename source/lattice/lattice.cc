@@ -135,6 +135,8 @@ namespace clbc::lattice
       }
     lat = model::TetLattice::build(
       layout.n_nodes(), X, cell_nodes, a, b, cell_group, node_is_ghost, parts);
+    if (materials.single_precision_cosines)
+      lat.use_single_precision_cosines();
     check_fracture_law_fit();
     set_crack_thresholds();
     // each edge's cell-edges 6 c + k (the crack candidates, the stability

@@ -216,6 +216,23 @@ namespace clbc::lattice
                       "0.8",
                       Double(),
                       "Decay constant of the three-body term, > 0.");
+    prm.declare_entry(
+      "Reference cosine precision",
+      "double",
+      Selection("double|single"),
+      "The precision in which the force loop stores each cell's 12 reference "
+      "cosines (the angle terms' cos theta_0). 'double': the exact path. "
+      "'single': a reduced path, each cosine rounded to the nearest float "
+      "(relative error at most 2^-24 = 6e-8), which halves the largest "
+      "stream of the loop (96 of about 220 bytes per cell and step) and "
+      "makes meshes that do not fit in the cache (about 500,000 cells per "
+      "rank and up) 15-30 % faster; the lattice is then the exact one with "
+      "reference angles moved by that rounding: at rest each cell carries a "
+      "residual force, at most about that of a strain of 2^-24 (1.5e-9 "
+      "measured), and forces at 1 % strain differ from the exact path's by "
+      "3e-7 of the largest (doc/performance.md (s)). Energies of single "
+      "cells, stiffness bounds and crack checks keep the double cosines. For "
+      "'Problem/Type = dynamic fracture' only.");
     prm.leave_subsection();
   }
 
@@ -231,6 +248,8 @@ namespace clbc::lattice
     m.shape.q      = prm.get_double("q");
     m.shape.r0     = prm.get_double("Cut-off");
     m.shape.gamma  = prm.get_double("gamma");
+    single_precision_cosines =
+      prm.get("Reference cosine precision") == "single";
     prm.leave_subsection();
     prm.enter_subsection("Material");
     m.young_modulus        = prm.get_double("Young modulus");

@@ -297,4 +297,12 @@ namespace clbc::model
           L.edge_record[L.batch_edge_offset[6 * W * k + i]];
     return L;
   }
+
+  void
+  TetLattice::use_single_precision_cosines()
+  {
+    batch_c0_single.assign(batch_c0.begin(), batch_c0.end());
+    hot_vector<double>().swap(batch_c0);
+  }
+
 } // namespace clbc::model

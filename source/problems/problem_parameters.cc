@@ -85,6 +85,15 @@ namespace clbc::problems
                      std::to_string(d),
                      "'stress strain' pulls the specimen: the displacement "
                      "must be > 0 (m)");
+        // the Newton solves take the tangent from the exact cosines: with
+        // the residual of the rounded ones they do not converge
+        if (material.single_precision_cosines)
+          io::reject("Potential/Reference cosine precision",
+                     "single",
+                     "the reduced path is for 'Problem/Type = dynamic "
+                     "fracture'; the calibration check and the stress-strain "
+                     "test solve for equilibrium with the exact tangent and "
+                     "need 'double'");
       }
     for (const auto *list : {&loads.prescribed_displacement, &loads.prescribed_velocity})
       for (const auto &item : *list)

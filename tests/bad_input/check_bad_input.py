@@ -393,6 +393,9 @@ CASES = {
     "split_mesh_fewer_parts_than_ranks": ({"m_1.msh": "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n"
                                                       "$PartitionedEntities\n1\n"}, SPLIT_PRM, [],
                                           ["Mesh/Input file", "1 parts", "fewer than the 2 MPI ranks"]),
+    # the reduced path in a static problem (the calibration check, GOOD)
+    "single_cosines_in_static_problem": ({}, GOOD + "subsection Potential\n  set Reference cosine precision = single\nend\n",
+                                         [], ["Potential/Reference cosine precision", "dynamic fracture", "double"]),
     "split_mesh_part_read_whole": (SPLIT({"p.msh": "part_1"}),
                                    GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = p.msh"), [],
                                    ["p.msh", "partitioned mesh", "-part_split", "*"]),

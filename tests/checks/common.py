@@ -13,6 +13,9 @@ def arguments(extra=None):
     p.add_argument("--mpiexec", default="mpiexec")
     p.add_argument("--source", required=True)
     p.add_argument("--work", required=True)
+    # entries every run of the check gets (e.g. the reduced path's
+    # 'Potential/Reference cosine precision=single'), after its own
+    p.add_argument("--set", action="append", default=[], dest="extra_sets")
     if extra:
         extra(p)
     a = p.parse_args()
@@ -32,7 +35,7 @@ def run(args, prm, sets, out, ranks=1, expect_exit=0):
     if prm:
         cmd.append(os.path.join(args.source, prm))
     directory = os.path.join(args.work, out)
-    for s in list(sets) + ["Output/Directory=" + directory]:
+    for s in list(sets) + list(getattr(args, "extra_sets", [])) + ["Output/Directory=" + directory]:
         cmd += ["--set", s]
     r = subprocess.run(cmd, capture_output=True, text=True, cwd=args.work)
     sys.stdout.write(r.stdout)

@@ -756,3 +756,79 @@ TEST(Simd, RecordsRoundTrip)
       EXPECT_EQ(heads[h][l], 100. * l + (h < 4 ? h : 7))
         << "head " << h << " lane " << l;
 }
+
+// The reduced path (Potential/Reference cosine precision = single): the
+// angle pass reads the reference cosines rounded to float, widened exactly,
+// so its forces are the exact path's on the lattice whose cosines are so
+// rounded; that lattice differs from the exact one by reference angles moved
+// by at most 2^-24 in their cosines (relative), which leaves each cell a
+// residual force at rest: of the order of the force at a strain of 2^-24
+// (angle terms: b (c - c0) against b dc, dc ~ strain), measured here as the
+// strain at which the exact forces are as large.
+TEST(ForceLoop, SinglePrecisionCosinesAreTheRoundedLattice)
+{
+  const NonlinearSW pot({12., 6., 1.05, 0.8});
+  const Case        s  = make_case(std::vector<NonlinearSW>{pot}, {1.}, {0.2},
+                           INFINITY);
+  const unsigned    nd = s.X.size();
+  const auto        forces = [&](const TetLattice          &lat,
+                          const std::vector<double> &x) {
+    EdgeScratch         scratch;
+    std::vector<double> f(nd, 0.);
+    add_internal_forces(pot, lat, x.data(), f.data(), scratch);
+    return f;
+  };
+  const auto largest = [](const std::vector<double> &f) {
+    double m = 0.;
+    for (const double v : f)
+      m = std::max(m, std::abs(v));
+    return m;
+  };
+  TetLattice single = s.lat, rounded = s.lat;
+  single.use_single_precision_cosines();
+  EXPECT_TRUE(single.batch_c0.empty());
+  ASSERT_EQ(single.batch_c0_single.size(), s.lat.batch_c0.size());
+  std::size_t n_changed = 0;
+  for (double &c : rounded.batch_c0)
+    {
+      const double r = static_cast<float>(c);
+      EXPECT_LE(std::abs(r - c), std::ldexp(std::abs(c), -24));
+      n_changed += r != c;
+      c = r;
+    }
+  EXPECT_GT(n_changed, s.lat.batch_c0.size() / 2); // the test is not empty
+
+  // 1. the reduced path is the rounded lattice's exact path
+  const auto x = deformed(s.X, 0.01, -0.003, 0.003);
+  const auto f_single = forces(single, x), f_rounded = forces(rounded, x),
+             f_exact  = forces(s.lat, x);
+  const double scale  = largest(f_exact);
+  double       d_rounded = 0., d_exact = 0.;
+  for (unsigned i = 0; i < nd; ++i)
+    {
+      d_rounded = std::max(d_rounded, std::abs(f_single[i] - f_rounded[i]));
+      d_exact   = std::max(d_exact, std::abs(f_single[i] - f_exact[i]));
+    }
+  EXPECT_LE(d_rounded, 1e-14 * scale);
+  // against the exact lattice at 1 % strain: the rounding is 2^-24 of the
+  // cosines against changes of 1e-2, so the forces differ by about 1e-6 of
+  // the largest (measured 3.2e-7), not by round-off
+  EXPECT_LE(d_exact, 1e-5 * scale);
+  EXPECT_GT(d_exact, 1e3 * eps * scale);
+
+  // 2. at rest: the exact lattice is stress free (to 1e-13 in these units);
+  // the rounded one carries the force of a strain of at most about 2^-24
+  // (6e-8; measured 1.5e-9, the roundings of a node's angles partly cancel
+  // and the strained forces include the two-body terms): below 1e-6
+  const double e        = 1e-4;
+  const double f_strain = largest(forces(s.lat, deformed(s.X, e, 0., 0.)));
+  const double f_rest_exact = largest(forces(s.lat, s.X));
+  const double f_rest       = largest(forces(single, s.X));
+  EXPECT_LE(f_rest_exact, 1e-9 * f_strain);
+  const double equivalent_strain = e * f_rest / f_strain;
+  EXPECT_LT(equivalent_strain, 1e-6);
+  EXPECT_GT(equivalent_strain, 1e-11); // the rounding is seen
+  std::cout << "single-precision cosines: forces at 1 % strain within "
+            << d_exact / scale << " of the largest; at rest, the force of a "
+            << "strain of " << equivalent_strain << std::endl;
+}

@@ -71,6 +71,9 @@ namespace clbc::lattice
   struct MaterialParameters
   {
     std::string       potential_type; // "nonlinear" or "linear"
+    /// the angle pass's reference cosines in single precision (a reduced
+    /// path: model::TetLattice::use_single_precision_cosines)
+    bool single_precision_cosines = false;
     MaterialConstants default_material;
     /// constants of cells with these material ids (unlisted keys inherit the
     /// default's)

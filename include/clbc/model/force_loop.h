@@ -33,6 +33,7 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -96,6 +97,15 @@ namespace clbc::model
     unsigned int       batch_width = 0;
     hot_vector<int>    batch_edge_offset; ///< 6 slots: edge_record
     hot_vector<double> batch_c0;          ///< 12 slots
+    /// The same rounded to float (use_single_precision_cosines(): the angle
+    /// pass then reads these, and batch_c0 is freed).
+    hot_vector<float> batch_c0_single;
+
+    /// The reduced path: the angle pass's reference cosines rounded to
+    /// float. Its forces are those of the exact path on a lattice whose
+    /// cell_c0 are so rounded (float to double is exact), to round-off.
+    void
+    use_single_precision_cosines();
     hot_vector<double> batch_a;           ///< 1 slot
     hot_vector<double> batch_b;           ///< 1 slot
 
@@ -336,14 +346,14 @@ namespace clbc::model
     /// 15 multiply-adds per angle, none of them on vectors. The factor 2 of
     /// 2 b d is folded into b2 = 2 b. A broken bond has G = 0, so X = 0 in
     /// both its angles (and R = 0).
-    template <int i, bool compute_energy, class V>
+    template <int i, bool compute_energy, class V, class C0>
     inline __attribute__((always_inline)) void
     angle_vertex(const V (&iL)[6],
                  const V (&Q)[6], // 1 / L^2
                  const V (&H)[6],
                  const V (&G)[6],
                  const V (&R)[6],
-                 const double *c0,
+                 const C0     *c0,
                  const V       b2,
                  V (&T)[6],
                  V &energy2)
@@ -356,8 +366,17 @@ namespace clbc::model
           const int ep = tet_vertex_edge[i][p[t]];
           const int eq = tet_vertex_edge[i][q[t]];
           const int eo = tet_vertex_opposite[i][t];
-          V         c0t;
-          std::memcpy(&c0t, c0 + (3 * i + t) * W, sizeof(V));
+          V c0t;
+          if constexpr (std::is_same_v<C0, float>)
+            {
+              // the reduced path: W floats, widened (exactly)
+              typedef float VF __attribute__((vector_size(W * sizeof(float))));
+              VF c0f;
+              std::memcpy(&c0f, c0 + (3 * i + t) * W, sizeof(VF));
+              c0t = __builtin_convertvector(c0f, V);
+            }
+          else
+            std::memcpy(&c0t, c0 + (3 * i + t) * W, sizeof(V));
           const V ipq = iL[ep] * iL[eq];
           const V c   = (H[ep] + H[eq] - H[eo]) * ipq;
           const V d   = c - c0t;
@@ -381,7 +400,7 @@ namespace clbc::model
     /// energy shares, X = 2 b d G_p G_q, only ever feeds multiplications), so
     /// both instantiations give the same forces bit for bit (tested:
     /// model.ForceLoop.*).
-    template <class Potential, bool compute_energy>
+    template <class Potential, bool compute_energy, class C0>
     __attribute__((noinline)) double
     cosine_squared_angle_pass(const TetLattice  &lat,
                               EdgeScratch       &scratch,
@@ -426,7 +445,11 @@ namespace clbc::model
               // the cell's two-body term a P(L / l0) on edge e
               T[e] = a * r[4];
             }
-          const double *const c0 = &lat.batch_c0[12 * W * k];
+          const C0 *c0;
+          if constexpr (std::is_same_v<C0, float>)
+            c0 = &lat.batch_c0_single[12 * W * k];
+          else
+            c0 = &lat.batch_c0[12 * W * k];
           const vdouble       b2 = 2. * simd::load(&lat.batch_b[W * k]);
           angle_vertex<0, compute_energy>(iL, Q, H, G, R, c0, b2, T, en2);
           angle_vertex<1, compute_energy>(iL, Q, H, G, R, c0, b2, T, en2);
@@ -711,7 +734,10 @@ namespace clbc::model
       using namespace internal;
       if constexpr (Potential::cosine_squared_angles)
         {
-          return cosine_squared_angle_pass<Potential, compute_energy>(
+          if (!lat.batch_c0_single.empty())
+            return cosine_squared_angle_pass<Potential, compute_energy, float>(
+              lat, scratch, part, k_begin, k_end);
+          return cosine_squared_angle_pass<Potential, compute_energy, double>(
             lat, scratch, part, k_begin, k_end);
         }
       else

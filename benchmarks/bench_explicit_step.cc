@@ -77,6 +77,9 @@ main(int argc, char **argv)
   if (argc > 5) // double or single
     handler.set("Reference cosine precision", std::string(argv[5]));
   handler.leave_subsection();
+  handler.enter_subsection("Problem"); // an explicit step's parameters
+  handler.set("Type", "dynamic fracture");
+  handler.leave_subsection();
   handler.enter_subsection("Loads");
   handler.set(
     "Initial velocity",

@@ -78,6 +78,11 @@ namespace clbc::io
       }
     if (values.contains("Time"))
       values["Time"].erase("End time");
+    // an entry added since: at its default it is left out, so that the
+    // checkpoints written before it (which hold no such entry) restart
+    if (values.contains("Potential") &&
+        values["Potential"].value("Reference cosine precision", "") == "double")
+      values["Potential"].erase("Reference cosine precision");
     return values.dump(); // std::map order: canonical
   }
 } // namespace clbc::io

@@ -224,15 +224,16 @@ namespace clbc::lattice
       "cosines (the angle terms' cos theta_0). 'double': the exact path. "
       "'single': a reduced path, each cosine rounded to the nearest float "
       "(relative error at most 2^-24 = 6e-8), which halves the largest "
-      "stream of the loop (96 of about 220 bytes per cell and step) and "
-      "makes meshes that do not fit in the cache (about 500,000 cells per "
-      "rank and up) 15-30 % faster; the lattice is then the exact one with "
+      "stream of the loop (96 of about 220 bytes per cell and step): on meshes "
+      "that do not fit in the cache (about 500,000 cells per rank and up) the "
+      "step was 3-7 % faster with memory bandwidth to spare and up to a "
+      "quarter faster where it was contended; the lattice is then the exact one with "
       "reference angles moved by that rounding: at rest each cell carries a "
       "residual force, at most about that of a strain of 2^-24 (1.5e-9 "
       "measured), and forces at 1 % strain differ from the exact path's by "
       "3e-7 of the largest (doc/performance.md (s)). Energies of single "
       "cells, stiffness bounds and crack checks keep the double cosines. For "
-      "'Problem/Type = dynamic fracture' only.");
+      "'Problem/Type = dynamic fracture' and 'Type = nonlinear' only.");
     prm.leave_subsection();
   }
 
@@ -251,6 +252,12 @@ namespace clbc::lattice
     single_precision_cosines =
       prm.get("Reference cosine precision") == "single";
     prm.leave_subsection();
+    if (single_precision_cosines && potential_type != "nonlinear")
+      io::reject("Potential/Reference cosine precision",
+                 "single",
+                 "the reduced path is the nonlinear potential's angle pass; "
+                 "'Potential/Type = " +
+                   potential_type + "' reads the double cosines (use double)");
     prm.enter_subsection("Material");
     m.young_modulus        = prm.get_double("Young modulus");
     m.poisson_ratio        = prm.get_double("Poisson ratio");

@@ -301,6 +301,8 @@ namespace clbc::model
   void
   TetLattice::use_single_precision_cosines()
   {
+    if (!batch_c0_single.empty()) // already (batch_c0 is gone)
+      return;
     batch_c0_single.assign(batch_c0.begin(), batch_c0.end());
     hot_vector<double>().swap(batch_c0);
   }

@@ -396,6 +396,9 @@ CASES = {
     # the reduced path in a static problem (the calibration check, GOOD)
     "single_cosines_in_static_problem": ({}, GOOD + "subsection Potential\n  set Reference cosine precision = single\nend\n",
                                          [], ["Potential/Reference cosine precision", "dynamic fracture", "double"]),
+    "single_cosines_with_linear_potential": ({}, dynamic("Potential", Type="linear",
+                                                         Reference_cosine_precision="single"), [],
+                                             ["Potential/Reference cosine precision", "nonlinear", "double"]),
     "split_mesh_part_read_whole": (SPLIT({"p.msh": "part_1"}),
                                    GOOD.replace("Box subdivisions = 2, 2, 2", "Input file = p.msh"), [],
                                    ["p.msh", "partitioned mesh", "-part_split", "*"]),

@@ -1,6 +1,7 @@
 // The observers of a dynamic run, each alone on hand-made states of a small
 // box (16 x 4 x 4 hexahedra, 1280 cells), on 1 and 2 ranks: what each writes,
 // when, what it stops for, and that its checkpoint part restores it.
+#include <clbc/io/checkpoint_parameters.h>
 #include <clbc/loads/dynamic_loads.h>
 #include <clbc/model/fracture_law.h>
 #include <clbc/problems/run_observers.h>
@@ -525,4 +526,22 @@ TEST(RunObservers, EdgePassListsTheCrackCandidates)
       stretched.push_back(e);
   EXPECT_NE(stretched, expected_edges);
   EXPECT_EQ(lattice.crack_candidate_edges(y.data()), stretched);
+}
+
+// The input a checkpoint is matched by leaves out 'Potential/Reference
+// cosine precision' at its default, so checkpoints written before the entry
+// existed (which hold no such entry) still restart; set to single, it is in.
+TEST(RunObservers, RestartInputLeavesOutTheNewEntryAtItsDefault)
+{
+  ParameterHandler handler;
+  clbc::problems::Parameters::declare_parameters(handler);
+  const std::string at_default = clbc::io::restart_relevant_parameters(handler);
+  EXPECT_EQ(at_default.find("Reference cosine precision"), std::string::npos);
+  EXPECT_NE(at_default.find("Cut-off"), std::string::npos); // the rest is in
+  handler.enter_subsection("Potential");
+  handler.set("Reference cosine precision", "single");
+  handler.leave_subsection();
+  EXPECT_NE(clbc::io::restart_relevant_parameters(handler).find(
+              "\"Reference cosine precision\":\"single\""),
+            std::string::npos);
 }

@@ -35,7 +35,6 @@
 #include <stdexcept>
 #include <type_traits>
 #include <string>
-#include <type_traits>
 #include <utility>
 #include <vector>
 

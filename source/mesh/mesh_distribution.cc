@@ -30,7 +30,7 @@ namespace clbc::mesh
     // with itself and its face neighbours
     SparsityPattern graph;
     {
-      const auto neighbour = face_neighbours(mesh);
+      const auto neighbour = face_neighbours(mesh.cells);
       graph.reinit(n, n, 5);
       for (unsigned int c = 0; c < n; ++c)
         {

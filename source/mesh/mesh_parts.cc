@@ -103,40 +103,36 @@ namespace clbc::mesh
                    comm);
       std::vector<std::vector<T>> received(n);
       std::vector<MPI_Request>    requests;
-      constexpr std::size_t       chunk = std::size_t(1) << 30;
+      // one request per chunk of at most 1 GiB of `bytes` from p, to or
+      // from rank q
+      const auto post = [&](auto *p, const std::size_t bytes, const int q,
+                            auto &&mpi_call) {
+        constexpr std::size_t chunk = std::size_t(1) << 30;
+        for (std::size_t b = 0; b < bytes; b += chunk)
+          {
+            requests.emplace_back();
+            mpi_call(p + b,
+                     static_cast<int>(std::min(chunk, bytes - b)),
+                     MPI_BYTE,
+                     q,
+                     exchange_tag,
+                     comm,
+                     &requests.back());
+          }
+      };
       for (unsigned int q = 0; q < n; ++q)
         {
           received[q].resize(n_receive[q]);
-          char             *p     = reinterpret_cast<char *>(received[q].data());
-          const std::size_t bytes = n_receive[q] * sizeof(T);
-          for (std::size_t b = 0; b < bytes; b += chunk)
-            {
-              requests.emplace_back();
-              MPI_Irecv(p + b,
-                        static_cast<int>(std::min(chunk, bytes - b)),
-                        MPI_BYTE,
-                        q,
-                        exchange_tag,
-                        comm,
-                        &requests.back());
-            }
+          post(reinterpret_cast<char *>(received[q].data()),
+               n_receive[q] * sizeof(T),
+               q,
+               MPI_Irecv);
         }
       for (unsigned int q = 0; q < n; ++q)
-        {
-          const char *p = reinterpret_cast<const char *>(send[q].data());
-          const std::size_t bytes = send[q].size() * sizeof(T);
-          for (std::size_t b = 0; b < bytes; b += chunk)
-            {
-              requests.emplace_back();
-              MPI_Isend(p + b,
-                        static_cast<int>(std::min(chunk, bytes - b)),
-                        MPI_BYTE,
-                        q,
-                        exchange_tag,
-                        comm,
-                        &requests.back());
-            }
-        }
+        post(reinterpret_cast<const char *>(send[q].data()),
+             send[q].size() * sizeof(T),
+             q,
+             MPI_Isend);
       MPI_Waitall(static_cast<int>(requests.size()),
                   requests.data(),
                   MPI_STATUSES_IGNORE);
@@ -500,10 +496,7 @@ namespace clbc::mesh
     SerialMesh mine; // the owned cells, for check_cells
     try
       {
-        SerialMesh all;
-        all.vertices = part.vertices;
-        all.cells    = part.cells;
-        const auto neighbour = face_neighbours(all);
+        const auto neighbour = face_neighbours(part.cells);
         std::vector<std::pair<std::array<unsigned int, 3>, int>> tagged;
         tagged.reserve(triangles.size());
         for (std::size_t t = 0; t < triangles.size(); ++t)
@@ -514,7 +507,7 @@ namespace clbc::mesh
                             triangle_physical[t]});
         std::sort(tagged.begin(), tagged.end());
         std::vector<char> matched(tagged.size(), 0);
-        mine.vertices = std::move(all.vertices);
+        mine.vertices = part.vertices;
         for (std::size_t i = 0; i < owned.size(); ++i)
           {
             const unsigned int c = owned_index[i];

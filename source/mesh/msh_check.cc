@@ -470,15 +470,19 @@ namespace clbc::mesh
                  s.line_text());
       }
 
-      void
-      entities()
+      static constexpr const char *kind[] = {"point",
+                                             "curve",
+                                             "surface",
+                                             "volume"};
+
+      // The line 'numPoints numCurves numSurfaces numVolumes' of $Entities
+      // and $PartitionedEntities, each count plausible; returns their sum.
+      std::size_t
+      entity_counts(std::array<std::size_t, 4> &n)
       {
-        static const char *kind[]    = {"point", "curve", "surface", "volume"};
-        static const char *bounded[] = {"", "points", "curves", "surfaces"};
         s.need("the entity counts");
         s.expect_size(4, "'numPoints numCurves numSurfaces numVolumes'");
-        std::array<std::size_t, 4> n;
-        std::size_t                total = 0;
+        std::size_t total = 0;
         for (unsigned int d = 0; d < 4; ++d)
           total += n[d] =
             s.count(d, std::string("the number of ") + kind[d] + "s", 10);
@@ -487,7 +491,16 @@ namespace clbc::mesh
                  " entities announced cannot be right: a file of " + str(size) +
                  " bytes has room for at most " + str(size / 10) +
                  " (a count is damaged, or the file truncated)");
-        const std::size_t announced = s.line();
+        return total;
+      }
+
+      void
+      entities()
+      {
+        static const char *bounded[] = {"", "points", "curves", "surfaces"};
+        std::array<std::size_t, 4> n;
+        const std::size_t          total     = entity_counts(n);
+        const std::size_t          announced = s.line();
         have_entities               = true;
         for (unsigned int d = 0; d < 4; ++d)
           for (std::size_t i = 0; i < n[d]; ++i)
@@ -567,7 +580,6 @@ namespace clbc::mesh
       void
       partitioned_entities()
       {
-        static const char *kind[] = {"point", "curve", "surface", "volume"};
         if (!v4 || v40)
           s.fail("$PartitionedEntities in a version " + out.version +
                  " file: a part file must be format 4.1");
@@ -580,15 +592,10 @@ namespace clbc::mesh
           s.fail("the part has ghost cells (gmsh -part_ghosts): split the "
                  "mesh without them (clbc finds each part's neighbours "
                  "itself)");
-        s.need("the entity counts");
-        s.expect_size(4, "'numPoints numCurves numSurfaces numVolumes'");
         std::array<std::size_t, 4> n;
-        std::size_t                total = 0;
-        for (unsigned int d = 0; d < 4; ++d)
-          total += n[d] =
-            s.count(d, std::string("the number of ") + kind[d] + "s", 10);
-        const std::size_t announced = s.line();
-        have_entities               = true;
+        const std::size_t          total     = entity_counts(n);
+        const std::size_t          announced = s.line();
+        have_entities                        = true;
         for (unsigned int d = 0; d < 4; ++d)
           for (std::size_t i = 0; i < n[d]; ++i)
             {

@@ -64,19 +64,19 @@ namespace clbc::mesh
   } // namespace
 
   std::vector<std::array<unsigned int, 4>>
-  face_neighbours(const SerialMesh &mesh)
+  face_neighbours(const std::vector<std::array<unsigned int, 4>> &cells)
   {
     const unsigned int   none = numbers::invalid_unsigned_int;
     std::vector<FaceKey> faces;
-    faces.reserve(4 * mesh.n_cells());
-    for (unsigned int c = 0; c < mesh.n_cells(); ++c)
+    faces.reserve(4 * cells.size());
+    for (unsigned int c = 0; c < cells.size(); ++c)
       for (unsigned int f = 0; f < 4; ++f)
-        faces.push_back({sorted(face_vertices(mesh.cells[c], f)), c, f});
+        faces.push_back({sorted(face_vertices(cells[c], f)), c, f});
     std::sort(faces.begin(), faces.end(), [](const auto &a, const auto &b) {
       return a.v < b.v || (a.v == b.v && a.cell < b.cell);
     });
     std::vector<std::array<unsigned int, 4>> neighbour(
-      mesh.n_cells(), std::array<unsigned int, 4>{{none, none, none, none}});
+      cells.size(), std::array<unsigned int, 4>{{none, none, none, none}});
     for (std::size_t i = 0; i < faces.size();)
       {
         std::size_t j = i + 1;
@@ -152,7 +152,7 @@ namespace clbc::mesh
                      static_cast<types::boundary_id>(e.triangle_physical[t])};
       }
     std::sort(tagged.begin(), tagged.end());
-    const auto neighbour = face_neighbours(mesh);
+    const auto neighbour = face_neighbours(mesh.cells);
     mesh.face_boundary_ids.resize(mesh.n_cells());
     for (std::size_t c = 0; c < mesh.n_cells(); ++c)
       for (unsigned int f = 0; f < 4; ++f)

@@ -83,14 +83,7 @@ def msh41_volumes(path):
     """The volumes of the tetrahedra of an ASCII msh 4.1 file."""
     with open(path) as f:
         lines = f.read().split("\n")
-    i = lines.index("$Nodes")
-    n_blocks = int(lines[i + 1].split()[0])
-    x, j = {}, i + 2
-    for _ in range(n_blocks):
-        n = int(lines[j].split()[3])
-        for k in range(n):
-            x[int(lines[j + 1 + k])] = [float(c) for c in lines[j + 1 + n + k].split()]
-        j += 1 + 2 * n
+    x = {tag: [float(c) for c in lines[at].split()] for tag, at in msh41_nodes(lines).items()}
     i = lines.index("$Elements")
     n_blocks = int(lines[i + 1].split()[0])
     volumes, j = [], i + 2

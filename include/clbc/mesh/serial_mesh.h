@@ -52,7 +52,7 @@ namespace clbc::mesh
   /// on the boundary), from one sort of the 4 x n_cells faces. Throws if a
   /// face has more than two cells (the msh check refuses such files first).
   std::vector<std::array<unsigned int, 4>>
-  face_neighbours(const SerialMesh &mesh);
+  face_neighbours(const std::vector<std::array<unsigned int, 4>> &cells);
 
   /// Reads an ASCII Gmsh file as deal.II's GridIn::read_msh would (vertex
   /// and cell order, material ids from the tetrahedra's physical tags,

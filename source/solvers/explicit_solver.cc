@@ -5,9 +5,12 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <type_traits>
+#include <variant>
 
 namespace clbc::solvers
 {
@@ -452,6 +455,33 @@ namespace clbc::solvers
   {
     lat.arrays().cell_stretches(c, x.data(), &cell_rt0[6 * c]);
     cell_delta[c] = window_halfwidth(omega2_allowed, cell_w2[c], S);
+    set_cell_detached(c);
+  }
+
+  void
+  ExplicitSolver::set_cell_detached(const unsigned int c)
+  {
+    // most cells checked have no bond past r0: no cut-offs read
+    const auto   &A    = lat.arrays();
+    const double *rt   = &cell_rt0[6 * c];
+    const double  r0   = group_r0[A.cell_group[c]];
+    bool          past = false;
+    for (int j = 0; j < 6; ++j)
+      past |= rt[j] >= r0;
+    if (!past)
+      {
+        cell_detached[c] = 0;
+        return;
+      }
+    const int *const e = &A.cell_edges[6 * c];
+    double           cut[6];
+    for (int j = 0; j < 6; ++j)
+      cut[j] = edge_cut[e[j]];
+    const model::DetachedBonds d = model::detached_bonds(rt, cut, r0);
+    cell_detached[c] = static_cast<std::uint16_t>(d.free | (d.held << 8));
+    if (cell_detached[c] != 0)
+      for (int j = 0; j < 6; ++j)
+        edge_detached[e[j]] = 1;
   }
 
   void
@@ -461,13 +491,22 @@ namespace clbc::solvers
     double lo = -std::numeric_limits<double>::infinity(), hi = -lo;
     const auto &begin = lat.edge_cell_begin_offsets();
     const auto &slots = lat.edge_cell_edge_list();
-    for (unsigned int k = begin[e]; k < begin[e + 1]; ++k)
-      {
-        const unsigned int c  = slots[k] / 6;
-        const double       r0 = cell_rt0[slots[k]];
-        lo                    = std::max(lo, r0 - cell_delta[c]);
-        hi                    = std::min(hi, r0 + cell_delta[c]);
-      }
+    if (edge_detached[e] == 0)
+      for (unsigned int k = begin[e]; k < begin[e + 1]; ++k)
+        {
+          const unsigned int c  = slots[k] / 6;
+          const double       r0 = cell_rt0[slots[k]];
+          lo                    = std::max(lo, r0 - cell_delta[c]);
+          hi                    = std::min(hi, r0 + cell_delta[c]);
+        }
+    else
+      for (unsigned int k = begin[e]; k < begin[e + 1]; ++k)
+        {
+          double l, h;
+          bond_window(slots[k] / 6, slots[k] % 6, e, l, h);
+          lo = std::max(lo, l);
+          hi = std::min(hi, h);
+        }
     lat.set_watch_window(e, lo, hi);
   }
 
@@ -492,7 +531,10 @@ namespace clbc::solvers
         // cell_stretches() would give (tested to 1e-15)
         std::copy(checked_rt.begin(), checked_rt.end(), cell_rt0.begin());
         for (unsigned int c = 0; c < n_cells; ++c)
-          cell_delta[c] = window_halfwidth(omega2_allowed, cell_w2[c], S);
+          {
+            cell_delta[c] = window_halfwidth(omega2_allowed, cell_w2[c], S);
+            set_cell_detached(c);
+          }
       }
     else
       for (unsigned int c = 0; c < n_cells; ++c)
@@ -511,6 +553,31 @@ namespace clbc::solvers
       {
         cell_rt0.resize(6 * n_cells);
         cell_delta.resize(n_cells);
+        cell_detached.assign(n_cells, 0);
+        // the cut-offs of each edge's group (edges are group-major)
+        constexpr double inf = std::numeric_limits<double>::infinity();
+        edge_cut.assign(A.n_edges(), inf);
+        edge_r0.assign(A.n_edges(), inf);
+        group_r0.assign(A.n_groups(), inf);
+        edge_detached.assign(A.n_edges(), 0);
+        std::visit(
+          [&](const auto &pots) {
+            using Pot = typename std::decay_t<decltype(pots)>::value_type;
+            if constexpr (Pot::has_radial_factor)
+              for (unsigned int g = 0; g < pots.size(); ++g)
+                {
+                  group_r0[g] = pots[g].cutoff();
+                  for (unsigned int e = A.group_edge_begin[g];
+                       e < A.group_edge_begin[g + 1];
+                       ++e)
+                    {
+                      edge_r0[e] = pots[g].cutoff();
+                      edge_cut[e] =
+                        std::max(pots[g].cutoff(A.edge_inv_l0[e]), edge_r0[e]);
+                    }
+                }
+          },
+          lat.potentials());
         cell_seen.assign(n_cells, 0);
         edge_seen.assign(A.n_edges(), 0);
         checked.reserve(n_cells);
@@ -544,6 +611,8 @@ namespace clbc::solvers
     cell_w2    = w.w2;
     cell_rt0   = w.rt0;
     cell_delta = w.delta;
+    for (unsigned int c = 0; c < n_cells; ++c)
+      set_cell_detached(c);
     lat.arm_watch();
     for (unsigned int e = 0; e < A.n_edges(); ++e)
       set_edge_window(e);
@@ -585,8 +654,17 @@ namespace clbc::solvers
           double rt_c[6];
           A.cell_stretches(c, x.data(), rt_c);
           bool out = false;
-          for (int j = 0; j < 6; ++j)
-            out |= !(std::abs(rt_c[j] - cell_rt0[6 * c + j]) <= cell_delta[c]);
+          if (cell_detached[c] == 0)
+            for (int j = 0; j < 6; ++j)
+              out |=
+                !(std::abs(rt_c[j] - cell_rt0[6 * c + j]) <= cell_delta[c]);
+          else
+            for (unsigned int j = 0; j < 6; ++j)
+              {
+                double lo, hi;
+                bond_window(c, j, A.cell_edges[6 * c + j], lo, hi);
+                out |= !(rt_c[j] >= lo && rt_c[j] <= hi);
+              }
           if (out)
             {
               checked.push_back(c);
@@ -607,6 +685,7 @@ namespace clbc::solvers
                   &checked_rt_now[6 * i] + 6,
                   &cell_rt0[6 * c]);
         cell_delta[c] = window_halfwidth(omega2_allowed, cell_w2[c], S);
+        set_cell_detached(c);
         for (int j = 0; j < 6; ++j)
           {
             const unsigned int e = A.cell_edges[6 * c + j];

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -994,5 +995,166 @@ TEST(StableTimeStep, BatchedBoundsAboveExactNorm)
             EXPECT_GE(batch[c], exact * (1. - 1e-12))
               << "cell " << c << ", eps " << eps << ", noise " << noise;
           }
+      }
+}
+
+// detached_bonds() (stiffness_bounds.h), the watch's bonds that need no
+// window: (1) against its definition read off the angles instead of the
+// faces: bond K is free when it is past both cut-offs and every angle whose
+// opposite edge it is (vertex i, arms to j and k, K = (j, k)) has an arm past
+// r0; over all 3^6 patterns of intact, past r0 only, and past both cut-offs.
+// (2) The bound is unchanged, to round-off, as a cell torn in two moves its
+// pieces apart (three bonds against one vertex, four between two pairs),
+// for both potentials' laws past the peak; and a bond broken alone is not
+// free.
+TEST(StableTimeStep, DetachedBondsLeaveTheBoundUnchanged)
+{
+  const double r0 = 1.0114;
+  {
+    const double cut[6] = {1.05, 1.05, 1.0114, 1.05, 1.0114, 1.02};
+    const double rts[3] = {1.0, 1.03, 1.06}; // intact, past r0, past both
+    unsigned int n_free = 0;
+    for (int pattern = 0; pattern < 729; ++pattern)
+      {
+        double rt[6];
+        for (int j = 0, p = pattern; j < 6; ++j, p /= 3)
+          rt[j] = rts[p % 3];
+        const auto   no_G          = [&](int e) { return rt[e] >= r0; };
+        unsigned int expected_free = 0, no_G_mask = 0;
+        for (int e = 0; e < 6; ++e)
+          no_G_mask |= (no_G(e) ? 1u : 0u) << e;
+        for (int K = 0; K < 6; ++K)
+          {
+            if (!(rt[K] >= r0 && rt[K] >= cut[K]))
+              continue;
+            bool free = true;
+            for (const auto &angle : internal::tet_angle_vertices)
+              {
+                const int  i = angle[0], j = angle[1], k = angle[2];
+                const auto edge = [](int a, int b) {
+                  for (int e = 0; e < 6; ++e)
+                    if ((internal::tet_edge_vertices[e][0] == std::min(a, b)) &&
+                        (internal::tet_edge_vertices[e][1] == std::max(a, b)))
+                      return e;
+                  return -1;
+                };
+                if (edge(j, k) == K && !no_G(edge(i, j)) && !no_G(edge(i, k)))
+                  free = false;
+              }
+            if (free)
+              expected_free |= 1u << K;
+          }
+        const DetachedBonds d = detached_bonds(rt, cut, r0);
+        EXPECT_EQ(d.free, expected_free) << "pattern " << pattern;
+        EXPECT_EQ(d.held, expected_free != 0 ? no_G_mask & ~expected_free : 0u)
+          << "pattern " << pattern;
+        n_free += expected_free != 0;
+      }
+    EXPECT_GT(n_free, 100u); // the patterns reach the rule
+  }
+
+  const NonlinearSW paper({12., 6., r0, 0.8});
+  const auto        shapes = reference_shapes();
+  for (const double nu : {0.05, 0.3})
+    for (const bool stretched : {false, true})
+      {
+        const NonlinearSW pot =
+          stretched ?
+            NonlinearSW({12., 6., r0, 0.8},
+                        stretch_for_fracture_energy(paper, 50e9, nu, 1000.)) :
+            paper;
+        const Cell c = make_cell(pot, "irregular", shapes[0].second.data(), nu);
+        double     cut[6];
+        for (int e = 0; e < 6; ++e)
+          cut[e] = std::max(pot.cutoff(c.inv_l0[e]), r0);
+        const double H[9] = {1e-4, 0, 0, 0, -2e-4, 0, 0, 0, 1e-4};
+        double       x0[12];
+        deform(c.X, H, 1e-4, 7, x0);
+        const std::string what =
+          std::string(stretched ? "stretched" : "paper") + " law, nu " +
+          std::to_string(nu);
+
+        // vertex 3 torn off along d, then moved on around the others
+        const auto torn_vertex = [&](const double *d, double *x) {
+          std::copy(x0, x0 + 12, x);
+          for (int k = 0; k < 3; ++k)
+            x[9 + k] += d[k];
+        };
+        // vertices 2 and 3 torn off together, turned by phi about z
+        const auto torn_pair = [&](const double *d,
+                                   const double  phi,
+                                   double       *x) {
+          std::copy(x0, x0 + 12, x);
+          double m[3];
+          for (int k = 0; k < 3; ++k)
+            m[k] = 0.5 * (x0[6 + k] + x0[9 + k]);
+          for (int v = 2; v < 4; ++v)
+            {
+              const double px = x0[3 * v] - m[0], py = x0[3 * v + 1] - m[1];
+              x[3 * v] = m[0] + std::cos(phi) * px - std::sin(phi) * py + d[0];
+              x[3 * v + 1] =
+                m[1] + std::sin(phi) * px + std::cos(phi) * py + d[1];
+              x[3 * v + 2] = x0[3 * v + 2] + d[2];
+            }
+        };
+        // far enough for the law's longest cut-off (with a post-peak
+        // stretch, several times the cell size on millimetre cells)
+        const double cut_max = *std::max_element(cut, cut + 6);
+        const double s       = 1e-3 * std::max(1., 2. * (cut_max - 1.));
+        std::printf("  %s: cut-offs up to %.3g\n", what.c_str(), cut_max);
+        const double moves[4][3] = {{0.3 * s, 0.2 * s, 0.9 * s},
+                                    {-0.4 * s, 0.5 * s, 1.2 * s},
+                                    {0.1 * s, -0.3 * s, 0.7 * s},
+                                    {0.6 * s, 0.6 * s, 2.0 * s}};
+        for (int split = 0; split < 2; ++split)
+          {
+            const unsigned int expected = split == 0 ? 0b110100u : 0b011110u;
+            double             b_first  = 0.;
+            for (int m = 0; m < 4; ++m)
+              {
+                double x[12], rt[6];
+                if (split == 0)
+                  torn_vertex(moves[m], x);
+                else
+                  {
+                    // away from vertices 0 and 1 (up and along y)
+                    const double d[3] = {0.05 * m * s,
+                                         (0.5 + 0.2 * m) * s,
+                                         (0.5 + 0.3 * m) * s};
+                    torn_pair(d, 0.05 * m, x);
+                  }
+                stretches(c, x, rt);
+                const DetachedBonds d = detached_bonds(rt, cut, r0);
+                ASSERT_EQ(d.free, expected) << what << ", split " << split;
+                EXPECT_EQ(d.held, 0u);
+                const double b = bound(pot, c, x);
+                EXPECT_GT(b, 0.) << what; // the intact face or bonds remain
+                if (m == 0)
+                  b_first = b;
+                // the torn vertex moves alone: the same terms to the bit;
+                // the pair turns, so the rt of (2, 3) comes out of other
+                // coordinates: a few ulp (1e-15) times the pair term's
+                // log-slope, at most S = 4.5e4
+                EXPECT_NEAR(b, b_first, (split == 0 ? 1e-13 : 1e-10) * b_first)
+                  << what << ", split " << split << ", move " << m;
+              }
+          }
+
+        // bond (0, 1) alone past the paper's cut-off (vertex 1 moved along
+        // it by 1.5 and 2 %): its faces' other bonds are intact, so it is
+        // not free (the stretched law's cut-off is further)
+        if (!stretched)
+          for (const double reach : {0.015, 0.02})
+            {
+              double x[12], rt[6];
+              std::copy(x0, x0 + 12, x);
+              for (int k = 0; k < 3; ++k)
+                x[3 + k] += reach * (x0[3 + k] - x0[k]);
+              stretches(c, x, rt);
+              ASSERT_GE(rt[0], cut[0]);
+              for (int e = 1; e < 6; ++e)
+                ASSERT_LT(rt[e], r0) << e;
+              EXPECT_EQ(detached_bonds(rt, cut, r0).free, 0u) << what;
+            }
       }
 }

@@ -464,6 +464,54 @@ namespace clbc::model
           }
       }
   }
+
+  /// The bonds of a cell that its stiffness bound does not depend on (bit j:
+  /// bond j in cell_edges order (0,1)(0,2)(0,3)(1,2)(1,3)(2,3)), from its six
+  /// rt, each bond's pair cut-off `cut` (NonlinearSW::cutoff(il), post-peak
+  /// stretch included) and the group's radial cut-off r0 (the radial factor
+  /// G is 0, with all its derivatives, at rt >= r0).
+  ///
+  /// A bond past both cut-offs has no pair term, and no angle term that has
+  /// it as an arm; its length still enters the angle opposite it in each of
+  /// its two faces, through that angle's cosine. Where each of those faces
+  /// has another bond past r0, that angle's term is 0 too, and no term of
+  /// the bound sees the bond: the bound is the same for any length it takes
+  /// past `cut`, while the `held` bonds stay past r0 (a cell torn in two,
+  /// three bonds against one vertex or four between two pairs: all its
+  /// broken bonds are `free`).
+  struct DetachedBonds
+  {
+    unsigned int free = 0; ///< bonds the bound does not see while past cut
+    unsigned int held = 0; ///< bonds that must stay past r0 meanwhile
+  };
+  inline DetachedBonds
+  detached_bonds(const double rt[6], const double cut[6], const double r0)
+  {
+    // the faces as bond masks: (0,1,2) (0,1,3) (0,2,3) (1,2,3)
+    constexpr unsigned int face[4] = {0b001011u,
+                                      0b010101u,
+                                      0b100110u,
+                                      0b111000u};
+    unsigned int           no_G = 0, no_pair = 0;
+    for (unsigned int j = 0; j < 6; ++j)
+      {
+        no_G |= (rt[j] >= r0 ? 1u : 0u) << j;
+        no_pair |= (rt[j] >= r0 && rt[j] >= cut[j] ? 1u : 0u) << j;
+      }
+    DetachedBonds d;
+    for (unsigned int j = 0; j < 6; ++j)
+      if ((no_pair >> j) & 1u)
+        {
+          bool detached = true;
+          for (const unsigned int f : face)
+            if ((f >> j) & 1u)
+              detached &= (f & ~(1u << j) & no_G) != 0u;
+          if (detached)
+            d.free |= 1u << j;
+        }
+    d.held = d.free != 0u ? no_G & ~d.free : 0u;
+    return d;
+  }
 } // namespace clbc::model
 
 #endif

@@ -16,6 +16,8 @@
 
 #include <deal.II/base/point.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -265,9 +267,17 @@ namespace clbc::solvers
     double                    margin  = std::numeric_limits<double>::infinity();
     ExplicitState             kept; // keep_state()
     // The stability watch: each cell's omega^2 bound at its last check, the
-    // rt of its 6 edges then and the half-width of its window, and the
-    // cells seen and checked in a recheck.
+    // rt of its 6 edges then and the half-width of its window, its bonds
+    // detached then (model::detached_bonds: free in the low byte, held in the
+    // high), each edge's cut-offs (free past edge_cut, held past edge_r0;
+    // +inf where the potential has none), and the cells seen and checked in
+    // a recheck.
     std::vector<double>        cell_w2, cell_rt0, cell_delta;
+    std::vector<std::uint16_t> cell_detached;
+    std::vector<double>        edge_cut, edge_r0, group_r0;
+    // per edge: a cell of it has had detached bonds (sticky), so that
+    // set_edge_window reads cell_detached only there
+    std::vector<unsigned char> edge_detached;
     std::vector<unsigned char> cell_seen, edge_seen;
     std::vector<unsigned int>  seen, checked, window_edges;
     std::vector<double>        checked_rt_now; // 6 per checked cell
@@ -291,6 +301,32 @@ namespace clbc::solvers
     set_cell_window(unsigned int c, double omega2_allowed, double sensitivity);
     void
     set_edge_window(unsigned int e);
+    /// Cell c's detached bonds from its cell_rt0 (after its window is set).
+    void
+    set_cell_detached(unsigned int c);
+    /// Bond j (edge e) of cell c's window [lo, hi] of rt: its rt at the
+    /// check +- cell_delta, or [edge_cut, +inf) for a free bond, lo at least
+    /// edge_r0 for a held one.
+    void
+    bond_window(const unsigned int c,
+                const unsigned int j,
+                const unsigned int e,
+                double            &lo,
+                double            &hi) const
+    {
+      const unsigned int d = cell_detached[c];
+      if ((d >> j) & 1u)
+        {
+          lo = edge_cut[e];
+          hi = std::numeric_limits<double>::infinity();
+          return;
+        }
+      const double r0 = cell_rt0[6 * c + j];
+      lo              = r0 - cell_delta[c];
+      hi              = r0 + cell_delta[c];
+      if ((d >> (8 + j)) & 1u)
+        lo = std::max(lo, edge_r0[e]);
+    }
     /// The watch's work arrays, once (each edge's cells come from
     /// Lattice::edge_cell_edge_list()).
     void

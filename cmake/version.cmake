@@ -12,7 +12,17 @@ execute_process(COMMAND git describe --always --dirty
 if(NOT CLBC_GIT_REVISION)
   set(CLBC_GIT_REVISION "unknown")
 endif()
-configure_file("${SOURCE_DIR}/include/clbc/version.h.in" "${OUTPUT}" @ONLY)
+# Each application test builds its program first, so several of these run
+# at once under ctest -j: each writes its own temporary file (configure_file
+# and a shared name raced: "No such file or directory") and replaces the
+# header only where it differs.
+string(RANDOM LENGTH 8 tag)
+string(TIMESTAMP now "%s%f")
+set(tag "${tag}-${now}")
+configure_file("${SOURCE_DIR}/include/clbc/version.h.in" "${OUTPUT}.${tag}" @ONLY)
+execute_process(COMMAND ${CMAKE_COMMAND} -E copy_if_different
+  "${OUTPUT}.${tag}" "${OUTPUT}")
+file(REMOVE "${OUTPUT}.${tag}")
 
 set(CLBC_SOURCE_DIFF "")
 if(CLBC_GIT_REVISION MATCHES "-dirty$")
@@ -23,9 +33,9 @@ if(CLBC_GIT_REVISION MATCHES "-dirty$")
   string(SUBSTRING "${hash}" 0 12 CLBC_SOURCE_DIFF)
 endif()
 if(DIFF_OUTPUT)
-  file(WRITE "${DIFF_OUTPUT}.new"
+  file(WRITE "${DIFF_OUTPUT}.${tag}"
     "#define CLBC_SOURCE_DIFF \"${CLBC_SOURCE_DIFF}\"\n")
   execute_process(COMMAND ${CMAKE_COMMAND} -E copy_if_different
-    "${DIFF_OUTPUT}.new" "${DIFF_OUTPUT}")
-  file(REMOVE "${DIFF_OUTPUT}.new")
+    "${DIFF_OUTPUT}.${tag}" "${DIFF_OUTPUT}")
+  file(REMOVE "${DIFF_OUTPUT}.${tag}")
 endif()

@@ -564,18 +564,24 @@ namespace clbc::solvers
           [&](const auto &pots) {
             using Pot = typename std::decay_t<decltype(pots)>::value_type;
             if constexpr (Pot::has_radial_factor)
-              for (unsigned int g = 0; g < pots.size(); ++g)
-                {
-                  group_r0[g] = pots[g].cutoff();
-                  for (unsigned int e = A.group_edge_begin[g];
-                       e < A.group_edge_begin[g + 1];
-                       ++e)
-                    {
-                      edge_r0[e] = pots[g].cutoff();
-                      edge_cut[e] =
-                        std::max(pots[g].cutoff(A.edge_inv_l0[e]), edge_r0[e]);
-                    }
-                }
+              {
+                // a rank may hold no cell of the last groups (n_groups() is
+                // the local count, pots the run's)
+                const unsigned int n_groups =
+                  std::min<unsigned int>(pots.size(), A.n_groups());
+                for (unsigned int g = 0; g < n_groups; ++g)
+                  {
+                    group_r0[g] = pots[g].cutoff();
+                    for (unsigned int e = A.group_edge_begin[g];
+                         e < A.group_edge_begin[g + 1];
+                         ++e)
+                      {
+                        edge_r0[e]  = pots[g].cutoff();
+                        edge_cut[e] = std::max(pots[g].cutoff(A.edge_inv_l0[e]),
+                                               edge_r0[e]);
+                      }
+                  }
+              }
           },
           lat.potentials());
         cell_seen.assign(n_cells, 0);

@@ -1158,3 +1158,120 @@ TEST(StableTimeStep, DetachedBondsLeaveTheBoundUnchanged)
             }
       }
 }
+
+// The same claim on the bound itself, bond by bond: turning vertex q of bond
+// K = (p, q) about the axis through the two other vertices changes the
+// length of K alone. Over random states with bonds past the cut-offs (the
+// paper's law and two fracture-energy laws, whose bonds between r0 and their
+// pair cut-off make held bonds), the bound must not move when K is free (to
+// round-off of the other lengths times the factors' log-slope: 1e-9), and,
+// on the paper's law, it must move for bonds past both cut-offs that are not
+// free (the faces' condition is needed: about half of them move it).
+TEST(StableTimeStep, DetachedBondsUnderHingeTurns)
+{
+  const double      r0 = 1.0114;
+  const NonlinearSW paper({12., 6., r0, 0.8});
+  const auto        shapes = reference_shapes();
+  const auto        turn   = [](double *x, int q, int o0, int o1, double phi) {
+    double a[3], p[3], n = 0.;
+    for (int k = 0; k < 3; ++k)
+      a[k] = x[3 * o1 + k] - x[3 * o0 + k], n += a[k] * a[k];
+    for (int k = 0; k < 3; ++k)
+      a[k] /= std::sqrt(n), p[k] = x[3 * q + k] - x[3 * o0 + k];
+    const double ap    = a[0] * p[0] + a[1] * p[1] + a[2] * p[2];
+    const double ax[3] = {a[1] * p[2] - a[2] * p[1],
+                          a[2] * p[0] - a[0] * p[2],
+                          a[0] * p[1] - a[1] * p[0]};
+    for (int k = 0; k < 3; ++k)
+      x[3 * q + k] = x[3 * o0 + k] + p[k] * std::cos(phi) +
+                     ax[k] * std::sin(phi) + a[k] * ap * (1. - std::cos(phi));
+  };
+  for (const double G_F : {0., 100., 1000.})
+    {
+      const NonlinearSW pot =
+        G_F == 0. ?
+          paper :
+          NonlinearSW({12., 6., r0, 0.8},
+                      stretch_for_fracture_energy(paper, 50e9, 0.2, G_F));
+      for (const double nu : {0.05, 0.3})
+        {
+          const Cell c =
+            make_cell(pot, "irregular", shapes[0].second.data(), nu);
+          double cut[6];
+          for (int e = 0; e < 6; ++e)
+            cut[e] = std::max(pot.cutoff(c.inv_l0[e]), r0);
+          std::mt19937                           rng(11);
+          std::normal_distribution<double>       N(0., 1.);
+          std::uniform_real_distribution<double> U(0., 1.);
+          unsigned int n_free = 0, n_held = 0, n_not_free = 0, n_moved = 0;
+          for (int it = 0; it < 4000; ++it)
+            {
+              double x[12], rt[6];
+              for (int v = 0; v < 4; ++v)
+                {
+                  const double size =
+                    U(rng) < 0.5 ? 1e-3 * (0.002 + 0.05 * U(rng)) :
+                                   1e-3 * (cut[0] - 1.) * (0.3 + 1.5 * U(rng));
+                  for (int k = 0; k < 3; ++k)
+                    x[3 * v + k] = c.X[3 * v + k] + size * N(rng);
+                }
+              stretches(c, x, rt);
+              const DetachedBonds d  = detached_bonds(rt, cut, r0);
+              const double        b0 = bound(pot, c, x);
+              n_held += d.held != 0;
+              for (int K = 0; K < 6; ++K)
+                {
+                  if (!(rt[K] >= r0 && rt[K] >= cut[K]))
+                    continue;
+                  const int p = internal::tet_edge_vertices[K][0],
+                            q = internal::tet_edge_vertices[K][1];
+                  int o[2], n_o = 0;
+                  for (int v = 0; v < 4; ++v)
+                    if (v != p && v != q)
+                      o[n_o++] = v;
+                  const bool free  = (d.free >> K) & 1u;
+                  bool       moved = false;
+                  for (const double phi : {0.05, 0.2, -0.1, 0.5})
+                    {
+                      double y[12], rt_y[6];
+                      std::copy(x, x + 12, y);
+                      turn(y, q, o[0], o[1], phi);
+                      stretches(c, y, rt_y);
+                      if (!(rt_y[K] >= cut[K]))
+                        continue;
+                      for (int e = 0; e < 6; ++e)
+                        if (e != K)
+                          ASSERT_NEAR(rt_y[e], rt[e], 1e-12);
+                      const double b = bound(pot, c, y);
+                      if (free)
+                        {
+                          ++n_free;
+                          EXPECT_NEAR(b, b0, 1e-9 * b0)
+                            << "G_F " << G_F << ", nu " << nu << ", bond " << K
+                            << ", free " << d.free << ", held " << d.held;
+                        }
+                      else
+                        moved |= std::abs(b - b0) > 1e-6 * b0;
+                    }
+                  if (!free)
+                    ++n_not_free, n_moved += moved;
+                }
+            }
+          std::printf("  G_F %g, nu %.2f: %u turns of free bonds, %u states "
+                      "with held bonds, %u of %u bonds past both cut-offs "
+                      "and not free moved the bound\n",
+                      G_F,
+                      nu,
+                      n_free,
+                      n_held,
+                      n_moved,
+                      n_not_free);
+          EXPECT_GT(n_free, 100u);
+          EXPECT_GT(n_held, 100u);
+          // (the stretched laws' cut-offs, 4-23 cell sizes, leave no bond
+          // past them whose faces are intact in these states)
+          if (G_F == 0.)
+            EXPECT_GT(n_moved, 1000u);
+        }
+    }
+}

@@ -305,8 +305,8 @@ namespace clbc::solvers
     void
     set_cell_detached(unsigned int c);
     /// Bond j (edge e) of cell c's window [lo, hi] of rt: its rt at the
-    /// check +- cell_delta, or [edge_cut, +inf) for a free bond, lo at least
-    /// edge_r0 for a held one.
+    /// check +- cell_delta, or [edge_cut, any finite length] for a free bond,
+    /// lo at least edge_r0 for a held one.
     void
     bond_window(const unsigned int c,
                 const unsigned int j,
@@ -317,8 +317,10 @@ namespace clbc::solvers
       const unsigned int d = cell_detached[c];
       if ((d >> j) & 1u)
         {
+          // the largest finite length: an infinite one trips (its bound is
+          // +inf)
           lo = edge_cut[e];
-          hi = std::numeric_limits<double>::infinity();
+          hi = std::numeric_limits<double>::max();
           return;
         }
       const double r0 = cell_rt0[6 * c + j];

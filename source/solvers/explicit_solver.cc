@@ -440,11 +440,16 @@ namespace clbc::solvers
   {
     // ln(allowed / w2) / S: how far an edge may move while the bound of its
     // cells (at most w2 now) stays below the allowed one; 0 where it is not
-    // below
+    // below. ln(allowed / w2) at most model::window_log_headroom_cap: S does
+    // not hold in strong tension (and w2 = 0 would give no window at all)
     double
     window_halfwidth(const double allowed, const double w2, const double S)
     {
-      return w2 < allowed ? std::log(allowed / w2) / S : 0.;
+      return w2 < allowed ?
+               std::min(std::log(allowed / w2),
+                        model::window_log_headroom_cap) /
+                 S :
+               0.;
     }
   } // namespace
 

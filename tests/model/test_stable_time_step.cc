@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <random>
 #include <string>
@@ -1274,4 +1275,109 @@ TEST(StableTimeStep, DetachedBondsUnderHingeTurns)
             EXPECT_GT(n_moved, 1000u);
         }
     }
+}
+
+// The watch's windows in tension (window_log_headroom_cap, theory §8): a
+// cell stretched toward the cut-off and then shortened within its window
+// must stay below the allowed bound. The step is the one the cell at rest
+// allows at 'Safety factor' 0.9; the window +- min(ln(h), cap) / S. Uniform
+// stretches from 1.0005 to 1.0113 of the reference (and with noise), each
+// shortened uniformly to the lower ends of its windows and moved at random
+// inside them, three shapes, nu = 0.05, 0.2, 0.3. With the cap no state
+// passes the limit (nor with 8 times the cap: the margin); without it (the
+// windows before 2026-12-21) the shortened cells reach far past it.
+TEST(StableTimeStep, WindowInTensionHoldsTheBound)
+{
+  const NonlinearSW pot({12., 6., 1.0114, 0.8});
+  const double      S      = compression_sensitivity(pot);
+  const auto        shapes = reference_shapes();
+  struct Result
+  {
+    unsigned int n_moves = 0, n_above = 0;
+    double       worst = 0.; // largest bound / allowed seen
+  };
+  const auto run = [&](const double cap) {
+    Result r;
+    for (const double nu : {0.05, 0.2, 0.3})
+      for (const auto &shape : shapes)
+        {
+          const Cell   c = make_cell(pot, shape.first, shape.second.data(), nu);
+          const double allowed = bound(pot, c, c.X) / (0.9 * 0.9);
+          std::mt19937 rng(3);
+          std::uniform_real_distribution<double> n1(-1., 1.);
+          for (const double s : {1.0005,
+                                 1.002,
+                                 1.005,
+                                 1.008,
+                                 1.009,
+                                 1.0095,
+                                 1.010,
+                                 1.0105,
+                                 1.011,
+                                 1.0113})
+            for (int variant = 0; variant < 4; ++variant)
+              {
+                double x0[12];
+                for (int k = 0; k < 12; ++k)
+                  x0[k] = c.X[k] * s + (variant == 0 ? 0. : 2e-7 * n1(rng));
+                const double b0 = bound(pot, c, x0);
+                if (!(b0 < allowed))
+                  continue;
+                // as the solver: ln(allowed / 0) = inf for an underflow
+                const double delta = std::min(std::log(allowed / b0), cap) / S;
+                double       rt0[6];
+                stretches(c, x0, rt0);
+                const auto check = [&](const double *x) {
+                  double rt[6];
+                  stretches(c, x, rt);
+                  for (int e = 0; e < 6; ++e)
+                    if (!(std::abs(rt[e] - rt0[e]) <= delta))
+                      return;
+                  const double b = bound(pot, c, x) / allowed;
+                  ++r.n_moves;
+                  r.n_above += !(b <= 1.);
+                  r.worst = std::max(r.worst, b);
+                };
+                // shortened uniformly to the lower ends (into compression
+                // where the window reaches past the reference)
+                double x[12], lambda = 0.;
+                for (int e = 0; e < 6; ++e)
+                  lambda =
+                    std::max(lambda, (rt0[e] - delta) / rt0[e] * (1. + 1e-12));
+                for (int k = 0; k < 12; ++k)
+                  x[k] = x0[k] * lambda;
+                check(x);
+                for (int trial = 0; trial < 40; ++trial)
+                  {
+                    const double f =
+                      std::uniform_real_distribution<double>(0.2, 1.)(rng);
+                    for (int k = 0; k < 12; ++k)
+                      x[k] = x0[k] * (1. - f * (1. - lambda)) +
+                             0.3 * f * std::min(delta, 0.02) * 1e-3 * n1(rng);
+                    check(x);
+                  }
+              }
+        }
+    return r;
+  };
+  const Result capped = run(window_log_headroom_cap);
+  const Result margin = run(8. * window_log_headroom_cap);
+  const Result old    = run(std::numeric_limits<double>::infinity());
+  std::printf("  moves inside the windows, above the limit, largest bound / "
+              "limit: cap %g: %u, %u, %.3g; 8 x cap: %u, %u, %.3g; no cap: "
+              "%u, %u, %.3g\n",
+              window_log_headroom_cap,
+              capped.n_moves,
+              capped.n_above,
+              capped.worst,
+              margin.n_moves,
+              margin.n_above,
+              margin.worst,
+              old.n_moves,
+              old.n_above,
+              old.worst);
+  EXPECT_GT(capped.n_moves, 1000u);
+  EXPECT_EQ(capped.n_above, 0u);
+  EXPECT_EQ(margin.n_above, 0u);
+  EXPECT_GT(old.worst, 1e3);
 }

@@ -522,6 +522,17 @@ namespace clbc::model
     return S;
   }
 
+  /// The largest ln(h) a watch window takes: the half-width is min(ln(h),
+  /// this) / S. S is the factors' log-slope at rest and in compression;
+  /// toward the cut-off it rises as 1 / (r0 - rt)^2 while the bound falls by
+  /// hundreds of orders of magnitude, so ln(h) / S grew far beyond what the
+  /// steeper slope allows on the way back (a cell stretched to 1.010 and
+  /// shortened by its window: 7e13 times the limit; a bound that underflows
+  /// to 0: an infinite window). Capped, a window is at most 50 / S (1.1e-3
+  /// for the paper's law) wide, and a cell that soft stays far below the
+  /// limit within it (theory §8; tested: windows up to ln(h) = 400 held).
+  inline constexpr double window_log_headroom_cap = 50.;
+
   /// dt_crit = 2 / omega with omega^2 = stiffness_bound / cell_mass, for the
   /// bound of one cell and the mass it lumps to each of its particles
   /// (rho V / 4: the cell's own share, not the assembled nodal mass, which the

@@ -7,9 +7,11 @@
 // l0 (ExplicitSolver::arm_watch), at the cost of one load, two subtractions
 // and two minima per bond, the margin folded into the step's one collective.
 // A cell's window is set at its last check: its six rt then +- ln(h) / S,
-// where h = (2 / dt)^2 / omega_c^2 is the headroom its bound left and S the
-// potential's sensitivity (model::compression_sensitivity: how fast ln of
-// the bound changes with a bond's rt); a bond's window is the intersection
+// where h = (2 / dt)^2 / omega_c^2 is the headroom its bound left (ln(h) at
+// most model::window_log_headroom_cap) and S the potential's sensitivity
+// (model::compression_sensitivity: how fast ln of the bound changes with a
+// bond's rt); a bond the bound cannot see (model::detached_bonds) has the
+// window [cut-off, any finite length]; a bond's window is the intersection
 // of its cells'. While its bonds stay inside, no cell's bound can have grown
 // by more than h since its check (theory.md §8).
 // When a bond leaves its window, the cells that left theirs get the full

@@ -66,15 +66,36 @@ namespace clbc::mesh
   std::vector<std::array<unsigned int, 4>>
   face_neighbours(const std::vector<std::array<unsigned int, 4>> &cells)
   {
-    const unsigned int   none = numbers::invalid_unsigned_int;
-    std::vector<FaceKey> faces;
-    faces.reserve(4 * cells.size());
+    const unsigned int none = numbers::invalid_unsigned_int;
+    // the faces in the order of one sort by (vertices, cell), in about
+    // linear time: counted into buckets by their lowest vertex, then each
+    // bucket (some 20 faces) sorted (one sort of all faces was most of the
+    // mesh's own share of the set-up)
+    unsigned int n_vertices = 0;
+    for (const auto &cell : cells)
+      for (const unsigned int v : cell)
+        n_vertices = std::max(n_vertices, v + 1);
+    std::vector<std::size_t> begin(n_vertices + 1, 0);
+    for (const auto &cell : cells)
+      for (unsigned int f = 0; f < 4; ++f)
+        ++begin[sorted(face_vertices(cell, f))[0] + 1];
+    for (unsigned int v = 0; v < n_vertices; ++v)
+      begin[v + 1] += begin[v];
+    std::vector<FaceKey>     faces(4 * cells.size());
+    std::vector<std::size_t> next(begin.begin(), begin.end() - 1);
     for (unsigned int c = 0; c < cells.size(); ++c)
       for (unsigned int f = 0; f < 4; ++f)
-        faces.push_back({sorted(face_vertices(cells[c], f)), c, f});
-    std::sort(faces.begin(), faces.end(), [](const auto &a, const auto &b) {
-      return a.v < b.v || (a.v == b.v && a.cell < b.cell);
-    });
+        {
+          const auto key        = sorted(face_vertices(cells[c], f));
+          faces[next[key[0]]++] = {key, c, f};
+        }
+    std::vector<std::size_t>().swap(next);
+    for (unsigned int v = 0; v < n_vertices; ++v)
+      std::sort(faces.begin() + begin[v],
+                faces.begin() + begin[v + 1],
+                [](const auto &a, const auto &b) {
+                  return a.v < b.v || (a.v == b.v && a.cell < b.cell);
+                });
     std::vector<std::array<unsigned int, 4>> neighbour(
       cells.size(), std::array<unsigned int, 4>{{none, none, none, none}});
     for (std::size_t i = 0; i < faces.size();)

@@ -496,22 +496,16 @@ namespace clbc::solvers
     double lo = -std::numeric_limits<double>::infinity(), hi = -lo;
     const auto &begin = lat.edge_cell_begin_offsets();
     const auto &slots = lat.edge_cell_edge_list();
-    if (edge_detached[e] == 0)
-      for (unsigned int k = begin[e]; k < begin[e + 1]; ++k)
-        {
-          const unsigned int c  = slots[k] / 6;
-          const double       r0 = cell_rt0[slots[k]];
-          lo                    = std::max(lo, r0 - cell_delta[c]);
-          hi                    = std::min(hi, r0 + cell_delta[c]);
-        }
-    else
-      for (unsigned int k = begin[e]; k < begin[e + 1]; ++k)
-        {
-          double l, h;
-          bond_window(slots[k] / 6, slots[k] % 6, e, l, h);
-          lo = std::max(lo, l);
-          hi = std::min(hi, h);
-        }
+    // cell_detached is read only at edges that have had detached bonds
+    const bool detached = edge_detached[e] != 0;
+    for (unsigned int k = begin[e]; k < begin[e + 1]; ++k)
+      {
+        const unsigned int c = slots[k] / 6;
+        double             l, h;
+        bond_window(c, slots[k] % 6, e, detached ? cell_detached[c] : 0u, l, h);
+        lo = std::max(lo, l);
+        hi = std::min(hi, h);
+      }
     lat.set_watch_window(e, lo, hi);
   }
 
@@ -562,7 +556,6 @@ namespace clbc::solvers
         // the cut-offs of each edge's group (edges are group-major)
         constexpr double inf = std::numeric_limits<double>::infinity();
         edge_cut.assign(A.n_edges(), inf);
-        edge_r0.assign(A.n_edges(), inf);
         group_r0.assign(A.n_groups(), inf);
         edge_detached.assign(A.n_edges(), 0);
         std::visit(
@@ -580,11 +573,8 @@ namespace clbc::solvers
                     for (unsigned int e = A.group_edge_begin[g];
                          e < A.group_edge_begin[g + 1];
                          ++e)
-                      {
-                        edge_r0[e]  = pots[g].cutoff();
-                        edge_cut[e] = std::max(pots[g].cutoff(A.edge_inv_l0[e]),
-                                               edge_r0[e]);
-                      }
+                      edge_cut[e] =
+                        std::max(pots[g].cutoff(A.edge_inv_l0[e]), group_r0[g]);
                   }
               }
           },
@@ -673,7 +663,8 @@ namespace clbc::solvers
             for (unsigned int j = 0; j < 6; ++j)
               {
                 double lo, hi;
-                bond_window(c, j, A.cell_edges[6 * c + j], lo, hi);
+                bond_window(
+                  c, j, A.cell_edges[6 * c + j], cell_detached[c], lo, hi);
                 out |= !(rt_c[j] >= lo && rt_c[j] <= hi);
               }
           if (out)

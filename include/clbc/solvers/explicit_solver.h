@@ -269,12 +269,12 @@ namespace clbc::solvers
     // The stability watch: each cell's omega^2 bound at its last check, the
     // rt of its 6 edges then and the half-width of its window, its bonds
     // detached then (model::detached_bonds: free in the low byte, held in the
-    // high), each edge's cut-offs (free past edge_cut, held past edge_r0;
-    // +inf where the potential has none), and the cells seen and checked in
-    // a recheck.
+    // high), the cut-offs (a free bond stays past its edge's edge_cut, a held
+    // one past its group's group_r0; +inf where the potential has none), and
+    // the cells seen and checked in a recheck.
     std::vector<double>        cell_w2, cell_rt0, cell_delta;
     std::vector<std::uint16_t> cell_detached;
-    std::vector<double>        edge_cut, edge_r0, group_r0;
+    std::vector<double>        edge_cut, group_r0;
     // per edge: a cell of it has had detached bonds (sticky), so that
     // set_edge_window reads cell_detached only there
     std::vector<unsigned char> edge_detached;
@@ -304,17 +304,18 @@ namespace clbc::solvers
     /// Cell c's detached bonds from its cell_rt0 (after its window is set).
     void
     set_cell_detached(unsigned int c);
-    /// Bond j (edge e) of cell c's window [lo, hi] of rt: its rt at the
-    /// check +- cell_delta, or [edge_cut, any finite length] for a free bond,
-    /// lo at least edge_r0 for a held one.
+    /// Bond j (edge e) of cell c's window [lo, hi] of rt, with d the cell's
+    /// cell_detached (0 where none of its edge's cells has any): its rt at
+    /// the check +- cell_delta, or [edge_cut, any finite length] for a free
+    /// bond, lo at least group_r0 for a held one.
     void
     bond_window(const unsigned int c,
                 const unsigned int j,
                 const unsigned int e,
+                const unsigned int d,
                 double            &lo,
                 double            &hi) const
     {
-      const unsigned int d = cell_detached[c];
       if ((d >> j) & 1u)
         {
           // the largest finite length: an infinite one trips (its bound is
@@ -327,7 +328,7 @@ namespace clbc::solvers
       lo              = r0 - cell_delta[c];
       hi              = r0 + cell_delta[c];
       if ((d >> (8 + j)) & 1u)
-        lo = std::max(lo, edge_r0[e]);
+        lo = std::max(lo, group_r0[lat.arrays().cell_group[c]]);
     }
     /// The watch's work arrays, once (each edge's cells come from
     /// Lattice::edge_cell_edge_list()).

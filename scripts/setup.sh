@@ -41,7 +41,12 @@ echo "== configuring and building in $build (Release)"
 mkdir -p "$build"
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release > "$build/cmake.log" 2>&1 ||
   { tail -30 "$build/cmake.log"; echo "error: cmake failed (log: $build/cmake.log)" >&2; exit 1; }
-cmake --build "$build" -j "$(nproc)"
+# the main job needs the program only: the tests and benchmarks are about
+# as long to compile again (doc/performance.md (o))
+case "$mode" in
+  run|--run) cmake --build "$build" -j "$(nproc)" --target clbc ;;
+  *) cmake --build "$build" -j "$(nproc)" ;;
+esac
 
 case "$mode" in
   --build) ;;

@@ -606,7 +606,9 @@ namespace clbc::lattice
     // cells in the order a test of every edge would
     last_watch_out.swap(scratch.watch_out);
     scratch.watch_out.clear();
-    std::sort(last_watch_out.begin(), last_watch_out.end());
+    std::sort(last_watch_out.begin(),
+              last_watch_out.end(),
+              [](const auto &a, const auto &b) { return a.edge < b.edge; });
     return m;
   }
 

@@ -460,51 +460,47 @@ namespace clbc::solvers
   {
     lat.arrays().cell_stretches(c, x.data(), &cell_rt0[6 * c]);
     cell_delta[c] = window_halfwidth(omega2_allowed, cell_w2[c], S);
-    set_cell_detached(c);
+    set_bond_windows(c);
   }
 
   void
-  ExplicitSolver::set_cell_detached(const unsigned int c)
+  ExplicitSolver::set_bond_windows(const unsigned int c)
   {
+    const auto      &A   = lat.arrays();
+    const double    *rt  = &cell_rt0[6 * c];
+    const int *const e   = &A.cell_edges[6 * c];
+    const double     r0  = group_r0[A.cell_group[c]];
+    std::uint16_t    det = 0;
     // most cells checked have no bond past r0: no cut-offs read
-    const auto   &A    = lat.arrays();
-    const double *rt   = &cell_rt0[6 * c];
-    const double  r0   = group_r0[A.cell_group[c]];
-    bool          past = false;
+    bool past = false;
     for (int j = 0; j < 6; ++j)
       past |= rt[j] >= r0;
-    if (!past)
+    if (past)
       {
-        cell_detached[c] = 0;
-        return;
+        double cut[6];
+        for (int j = 0; j < 6; ++j)
+          cut[j] = edge_cut[e[j]];
+        const model::DetachedBonds d = model::detached_bonds(rt, cut, r0);
+        det = static_cast<std::uint16_t>(d.free | (d.held << 8));
       }
-    const int *const e = &A.cell_edges[6 * c];
-    double           cut[6];
-    for (int j = 0; j < 6; ++j)
-      cut[j] = edge_cut[e[j]];
-    const model::DetachedBonds d = model::detached_bonds(rt, cut, r0);
-    cell_detached[c] = static_cast<std::uint16_t>(d.free | (d.held << 8));
-    if (cell_detached[c] != 0)
-      for (int j = 0; j < 6; ++j)
-        edge_detached[e[j]] = 1;
+    cell_detached[c] = det;
+    for (unsigned int j = 0; j < 6; ++j)
+      {
+        BondWindow &w = slot_window[cell_slot[6 * c + j]];
+        bond_window(c, j, e[j], det, w.lo, w.hi);
+      }
   }
 
   void
   ExplicitSolver::set_edge_window(const unsigned int e)
   {
     // the intersection of its (local) cells' windows
-    double lo = -std::numeric_limits<double>::infinity(), hi = -lo;
+    double      lo = -std::numeric_limits<double>::infinity(), hi = -lo;
     const auto &begin = lat.edge_cell_begin_offsets();
-    const auto &slots = lat.edge_cell_edge_list();
-    // cell_detached is read only at edges that have had detached bonds
-    const bool detached = edge_detached[e] != 0;
     for (unsigned int k = begin[e]; k < begin[e + 1]; ++k)
       {
-        const unsigned int c = slots[k] / 6;
-        double             l, h;
-        bond_window(c, slots[k] % 6, e, detached ? cell_detached[c] : 0u, l, h);
-        lo = std::max(lo, l);
-        hi = std::min(hi, h);
+        lo = std::max(lo, slot_window[k].lo);
+        hi = std::min(hi, slot_window[k].hi);
       }
     lat.set_watch_window(e, lo, hi);
   }
@@ -532,7 +528,7 @@ namespace clbc::solvers
         for (unsigned int c = 0; c < n_cells; ++c)
           {
             cell_delta[c] = window_halfwidth(omega2_allowed, cell_w2[c], S);
-            set_cell_detached(c);
+            set_bond_windows(c);
           }
       }
     else
@@ -557,7 +553,11 @@ namespace clbc::solvers
         constexpr double inf = std::numeric_limits<double>::infinity();
         edge_cut.assign(A.n_edges(), inf);
         group_r0.assign(A.n_groups(), inf);
-        edge_detached.assign(A.n_edges(), 0);
+        const std::vector<unsigned int> &list = lat.edge_cell_edge_list();
+        slot_window.resize(list.size());
+        cell_slot.resize(6 * n_cells);
+        for (unsigned int k = 0; k < list.size(); ++k)
+          cell_slot[list[k]] = k;
         std::visit(
           [&](const auto &pots) {
             using Pot = typename std::decay_t<decltype(pots)>::value_type;
@@ -582,7 +582,6 @@ namespace clbc::solvers
         cell_seen.assign(n_cells, 0);
         edge_seen.assign(A.n_edges(), 0);
         checked.reserve(n_cells);
-        seen.reserve(n_cells);
       }
   }
 
@@ -613,7 +612,7 @@ namespace clbc::solvers
     cell_rt0   = w.rt0;
     cell_delta = w.delta;
     for (unsigned int c = 0; c < n_cells; ++c)
-      set_cell_detached(c);
+      set_bond_windows(c);
     lat.arm_watch();
     for (unsigned int e = 0; e < A.n_edges(); ++e)
       set_edge_window(e);
@@ -640,38 +639,21 @@ namespace clbc::solvers
     // new bound and a window about its current lengths. A cell decides by
     // its own window, so the cells checked do not depend on the partition.
     checked.clear();
-    seen.clear();
-    checked_rt_now.clear();
-    for (const unsigned int e : lat.watch_out_edges())
-      for (unsigned int k = lat.edge_cell_begin_offsets()[e];
-           k < lat.edge_cell_begin_offsets()[e + 1];
-           ++k)
+    const std::vector<unsigned int> &begin = lat.edge_cell_begin_offsets();
+    const std::vector<unsigned int> &list  = lat.edge_cell_edge_list();
+    for (const auto &out : lat.watch_out_edges())
+      for (unsigned int k = begin[out.edge]; k < begin[out.edge + 1]; ++k)
         {
-          const unsigned int c = lat.edge_cell_edge_list()[k] / 6;
-          if (cell_seen[c] != 0)
+          // the cell's own window for this bond: the edge's is their
+          // intersection, so a cell none of whose bonds is listed is inside
+          const unsigned int c = list[k] / 6;
+          if (cell_seen[c] != 0 ||
+              (out.rt >= slot_window[k].lo && out.rt <= slot_window[k].hi))
             continue;
           cell_seen[c] = 1;
-          seen.push_back(c);
-          double rt_c[6];
-          A.cell_stretches(c, x.data(), rt_c);
-          bool out = false;
-          if (cell_detached[c] == 0)
-            for (int j = 0; j < 6; ++j)
-              out |=
-                !(std::abs(rt_c[j] - cell_rt0[6 * c + j]) <= cell_delta[c]);
-          else
-            for (unsigned int j = 0; j < 6; ++j)
-              {
-                double lo, hi;
-                bond_window(
-                  c, j, A.cell_edges[6 * c + j], cell_detached[c], lo, hi);
-                out |= !(rt_c[j] >= lo && rt_c[j] <= hi);
-              }
-          if (out)
-            {
-              checked.push_back(c);
-              checked_rt_now.insert(checked_rt_now.end(), rt_c, rt_c + 6);
-            }
+          checked.push_back(c);
+          // its new window's centre (the old one lives on in slot_window)
+          A.cell_stretches(c, x.data(), &cell_rt0[6 * c]);
         }
     cells_rechecked += checked.size();
     cell_omega2(checked.data(), checked.size());
@@ -683,11 +665,8 @@ namespace clbc::solvers
         const unsigned int c = checked[i];
         if (!(cell_w2[c] <= w2))
           w2 = cell_w2[c], worst = c;
-        std::copy(&checked_rt_now[6 * i],
-                  &checked_rt_now[6 * i] + 6,
-                  &cell_rt0[6 * c]);
         cell_delta[c] = window_halfwidth(omega2_allowed, cell_w2[c], S);
-        set_cell_detached(c);
+        set_bond_windows(c);
         for (int j = 0; j < 6; ++j)
           {
             const unsigned int e = A.cell_edges[6 * c + j];
@@ -700,7 +679,7 @@ namespace clbc::solvers
         set_edge_window(e);
         edge_seen[e] = 0;
       }
-    for (const unsigned int c : seen)
+    for (const unsigned int c : checked)
       cell_seen[c] = 0;
   }
 

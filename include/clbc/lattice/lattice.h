@@ -291,9 +291,10 @@ namespace clbc::lattice
     double
     take_watch_margin();
     /// The edges that were out of their windows (or NaN) in the evaluations
-    /// the last take_watch_margin() covered, in increasing order: where a
-    /// trip's recheck starts (no second test of every edge).
-    const std::vector<unsigned int> &
+    /// the last take_watch_margin() covered, with their rt, in increasing
+    /// order of edge: where a trip's recheck starts (no second test of every
+    /// edge).
+    const std::vector<model::EdgeScratch::WatchOut> &
     watch_out_edges() const
     {
       return last_watch_out;
@@ -338,7 +339,8 @@ namespace clbc::lattice
     std::vector<double> min_scale;           // per group, all ranks
     std::vector<FractureLawFit> law_fit;     // per group, all ranks
     std::vector<unsigned int>   owned_nodes, ghost_nodes;
-    std::vector<unsigned int>   last_watch_out; // watch_out_edges()
+    std::vector<model::EdgeScratch::WatchOut>
+                                last_watch_out; // watch_out_edges()
     std::vector<double>         x, f; // scratch of gradient()
     // scatter of gradient(): DoFs owned elsewhere
     std::vector<global_dof_index> ghost_dofs;

@@ -287,10 +287,17 @@ namespace clbc::model
     /// NaN.
     double watch_margin = std::numeric_limits<double>::infinity();
     /// The edges among those that left their windows (rt outside [lo, hi]
-    /// or NaN), in the order evaluated: a trip's recheck starts from them
-    /// instead of testing every edge again. Appended to by the blocks whose
-    /// margin is negative only, so it costs nothing while no bond trips.
-    std::vector<unsigned int> watch_out;
+    /// or NaN) with their rt, in the order evaluated: a trip's recheck
+    /// starts from them instead of testing every edge again (and finds the
+    /// cells that left their own windows from the rt alone). Appended to by
+    /// the blocks whose margin is negative only, so it costs nothing while no
+    /// bond trips.
+    struct WatchOut
+    {
+      unsigned int edge;
+      double       rt;
+    };
+    std::vector<WatchOut> watch_out;
     /// The edges evaluated whose squared length is above
     /// TetLattice::edge_flag_L2, in the order evaluated (blocks without one
     /// cost a compare per edge), while list_flagged (off by default: the
@@ -604,7 +611,7 @@ namespace clbc::model
                 const double lo = B.rt[k] - watch_lo[k];
                 const double hi = watch_hi[k] - B.rt[k];
                 if (!((lo < hi ? lo : hi) >= 0.))
-                  scratch.watch_out.push_back(e0 + k);
+                  scratch.watch_out.push_back({e0 + k, B.rt[k]});
               }
           // once NaN, the margin stays NaN until reset
           const double before  = scratch.watch_margin;

@@ -275,12 +275,19 @@ namespace clbc::solvers
     std::vector<double>        cell_w2, cell_rt0, cell_delta;
     std::vector<std::uint16_t> cell_detached;
     std::vector<double>        edge_cut, group_r0;
-    // per edge: a cell of it has had detached bonds (sticky), so that
-    // set_edge_window reads cell_detached only there
-    std::vector<unsigned char> edge_detached;
+    // Each cell's bond windows (bond_window) where its edges' lists of
+    // cells have them (Lattice::edge_cell_edge_list(): slot k is bond
+    // list[k] % 6 of cell list[k] / 6), and each cell's 6 slots: an edge's
+    // window is a pass over contiguous slots, and a trip finds the cells
+    // that left theirs from the tripped edges' rt alone.
+    struct BondWindow
+    {
+      double lo, hi;
+    };
+    std::vector<BondWindow>    slot_window;
+    std::vector<unsigned int>  cell_slot; // 6 per cell
     std::vector<unsigned char> cell_seen, edge_seen;
-    std::vector<unsigned int>  seen, checked, window_edges;
-    std::vector<double>        checked_rt_now; // 6 per checked cell
+    std::vector<unsigned int>  checked, window_edges;
     unsigned long long         cells_rechecked = 0;
     /// The bounds of cells[0 .. n - 1] (nullptr: cells 0 .. n - 1) at the
     /// current positions over their particle mass into cell_w2 (1/s^2; +inf
@@ -301,13 +308,13 @@ namespace clbc::solvers
     set_cell_window(unsigned int c, double omega2_allowed, double sensitivity);
     void
     set_edge_window(unsigned int e);
-    /// Cell c's detached bonds from its cell_rt0 (after its window is set).
+    /// Cell c's detached bonds from its cell_rt0 and its 6 bond windows
+    /// into slot_window (after its cell_rt0 and cell_delta are set).
     void
-    set_cell_detached(unsigned int c);
+    set_bond_windows(unsigned int c);
     /// Bond j (edge e) of cell c's window [lo, hi] of rt, with d the cell's
-    /// cell_detached (0 where none of its edge's cells has any): its rt at
-    /// the check +- cell_delta, or [edge_cut, any finite length] for a free
-    /// bond, lo at least group_r0 for a held one.
+    /// cell_detached: its rt at the check +- cell_delta, or [edge_cut, any
+    /// finite length] for a free bond, lo at least group_r0 for a held one.
     void
     bond_window(const unsigned int c,
                 const unsigned int j,

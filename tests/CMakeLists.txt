@@ -88,6 +88,9 @@ clbc_add_mpi_gtest(io.node_field_output clbc_node_field_output_tests 60
   io/test_node_field_output.cc)
 # the CSV series appended to the file they wrote, written whole at a restart
 clbc_add_mpi_gtest(io.csv_series clbc_csv_tests 60 io/test_csv_series.cc)
+# the crack scans' gathers of plain arrays (no serialisation)
+clbc_add_mpi_gtest(utilities.gather_arrays clbc_gather_tests 60
+  utilities/test_gather_arrays.cc)
 
 function(clbc_add_python_test name script)
   add_test(NAME ${name}

@@ -1,6 +1,7 @@
 #include <clbc/fracture/crack_front.h>
 #include <clbc/fracture/crack_tracker.h>
 #include <clbc/utilities/agreed_error.h>
+#include <clbc/utilities/gather_arrays.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/symmetric_tensor.h>
@@ -107,8 +108,10 @@ namespace clbc::fracture
       double volume = 0.;
       for (const auto &f : facets)
         volume += lat.cell_volume()[f.cell];
-      const double V = Utilities::MPI::sum(volume, comm);
-      const double n = Utilities::MPI::sum(double(facets.size()), comm);
+      // their volume and count in one collective
+      double Vn[2] = {volume, double(facets.size())};
+      MPI_Allreduce(MPI_IN_PLACE, Vn, 2, MPI_DOUBLE, MPI_SUM, comm);
+      const double V = Vn[0], n = Vn[1];
       if (n > 0.)
         {
           s.cell_size = std::cbrt(6. * std::sqrt(2.) * V / n);
@@ -263,19 +266,13 @@ namespace clbc::fracture
           }
       }
     const MPI_Comm comm   = lat.layout().communicator();
-    const auto     all_g  = Utilities::MPI::gather(comm, geometry, 0);
-    const auto     all_k  = Utilities::MPI::gather(comm, keys, 0);
-    unsigned int   count  = 0;
-    double         sum[4] = {0., 0., 0., 0.};
+    const std::vector<double> G = utilities::gather_arrays(comm, geometry, 0);
+    const std::vector<std::uint64_t> K =
+      utilities::gather_arrays(comm, keys, 0);
+    unsigned int count  = 0;
+    double       sum[4] = {0., 0., 0., 0.};
     if (Utilities::MPI::this_mpi_process(comm) == 0)
       {
-        std::vector<double>        G;
-        std::vector<std::uint64_t> K;
-        for (unsigned int r = 0; r < all_g.size(); ++r)
-          {
-            G.insert(G.end(), all_g[r].begin(), all_g[r].end());
-            K.insert(K.end(), all_k[r].begin(), all_k[r].end());
-          }
         const unsigned int n = G.size() / width_g;
         // facets sharing a cut bond are joined
         std::vector<std::pair<std::uint64_t, unsigned int>> by_key;
@@ -312,10 +309,13 @@ namespace clbc::fracture
                                     box[i][3] - box[i][2]) >= min_width)
             ++count;
       }
-    count = Utilities::MPI::broadcast(comm, count, 0);
+    // the count with the centroid's sums, in one collective
+    double shared[5] = {double(count), sum[0], sum[1], sum[2], sum[3]};
+    MPI_Bcast(shared, centroid != nullptr ? 5 : 1, MPI_DOUBLE, 0, comm);
+    count = static_cast<unsigned int>(shared[0]);
+    std::copy(shared + 1, shared + 5, sum);
     if (centroid != nullptr)
       {
-        MPI_Bcast(sum, 4, MPI_DOUBLE, 0, comm);
         *centroid =
           sum[3] > 0. ?
             Point<3>(sum[0] / sum[3], sum[1] / sum[3], sum[2] / sum[3]) :
@@ -343,14 +343,11 @@ namespace clbc::fracture
                      f.time_appeared});
       }
     const MPI_Comm               comm = lat.layout().communicator();
-    const auto                   all  = Utilities::MPI::gather(comm, mine, 0);
+    const std::vector<double>    F    = utilities::gather_arrays(comm, mine, 0);
     std::vector<RoughnessWindow> windows;
     double                       rms = nan();
     if (Utilities::MPI::this_mpi_process(comm) == 0)
       {
-        std::vector<double> F;
-        for (const auto &r : all)
-          F.insert(F.end(), r.begin(), r.end());
         const unsigned int n = F.size() / 8;
         // the mean crack normal: the main axis of sum A n (x) n, made normal
         // to the tip direction

@@ -99,14 +99,15 @@ namespace clbc::fracture
     // was), then the sites: the tip, the start and the front are the main
     // crack's
     const MPI_Comm      comm = lat.layout().communicator();
-    std::vector<double> mine{local_area, double(st.facets.size())};
-    const auto          all = Utilities::MPI::all_gather(comm, mine);
-    st.area                 = 0.;
-    st.n_overstretched      = 0;
-    for (const auto &r : all)
+    const double        mine[2] = {local_area, double(st.facets.size())};
+    std::vector<double> all(2 * Utilities::MPI::n_mpi_processes(comm));
+    MPI_Allgather(mine, 2, MPI_DOUBLE, all.data(), 2, MPI_DOUBLE, comm);
+    st.area            = 0.;
+    st.n_overstretched = 0;
+    for (std::size_t r = 0; r < all.size(); r += 2)
       {
-        st.area += r[0];
-        st.n_overstretched += static_cast<unsigned int>(r[1]);
+        st.area += all[r];
+        st.n_overstretched += static_cast<unsigned int>(all[r + 1]);
       }
     // without a cracked cell on any rank the sites and the front need no
     // collective (most checks before a crack starts)

@@ -51,6 +51,7 @@ namespace clbc::solvers
   void
   ExplicitSolver::initialize()
   {
+    materialize_kept();
     t       = 0.;
     n_steps = 0;
     u       = 0.;
@@ -214,7 +215,31 @@ namespace clbc::solvers
   ExplicitSolver::keep_state()
   {
     ScopedTimer timer{time_spent.update};
-    copy_state(kept); // into buffers of the right size: no allocation
+    materialize_kept(); // (a keep_state() that no step() followed)
+    // all but u, v and a now; those the next step() keeps as it reads
+    // them (materialize_kept() if anything else comes first)
+    kept.work_u       = work_u;
+    kept.work_force   = work_force;
+    kept.work_local   = work_local;
+    kept.energy_local = energy_local;
+    kept.dt           = dt;
+    kept.t            = t;
+    kept.n_steps      = n_steps;
+    kept.u.resize(n_owned);
+    kept.v.resize(n_owned);
+    kept.a.resize(n_owned);
+    keep_pending = true;
+  }
+
+  void
+  ExplicitSolver::materialize_kept()
+  {
+    if (!keep_pending)
+      return;
+    std::copy(u.begin(), u.begin() + n_owned, kept.u.begin());
+    std::copy(v.begin(), v.begin() + n_owned, kept.v.begin());
+    kept.a       = a;
+    keep_pending = false;
   }
 
   void
@@ -237,6 +262,7 @@ namespace clbc::solvers
   {
     AssertThrow(kept.u.size() == n_owned,
                 ExcMessage("ExplicitSolver::roll_back without keep_state"));
+    materialize_kept();
     set_state(kept);
   }
 
@@ -250,11 +276,28 @@ namespace clbc::solvers
       // held DoFs keep their u here; apply_prescribed moves them
       for (unsigned int k = 0; k < loads.prescribed().size(); ++k)
         work_u[k] = uv[work_dofs[k]];
-      for (unsigned int l = 0; l < n_owned; ++l)
+      if (keep_pending)
         {
-          vv[l] += 0.5 * dt * a[l];
-          uv[l] += dt * vv[l];
+          // keep_state()'s u and v as the update reads them, its a by a
+          // swap: compute_accelerations() writes every entry of a
+          double *const ku = kept.u.data();
+          double *const kv = kept.v.data();
+          for (unsigned int l = 0; l < n_owned; ++l)
+            {
+              ku[l] = uv[l];
+              kv[l] = vv[l];
+              vv[l] += 0.5 * dt * a[l];
+              uv[l] += dt * vv[l];
+            }
+          a.swap(kept.a);
+          keep_pending = false;
         }
+      else
+        for (unsigned int l = 0; l < n_owned; ++l)
+          {
+            vv[l] += 0.5 * dt * a[l];
+            uv[l] += dt * vv[l];
+          }
       for (unsigned int k = 0; k < loads.prescribed().size(); ++k)
         uv[work_dofs[k]] = work_u[k];
       t += dt;
@@ -291,6 +334,8 @@ namespace clbc::solvers
                   s.work_force.size() == work_force.size(),
                 ExcMessage("ExplicitSolver::set_state: the state is of "
                            "another lattice or other loads"));
+    if (&s != &kept)
+      materialize_kept();
     std::copy(s.u.begin(), s.u.end(), u.begin());
     std::copy(s.v.begin(), s.v.end(), v.begin());
     a            = s.a;

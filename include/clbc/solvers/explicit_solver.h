@@ -167,7 +167,9 @@ namespace clbc::solvers
     locate(StableStep &b) const;
 
     /// Saves the current state in buffers of the solver (no allocation
-    /// after the first call), for roll_back().
+    /// after the first call), for roll_back(): u, v and a as the next step()
+    /// reads them, which spares their copies (by copies if set_state(),
+    /// initialize() or roll_back() comes first).
     void
     keep_state();
     /// Returns to the state of the last keep_state() (its time step
@@ -266,6 +268,13 @@ namespace clbc::solvers
     bool                      finite  = true;
     double                    margin  = std::numeric_limits<double>::infinity();
     ExplicitState             kept; // keep_state()
+    // keep_state() was called and u, v, a are not in `kept` yet: the next
+    // step() puts them there as it reads them (no copy of its own)
+    bool keep_pending = false;
+    /// Completes a pending keep_state() by copies (before anything but
+    /// step() changes u, v or a).
+    void
+    materialize_kept();
     // The stability watch: each cell's omega^2 bound at its last check, the
     // rt of its 6 edges then and the half-width of its window, its bonds
     // detached then (model::detached_bonds: free in the low byte, held in the

@@ -38,6 +38,9 @@ namespace clbc::solvers
         inv_mass[l] = 1. / mass[l];
       }
     a.assign(n_owned, 0.);
+    held_mask.resize(n_owned);
+    for (unsigned int l = 0; l < n_owned; ++l)
+      held_mask[l] = loads.is_prescribed()[l] ? 1 : 0;
     f_node.assign(layout.node_local_index().size(), 0.);
     for (const auto &p : loads.prescribed())
       work_dofs.push_back(p.local);
@@ -161,12 +164,16 @@ namespace clbc::solvers
       // a sum is finite only if every term is: accelerations, velocities (v
       // of the half step, finite if the whole step's are) and the work
       sum                               = work_local;
-      const std::vector<bool> &held_dof = loads.is_prescribed();
-      const double *const      vv       = v.begin();
+      const std::uint8_t *const held_dof = held_mask.data();
+      const double *const       vv       = v.begin();
+      const double *const       im       = inv_mass.data();
+      double *const             av       = a.data();
+      // (the sum in any order: only whether it is finite is read)
+#pragma omp simd reduction(+ : sum)
       for (unsigned int l = 0; l < n_owned; ++l)
         {
-          a[l] = held_dof[l] ? 0. : fl[l] * inv_mass[l];
-          sum += a[l] + vv[l];
+          av[l] = held_dof[l] != 0 ? 0. : fl[l] * im[l];
+          sum += av[l] + vv[l];
         }
       for (unsigned int k = held.size(); k < work_dofs.size(); ++k)
         {
@@ -218,13 +225,7 @@ namespace clbc::solvers
     materialize_kept(); // (a keep_state() that no step() followed)
     // all but u, v and a now; those the next step() keeps as it reads
     // them (materialize_kept() if anything else comes first)
-    kept.work_u       = work_u;
-    kept.work_force   = work_force;
-    kept.work_local   = work_local;
-    kept.energy_local = energy_local;
-    kept.dt           = dt;
-    kept.t            = t;
-    kept.n_steps      = n_steps;
+    copy_state(kept, false);
     kept.u.resize(n_owned);
     kept.v.resize(n_owned);
     kept.a.resize(n_owned);
@@ -243,11 +244,14 @@ namespace clbc::solvers
   }
 
   void
-  ExplicitSolver::copy_state(ExplicitState &s) const
+  ExplicitSolver::copy_state(ExplicitState &s, const bool with_vectors) const
   {
-    s.u.assign(u.begin(), u.begin() + n_owned);
-    s.v.assign(v.begin(), v.begin() + n_owned);
-    s.a            = a;
+    if (with_vectors)
+      {
+        s.u.assign(u.begin(), u.begin() + n_owned);
+        s.v.assign(v.begin(), v.begin() + n_owned);
+        s.a = a;
+      }
     s.work_u       = work_u;
     s.work_force   = work_force;
     s.work_local   = work_local;

@@ -252,6 +252,7 @@ namespace clbc::solvers
     unsigned int               n_owned;
     DistributedVector          u, v, f;
     std::vector<double>        inv_mass, mass, a;
+    std::vector<std::uint8_t>  held_mask; // per owned DoF: prescribed (loads)
     std::vector<double>        x, f_node;
     // the external work: the DoFs where external forces act, their
     // displacement and force at the previous step
@@ -308,9 +309,10 @@ namespace clbc::solvers
     /// since (arm_watch's window centres).
     std::vector<double> checked_rt;
     bool                checked_rt_valid = false;
-    /// The state into s (its vectors reused).
+    /// The state into s (its vectors reused); without `with_vectors` all
+    /// but u, v and a.
     void
-    copy_state(ExplicitState &s) const;
+    copy_state(ExplicitState &s, bool with_vectors = true) const;
     /// Cell c's window from the current positions and its cell_w2; edge e's
     /// window, the intersection of its cells'.
     void

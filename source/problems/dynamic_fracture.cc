@@ -369,6 +369,9 @@ namespace clbc::problems
     // run's start: a restart counts from its checkpoint)
     results["n_cells_rechecked"] =
       Utilities::MPI::sum(solver.n_cells_rechecked(), comm);
+    // (this invocation's, as the cells rechecked)
+    results["n_stability_checks_skipped"] =
+      watch.state().n_growth_checks_skipped;
     results["stable_time_step_initial"]   = initial.dt;
     results["n_time_steps"]               = steps;
     results["end_time"]                   = tp.end_time;

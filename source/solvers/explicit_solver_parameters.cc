@@ -44,7 +44,8 @@ namespace clbc::solvers
       "at the last stable state, naming step, time and cell. The step grows "
       "back at full checks only: while it is below the nominal step they "
       "come 10 times as often (every interval / 10 steps; every step for "
-      "an interval below 20). A "
+      "an interval below 20), but for those at which a cell the step's trip "
+      "checked already rules the growth out. A "
       "full check costs about 5 force evaluations: 2.5 % of the stepping at "
       "200 (doc/theory.md §8).");
     prm.declare_entry(

@@ -99,13 +99,23 @@ namespace clbc::solvers
     const unsigned int interval =
       s.dt < s.dt_nominal ? std::max(1u, tp.check_interval / 10) :
                             tp.check_interval;
-    const bool periodic = step % interval == 0;
+    bool periodic = step % interval == 0;
     if (!tripped && !periodic)
       return StepVerdict::keep;
+    const double dt_used = solver.time_step();
+    // The checks in between the backstop's (a reduced step) are there to let
+    // the step grow back: not needed where a cell this step's trip bounded
+    // rules the growth out (the step the trip allows is at least the one
+    // of all cells), so the run takes the same steps without them.
+    if (periodic && tripped && step % tp.check_interval != 0 &&
+        !(tp.safety_factor * solver.recheck_watch().dt > 1.5 * s.dt))
+      {
+        periodic = false;
+        ++s.n_growth_checks_skipped;
+      }
     // a trip: the cells of the edges that left their windows; the periodic
     // backstop: all cells
-    const double     dt_used = solver.time_step();
-    StableStep       b;
+    StableStep b;
     if (periodic)
       {
         ++s.n_full_checks;
@@ -114,7 +124,7 @@ namespace clbc::solvers
     else
       b = solver.recheck_watch(); // reduced in the step's collective
     s.n_trips += tripped;
-    const double     t       = solver.time();
+    const double t = solver.time();
     if (!(dt_used <= b.dt) && !tp.allow_unstable)
       {
         s.n_backstop_finds += !tripped;

@@ -47,6 +47,9 @@ namespace clbc::solvers
     /// missed them: S too small).
     unsigned int n_full_checks = 0, n_trips = 0, n_rollbacks = 0,
                  n_backstop_finds = 0;
+    /// Full checks of a reduced step left out: the step's trip had bounded
+    /// a cell that ruled its growth out.
+    unsigned int n_growth_checks_skipped = 0;
   };
 
   /// What the watch says of the last step.

@@ -553,7 +553,7 @@ namespace clbc::model
         watch ? lat.edge_watch_lo.data() + e0 : nullptr;
       const double *const watch_hi =
         watch ? lat.edge_watch_hi.data() + e0 : nullptr;
-      vdouble margin;
+      vdouble margin, nan_rt{};
       for (int l = 0; l < static_cast<int>(W); ++l)
         margin[l] = std::numeric_limits<double>::infinity();
       // Pass 1: geometry, simd::width edges at a time (positions gathered,
@@ -575,11 +575,14 @@ namespace clbc::model
           simd::store(B.rt + j, rt);
           if (watch)
             {
-              // NaN sticks: a lane once NaN keeps it
+              // the smallest margin; a NaN rt (the only way to a NaN
+              // margin: the windows are finite or +-inf) is kept apart, off
+              // the minimum's chain
               const vdouble lo = rt - simd::load(watch_lo + j);
               const vdouble hi = simd::load(watch_hi + j) - rt;
               const vdouble m  = lo < hi ? lo : hi;
-              margin           = ((m < margin) | (m != m)) ? m : margin;
+              margin           = m < margin ? m : margin;
+              nan_rt           = rt != rt ? rt : nan_rt;
             }
         }
       for (; j < n; ++j)
@@ -595,8 +598,12 @@ namespace clbc::model
         {
           double m = std::numeric_limits<double>::infinity();
           for (int l = 0; l < static_cast<int>(W); ++l)
-            if (margin[l] < m || margin[l] != margin[l])
-              m = margin[l];
+            {
+              if (margin[l] < m)
+                m = margin[l];
+              if (nan_rt[l] != nan_rt[l])
+                m = nan_rt[l];
+            }
           for (unsigned int k = j - (n % W); k < n; ++k)
             {
               const double d =

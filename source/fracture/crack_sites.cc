@@ -1,5 +1,6 @@
 #include <clbc/fracture/crack_sites.h>
 #include <clbc/fracture/crack_tracker.h>
+#include <clbc/utilities/gather_arrays.h>
 
 #include <deal.II/base/mpi.h>
 
@@ -69,26 +70,13 @@ namespace clbc::fracture
                      g.area,
                      lat.cell_volume()[f.cell]});
       }
-    // every rank's facets in rank order (MPI_Allgatherv: no serialisation
-    // of what may be 10^5 values every check)
-    const MPI_Comm   comm   = lat.layout().communicator();
-    const int        n_mine = mine.size();
-    std::vector<int> counts(Utilities::MPI::n_mpi_processes(comm)),
-      displacements(counts.size() + 1, 0);
-    MPI_Allgather(&n_mine, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-    for (std::size_t r = 0; r < counts.size(); ++r)
-      displacements[r + 1] = displacements[r] + counts[r];
-    std::vector<double> F(displacements.back());
-    MPI_Allgatherv(mine.data(),
-                   n_mine,
-                   MPI_DOUBLE,
-                   F.data(),
-                   counts.data(),
-                   displacements.data(),
-                   MPI_DOUBLE,
-                   comm);
-    const unsigned int offset = // of this rank's first facet
-      displacements[Utilities::MPI::this_mpi_process(comm)] / width;
+    // every rank's facets in rank order (no serialisation of what may be
+    // 10^5 values every check)
+    const MPI_Comm            comm = lat.layout().communicator();
+    std::size_t               mine_at;
+    const std::vector<double> F =
+      utilities::all_gather_arrays(comm, mine, &mine_at);
+    const unsigned int offset = mine_at / width; // this rank's first facet
     const unsigned int n = F.size() / width;
 
     // facets sharing a node are joined

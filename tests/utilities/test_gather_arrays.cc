@@ -56,8 +56,13 @@ TEST(GatherArrays, JoinedInRankOrder)
           EXPECT_TRUE(k.empty());
         }
     }
-  EXPECT_EQ(clbc::utilities::all_gather_arrays(comm, held_by<double>(rank)),
+  std::size_t mine_at = 0;
+  EXPECT_EQ(clbc::utilities::all_gather_arrays(comm,
+                                               held_by<double>(rank),
+                                               &mine_at),
             joined<double>(n_ranks));
+  // where this rank's array begins: after the arrays of the ranks before it
+  EXPECT_EQ(mine_at, joined<double>(rank).size());
   // none anywhere
   EXPECT_TRUE(
     clbc::utilities::all_gather_arrays(comm, std::vector<double>()).empty());

@@ -5,8 +5,8 @@
 #ifndef clbc_utilities_gather_arrays_h
 #define clbc_utilities_gather_arrays_h
 
+#include <cstddef>
 #include <mpi.h>
-
 #include <type_traits>
 #include <vector>
 
@@ -52,18 +52,24 @@ namespace clbc::utilities
   }
 
   /// On every rank, the arrays of all ranks one after the other in rank
-  /// order. Collective over comm.
+  /// order; with `mine_at`, where this rank's begins in it. Collective over
+  /// comm.
   template <class T>
   std::vector<T>
-  all_gather_arrays(const MPI_Comm comm, const std::vector<T> &mine)
+  all_gather_arrays(const MPI_Comm        comm,
+                    const std::vector<T> &mine,
+                    std::size_t          *mine_at = nullptr)
   {
     static_assert(std::is_trivially_copyable_v<T>);
-    int n_ranks;
+    int n_ranks, rank;
     MPI_Comm_size(comm, &n_ranks);
+    MPI_Comm_rank(comm, &rank);
     const int        bytes = static_cast<int>(mine.size() * sizeof(T));
     std::vector<int> counts(n_ranks), offsets;
     MPI_Allgather(&bytes, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
     internal::byte_layout(counts, offsets);
+    if (mine_at != nullptr)
+      *mine_at = offsets[rank] / sizeof(T);
     std::vector<T> all(offsets.back() / sizeof(T));
     MPI_Allgatherv(mine.data(),
                    bytes,

@@ -103,12 +103,16 @@ namespace clbc::solvers
     if (!tripped && !periodic)
       return StepVerdict::keep;
     const double dt_used = solver.time_step();
+    // whether a stable estimate lets the step grow back (at a full check)
+    const auto lets_grow = [&](const double estimate) {
+      return tp.safety_factor * estimate > 1.5 * s.dt;
+    };
     // The checks in between the backstop's (a reduced step) are there to let
     // the step grow back: not needed where a cell this step's trip bounded
     // rules the growth out (the step the trip allows is at least the one
     // of all cells), so the run takes the same steps without them.
     if (periodic && tripped && step % tp.check_interval != 0 &&
-        !(tp.safety_factor * solver.recheck_watch().dt > 1.5 * s.dt))
+        !lets_grow(solver.recheck_watch().dt))
       {
         periodic = false;
         ++s.n_growth_checks_skipped;
@@ -174,8 +178,7 @@ namespace clbc::solvers
         return StepVerdict::retry;
       }
     // the step is kept; the time step grows back at periodic checks only
-    if (periodic && s.dt < s.dt_nominal &&
-        tp.safety_factor * b.dt > 1.5 * s.dt)
+    if (periodic && s.dt < s.dt_nominal && lets_grow(b.dt))
       s.dt = std::min(s.dt_nominal, round_down(0.8 * tp.safety_factor * b.dt));
     else if (dt_used > 0.97 * b.dt && !s.warned_dt)
       {

@@ -26,6 +26,7 @@
 #include <clbc/mesh/mesh_builder.h>
 #include <clbc/mesh/mesh_distribution.h>
 #include <clbc/mesh/mesh_parts.h>
+#include <clbc/mesh/triangulation.h>
 #include <clbc/problems/problem_parameters.h>
 #include <clbc/solvers/explicit_solver.h>
 #include <clbc/utilities/memory_usage.h>
@@ -103,7 +104,7 @@ main(int argc, char **argv)
   };
   clbc::mesh::SerialMesh                       serial;
   clbc::mesh::MeshInfo                         info;
-  parallel::fullydistributed::Triangulation<3> tria(comm);
+  clbc::mesh::Triangulation                    tria(comm);
   if (clbc::mesh::is_part_pattern(what)) // split by Gmsh: read part by part
     {
       // read_parts, stage by stage

@@ -12,6 +12,7 @@
 #include <clbc/lattice/lattice.h>
 #include <clbc/mesh/mesh_builder.h>
 #include <clbc/mesh/mesh_distribution.h>
+#include <clbc/mesh/triangulation.h>
 #include <clbc/problems/problem_parameters.h>
 
 #include <deal.II/base/mpi.h>
@@ -50,7 +51,7 @@ main(int argc, char **argv)
   clbc::io::on_root(MPI_COMM_WORLD, [&]() {
     serial = clbc::mesh::make_serial_mesh(prm.mesh, ".");
   });
-  parallel::fullydistributed::Triangulation<3> tria(MPI_COMM_WORLD);
+  clbc::mesh::Triangulation tria(MPI_COMM_WORLD);
   clbc::mesh::distribute(serial, tria, prm.mesh.partitioner);
   const clbc::lattice::DofLayout layout(
     tria, clbc::lattice::node_ordering(prm.mesh.node_ordering));

@@ -27,6 +27,7 @@
 #include <clbc/loads/dynamic_loads.h>
 #include <clbc/mesh/mesh_builder.h>
 #include <clbc/mesh/mesh_distribution.h>
+#include <clbc/mesh/triangulation.h>
 #include <clbc/problems/problem_parameters.h>
 #include <clbc/solvers/explicit_solver.h>
 
@@ -52,7 +53,7 @@ namespace
     clbc::problems::Parameters                                    prm;
     clbc::mesh::SerialMesh                                        serial;
     clbc::mesh::MeshInfo                                          info;
-    std::unique_ptr<parallel::fullydistributed::Triangulation<3>> tria;
+    std::unique_ptr<clbc::mesh::Triangulation>                    tria;
     std::unique_ptr<clbc::lattice::DofLayout>                     layout;
     std::unique_ptr<clbc::lattice::Lattice>                       lat;
     std::unique_ptr<clbc::loads::DynamicLoads>                    loads;
@@ -82,8 +83,7 @@ namespace
       const MPI_Comm comm = MPI_COMM_WORLD;
       serial              = clbc::mesh::make_serial_mesh(prm.mesh, ".");
       info                = clbc::mesh::check_cells(serial, 0., "benchmark");
-      tria =
-        std::make_unique<parallel::fullydistributed::Triangulation<3>>(comm);
+      tria                = std::make_unique<clbc::mesh::Triangulation>(comm);
       clbc::mesh::distribute(serial, *tria, prm.mesh.partitioner);
       layout = std::make_unique<clbc::lattice::DofLayout>(
         *tria, clbc::lattice::node_ordering(prm.mesh.node_ordering));

@@ -128,16 +128,39 @@ namespace clbc::lattice
     partition =
       std::make_shared<Utilities::MPI::Partitioner>(owned, relevant, comm);
 
-    // the vertices of the locally owned cells, keyed by their x-DoF
-    std::vector<global_dof_index> ld(fe.n_dofs_per_cell());
+    // the particles: the vertices of the locally owned cells, numbered in
+    // the order of their x-DoFs, found by their x-DoF's local index (no
+    // search per cell vertex)
+    const unsigned int n_local =
+      partition->locally_owned_size() + partition->n_ghost_indices();
+    node_of_local.assign(n_local, -1);
     for (const auto &cell : dofs.active_cell_iterators())
       if (cell->is_locally_owned())
         for (unsigned int a = 0; a < 4; ++a)
-          node_keys.push_back(cell->vertex_dof_index(a, 0));
-    std::sort(node_keys.begin(), node_keys.end());
-    node_keys.erase(std::unique(node_keys.begin(), node_keys.end()),
-                    node_keys.end());
-    const unsigned int n = node_keys.size();
+          node_of_local[partition->global_to_local(
+            cell->vertex_dof_index(a, 0))] = 0;
+    // in global order: the ghosts below the owned range, the owned, the
+    // ghosts above (the partitioner keeps the ghosts in global order)
+    const global_dof_index first_owned = partition->local_range().first;
+    const unsigned int     n_owned     = partition->locally_owned_size();
+    unsigned int           n           = 0;
+    const auto             number      = [&](const unsigned int l) {
+      if (node_of_local[l] == 0)
+        node_of_local[l] = ++n; // 1-based until all are numbered
+    };
+    const auto  &ghosts = partition->ghost_indices();
+    unsigned int below  = 0;
+    while (below < ghosts.n_elements() &&
+           ghosts.nth_index_in_set(below) < first_owned)
+      ++below;
+    for (unsigned int g = 0; g < below; ++g)
+      number(n_owned + g);
+    for (unsigned int l = 0; l < n_owned; ++l)
+      number(l);
+    for (unsigned int g = below; g < ghosts.n_elements(); ++g)
+      number(n_owned + g);
+    for (auto &i : node_of_local)
+      i -= (i > 0); // 0-based, -1 for DoFs that are no particle's x-DoF
     node_dofs_.resize(3 * n);
     X.resize(3 * n);
     for (const auto &cell : dofs.active_cell_iterators())
@@ -173,9 +196,9 @@ namespace clbc::lattice
   int
   DofLayout::node_of_dof(const global_dof_index dof) const
   {
-    const auto it = std::lower_bound(node_keys.begin(), node_keys.end(), dof);
-    Assert(it != node_keys.end() && *it == dof, ExcInternalError());
-    return it - node_keys.begin();
+    const int i = node_of_local[partition->global_to_local(dof)];
+    Assert(i >= 0, ExcInternalError());
+    return i;
   }
 
   Vector

@@ -7,6 +7,7 @@
 #include <clbc/mesh/mesh_distribution.h>
 #include <clbc/mesh/msh_check.h>
 #include <clbc/mesh/serial_mesh.h>
+#include <clbc/mesh/triangulation.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/distributed/fully_distributed_tria.h>
@@ -230,7 +231,8 @@ namespace
                     const std::function<SerialMesh()>             &serial)
   {
     const MPI_Comm                               comm = MPI_COMM_WORLD;
-    parallel::fullydistributed::Triangulation<3> theirs(comm), mine(comm);
+    parallel::fullydistributed::Triangulation<3> theirs(comm);
+    clbc::mesh::Triangulation                    mine(comm); // its lookup
     theirs.create_triangulation(
       TriangulationDescription::Utilities::
         create_description_from_triangulation_in_groups<3, 3>(
@@ -254,6 +256,9 @@ namespace
     for (auto b = theirs.begin_active(); b != theirs.end(); ++a, ++b)
       {
         ASSERT_EQ(a->id(), b->id());
+        // the coarse cell of an id: our hash table as deal.II's search
+        ASSERT_EQ(mine.create_cell_iterator(a->id()), a);
+        ASSERT_EQ(theirs.create_cell_iterator(b->id())->index(), a->index());
         ASSERT_EQ(a->subdomain_id(), b->subdomain_id());
         ASSERT_EQ(a->material_id(), b->material_id());
         for (unsigned int v = 0; v < 4; ++v)
@@ -264,6 +269,11 @@ namespace
             ASSERT_EQ(a->face(f)->boundary_id(), b->face(f)->boundary_id());
           }
       }
+    // an id that no cell of this rank has is an error, not another cell
+    types::coarse_cell_id absent = 0;
+    for (const auto &cell : mine.cell_iterators_on_level(0))
+      absent = std::max(absent, cell->id().get_coarse_cell_id() + 1);
+    EXPECT_THROW(mine.create_cell_iterator(CellId(absent, {})), ExceptionBase);
   }
 } // namespace
 

@@ -97,7 +97,7 @@ namespace clbc::lattice
     {
       return node_dofs_;
     }
-    /// The particle whose x-DoF is `dof` (set-up only: a binary search).
+    /// The particle whose x-DoF is `dof` (a locally relevant DoF).
     int
     node_of_dof(global_dof_index dof) const;
     /// Reference positions, 3 per particle.
@@ -133,7 +133,7 @@ namespace clbc::lattice
     dealii::IndexSet                                           owned, relevant;
     std::shared_ptr<const dealii::Utilities::MPI::Partitioner> partition;
     std::vector<global_dof_index>                              node_dofs_;
-    std::vector<global_dof_index> node_keys; // sorted x-DoFs
+    std::vector<int> node_of_local; // per local DoF: the particle, or -1
     std::vector<double>           X;
     std::vector<unsigned int>     node_local;
     std::vector<int>              node_ghost_lid, node_owned_lid;

@@ -6,8 +6,9 @@
 #include <clbc/io/summary.h>
 #include <clbc/lattice/dof_layout.h>
 #include <clbc/lattice/lattice.h>
-#include <clbc/problems/problem_parameters.h>
 #include <clbc/mesh/mesh_builder.h>
+#include <clbc/mesh/triangulation.h>
+#include <clbc/problems/problem_parameters.h>
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/distributed/fully_distributed_tria.h>
@@ -29,7 +30,7 @@ namespace clbc::problems
     MPI_Comm                                             comm;
     dealii::ConditionalOStream                          &log;
     mesh::MeshInfo                                       mesh_info;
-    dealii::parallel::fullydistributed::Triangulation<3> tria;
+    mesh::Triangulation                                  tria;
     std::unique_ptr<lattice::DofLayout>                  layout;
     std::unique_ptr<lattice::Lattice>                    lattice;
 

@@ -2,19 +2,11 @@
 
 #include <deal.II/base/exceptions.h>
 
+#include <algorithm>
+
 namespace clbc::mesh
 {
   using namespace dealii;
-
-  namespace
-  {
-    // Fibonacci hashing: the top bits of id x 2^64 / golden ratio.
-    std::size_t
-    slot_of(const types::coarse_cell_id id, const unsigned int shift)
-    {
-      return (std::uint64_t(id) * 0x9E3779B97F4A7C15ULL) >> shift;
-    }
-  } // namespace
 
   Triangulation::Triangulation(const MPI_Comm &comm)
     : parallel::fullydistributed::Triangulation<3>(comm)
@@ -24,28 +16,32 @@ namespace clbc::mesh
   Triangulation::create_triangulation(
     const TriangulationDescription::Description<3, 3> &description)
   {
-    ids = description.coarse_cell_index_to_coarse_cell_id;
+    auto ids = description.coarse_cell_index_to_coarse_cell_id;
     // deal.II makes a rank without cells a dummy cell of invalid id
     if (description.coarse_cell_vertices.empty())
       ids.assign(1, numbers::invalid_coarse_cell_id);
-    unsigned int bits = 1;
-    while ((std::size_t(1) << bits) < 2 * ids.size())
-      ++bits;
-    shift = 64 - bits;
-    slots.assign(std::size_t(1) << bits, 0);
-    const std::size_t mask = slots.size() - 1;
+    by_id.resize(ids.size());
     for (unsigned int i = 0; i < ids.size(); ++i)
-      {
-        std::size_t s = slot_of(ids[i], shift);
-        while (slots[s] != 0)
-          {
-            AssertThrow(ids[slots[s] - 1] != ids[i],
-                        ExcMessage("coarse cell id " + std::to_string(ids[i]) +
-                                   " twice in the description"));
-            s = (s + 1) & mask;
-          }
-        slots[s] = i + 1;
-      }
+      by_id[i] = {ids[i], i};
+    // our descriptions list the coarse cells by increasing id already
+    if (!std::is_sorted(by_id.begin(), by_id.end()))
+      std::sort(by_id.begin(), by_id.end());
+    for (std::size_t i = 1; i < by_id.size(); ++i)
+      AssertThrow(by_id[i].first != by_id[i - 1].first,
+                  ExcMessage("coarse cell id " +
+                             std::to_string(by_id[i].first) +
+                             " twice in the description"));
+    // buckets of 2^shift consecutive ids, about as many as there are cells
+    first_id                 = by_id.front().first;
+    const std::uint64_t span = by_id.back().first - first_id;
+    shift                    = 0;
+    while ((span >> shift) > by_id.size())
+      ++shift;
+    bucket_begin.assign((span >> shift) + 2, 0);
+    for (const auto &e : by_id)
+      ++bucket_begin[((e.first - first_id) >> shift) + 1];
+    for (std::size_t b = 1; b < bucket_begin.size(); ++b)
+      bucket_begin[b] += bucket_begin[b - 1];
     parallel::fullydistributed::Triangulation<3>::create_triangulation(
       description);
   }
@@ -54,17 +50,21 @@ namespace clbc::mesh
   Triangulation::coarse_cell_id_to_coarse_cell_index(
     const types::coarse_cell_id id) const
   {
-    AssertThrow(!slots.empty(),
+    AssertThrow(!by_id.empty(),
                 ExcMessage("a coarse cell looked up before the triangulation "
                            "was made"));
-    const std::size_t mask = slots.size() - 1;
-    for (std::size_t s = slot_of(id, shift);; s = (s + 1) & mask)
+    const std::uint64_t b = (id - first_id) >> shift;
+    if (id >= first_id && b + 1 < bucket_begin.size())
       {
-        const unsigned int i = slots[s];
-        if (i == 0)
-          break;
-        if (ids[i - 1] == id)
-          return i - 1;
+        const auto end = by_id.begin() + bucket_begin[b + 1];
+        const auto it  = std::lower_bound(
+          by_id.begin() + bucket_begin[b],
+          end,
+          id,
+          [](const std::pair<types::coarse_cell_id, unsigned int> &e,
+             const types::coarse_cell_id &v) { return e.first < v; });
+        if (it != end && it->first == id)
+          return it->second;
       }
     AssertThrow(false,
                 ExcMessage("coarse cell id " + std::to_string(id) +

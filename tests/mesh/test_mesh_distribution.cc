@@ -404,3 +404,55 @@ TEST(MeshDistribution, SameTriangulationAsDealII)
     return clbc::mesh::from_triangulation(t);
   });
 }
+
+// mesh::Triangulation's lookup of a coarse cell by id on ids that are
+// sparse and not in the order of the coarse cells (ours are dense and in
+// order): the same cells as deal.II's, and an absent id throws.
+TEST(MeshDistribution, CoarseCellLookupOnScatteredIds)
+{
+  const MPI_Comm comm        = MPI_COMM_WORLD;
+  auto           description = TriangulationDescription::Utilities::
+    create_description_from_triangulation_in_groups<3, 3>(
+      [](Triangulation<3> &t) {
+        GridGenerator::subdivided_hyper_rectangle_with_simplices(
+          t, {4, 3, 5}, Point<3>(0, 0, 0), Point<3>(1, 1, 1), false);
+      },
+      [](Triangulation<3> &t, const MPI_Comm &c, unsigned int) {
+        GridTools::partition_triangulation(Utilities::MPI::n_mpi_processes(c),
+                                           t);
+      },
+      comm,
+      Utilities::MPI::n_mpi_processes(comm));
+  // id -> a sparse id in the reverse order
+  const auto scatter = [](const types::coarse_cell_id id) {
+    return 7 * (1000 - id) + 3;
+  };
+  for (auto &id : description.coarse_cell_index_to_coarse_cell_id)
+    id = scatter(id);
+  for (auto &level : description.cell_infos)
+    for (auto &info : level)
+      {
+        const CellId old(info.id);
+        info.id =
+          CellId(scatter(old.get_coarse_cell_id()), {}).template to_binary<3>();
+      }
+  ASSERT_FALSE(
+    std::is_sorted(description.coarse_cell_index_to_coarse_cell_id.begin(),
+                   description.coarse_cell_index_to_coarse_cell_id.end()));
+  parallel::fullydistributed::Triangulation<3> theirs(comm);
+  clbc::mesh::Triangulation                    mine(comm);
+  theirs.create_triangulation(description);
+  mine.create_triangulation(description);
+  ASSERT_EQ(mine.n_active_cells(), theirs.n_active_cells());
+  auto a = mine.begin_active();
+  for (auto b = theirs.begin_active(); b != theirs.end(); ++a, ++b)
+    {
+      ASSERT_EQ(a->id(), b->id());
+      ASSERT_EQ(a->subdomain_id(), b->subdomain_id());
+      ASSERT_EQ(mine.create_cell_iterator(a->id()), a);
+      ASSERT_EQ(theirs.create_cell_iterator(b->id())->index(), a->index());
+    }
+  EXPECT_THROW(mine.create_cell_iterator(CellId(scatter(1000), {})),
+               ExceptionBase);
+  EXPECT_THROW(mine.create_cell_iterator(CellId(0, {})), ExceptionBase);
+}

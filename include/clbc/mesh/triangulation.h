@@ -16,8 +16,10 @@ namespace clbc::mesh
   /// cells, and its create_triangulation() calls that search twice per
   /// comparison while it sorts the description's cells (twice): at 2.5M
   /// cells per rank, 12 % of the whole set-up. This class answers the same
-  /// question from a hash table built from the same description; everything
-  /// else is deal.II's.
+  /// question from buckets of consecutive ids, as many as there are cells,
+  /// built from the same description: one or two entries to look at, and
+  /// close ids close in memory (a hash table, tried first, lost that
+  /// locality in the sorts and saved less). Everything else is deal.II's.
   class Triangulation
     : public dealii::parallel::fullydistributed::Triangulation<3>
   {
@@ -37,12 +39,12 @@ namespace clbc::mesh
     coarse_cell_id_to_coarse_cell_index(
       dealii::types::coarse_cell_id id) const override;
 
-    /// index -> id, as in the description
-    std::vector<dealii::types::coarse_cell_id> ids;
-    /// open addressing, linear probing: index + 1 of the id hashed there, 0
-    /// for an empty slot; a power of two at least twice the cells
-    std::vector<unsigned int> slots;
-    unsigned int              shift = 64;
+    /// (id, index), sorted by id
+    std::vector<std::pair<dealii::types::coarse_cell_id, unsigned int>> by_id;
+    /// where the ids first_id + [b, b + 1) * 2^shift begin in by_id
+    std::vector<unsigned int>     bucket_begin;
+    dealii::types::coarse_cell_id first_id = 0;
+    unsigned int                  shift    = 0;
   };
 } // namespace clbc::mesh
 

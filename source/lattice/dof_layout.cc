@@ -196,6 +196,10 @@ namespace clbc::lattice
   int
   DofLayout::node_of_dof(const global_dof_index dof) const
   {
+    AssertThrow(partition->in_local_range(dof) ||
+                  partition->is_ghost_entry(dof),
+                ExcMessage("DofLayout::node_of_dof: DoF " +
+                           std::to_string(dof) + " is not locally relevant"));
     const int i = node_of_local[partition->global_to_local(dof)];
     Assert(i >= 0, ExcInternalError());
     return i;

@@ -16,6 +16,14 @@ namespace clbc::mesh
   Triangulation::create_triangulation(
     const TriangulationDescription::Description<3, 3> &description)
   {
+    AssertThrow(
+      description.coarse_cell_index_to_coarse_cell_id.size() ==
+        description.coarse_cells.size(),
+      ExcMessage(
+        "a description with " +
+        std::to_string(description.coarse_cells.size()) + " coarse cells and " +
+        std::to_string(description.coarse_cell_index_to_coarse_cell_id.size()) +
+        " coarse cell ids"));
     auto ids = description.coarse_cell_index_to_coarse_cell_id;
     // deal.II makes a rank without cells a dummy cell of invalid id
     if (description.coarse_cell_vertices.empty())
@@ -53,8 +61,9 @@ namespace clbc::mesh
     AssertThrow(!by_id.empty(),
                 ExcMessage("a coarse cell looked up before the triangulation "
                            "was made"));
-    const std::uint64_t b = (id - first_id) >> shift;
-    if (id >= first_id && b + 1 < bucket_begin.size())
+    const std::uint64_t b =
+      id >= first_id ? std::uint64_t(id - first_id) >> shift : ~0ULL;
+    if (b < bucket_begin.size() - 1)
       {
         const auto end = by_id.begin() + bucket_begin[b + 1];
         const auto it  = std::lower_bound(

@@ -256,7 +256,7 @@ namespace
     for (auto b = theirs.begin_active(); b != theirs.end(); ++a, ++b)
       {
         ASSERT_EQ(a->id(), b->id());
-        // the coarse cell of an id: our hash table as deal.II's search
+        // the coarse cell of an id: our buckets as deal.II's search
         ASSERT_EQ(mine.create_cell_iterator(a->id()), a);
         ASSERT_EQ(theirs.create_cell_iterator(b->id())->index(), a->index());
         ASSERT_EQ(a->subdomain_id(), b->subdomain_id());
@@ -271,8 +271,9 @@ namespace
       }
     // an id that no cell of this rank has is an error, not another cell
     types::coarse_cell_id absent = 0;
-    for (const auto &cell : mine.cell_iterators_on_level(0))
-      absent = std::max(absent, cell->id().get_coarse_cell_id() + 1);
+    for (const auto &cell : mine.active_cell_iterators())
+      if (!cell->is_artificial())
+        absent = std::max(absent, cell->id().get_coarse_cell_id() + 1);
     EXPECT_THROW(mine.create_cell_iterator(CellId(absent, {})), ExceptionBase);
   }
 } // namespace
@@ -452,7 +453,20 @@ TEST(MeshDistribution, CoarseCellLookupOnScatteredIds)
       ASSERT_EQ(mine.create_cell_iterator(a->id()), a);
       ASSERT_EQ(theirs.create_cell_iterator(b->id())->index(), a->index());
     }
+  // absent: below the rank's ids, in the gaps between them, above them
   EXPECT_THROW(mine.create_cell_iterator(CellId(scatter(1000), {})),
                ExceptionBase);
   EXPECT_THROW(mine.create_cell_iterator(CellId(0, {})), ExceptionBase);
+  types::coarse_cell_id largest = 0;
+  for (const auto id : description.coarse_cell_index_to_coarse_cell_id)
+    {
+      largest = std::max(largest, id);
+      EXPECT_THROW(mine.create_cell_iterator(CellId(id + 1, {})),
+                   ExceptionBase);
+    }
+  EXPECT_THROW(mine.create_cell_iterator(CellId(largest + 7, {})),
+               ExceptionBase);
+  EXPECT_THROW(mine.create_cell_iterator(
+                 CellId(numbers::invalid_coarse_cell_id, {})),
+               ExceptionBase);
 }

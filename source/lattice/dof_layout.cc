@@ -145,8 +145,8 @@ namespace clbc::lattice
     const unsigned int     n_owned     = partition->locally_owned_size();
     unsigned int           n           = 0;
     const auto             number      = [&](const unsigned int l) {
-      if (node_of_local[l] == 0)
-        node_of_local[l] = ++n; // 1-based until all are numbered
+      if (node_of_local[l] == 0) // each local index comes once
+        node_of_local[l] = n++;
     };
     const auto  &ghosts = partition->ghost_indices();
     unsigned int below  = 0;
@@ -159,8 +159,6 @@ namespace clbc::lattice
       number(l);
     for (unsigned int g = below; g < ghosts.n_elements(); ++g)
       number(n_owned + g);
-    for (auto &i : node_of_local)
-      i -= (i > 0); // 0-based, -1 for DoFs that are no particle's x-DoF
     node_dofs_.resize(3 * n);
     X.resize(3 * n);
     for (const auto &cell : dofs.active_cell_iterators())
@@ -196,13 +194,14 @@ namespace clbc::lattice
   int
   DofLayout::node_of_dof(const global_dof_index dof) const
   {
-    AssertThrow(partition->in_local_range(dof) ||
-                  partition->is_ghost_entry(dof),
+    // (global_to_local gives invalid_unsigned_int for a DoF that is not
+    // locally relevant)
+    const unsigned int l = partition->global_to_local(dof);
+    AssertThrow(l < node_of_local.size() && node_of_local[l] >= 0,
                 ExcMessage("DofLayout::node_of_dof: DoF " +
-                           std::to_string(dof) + " is not locally relevant"));
-    const int i = node_of_local[partition->global_to_local(dof)];
-    Assert(i >= 0, ExcInternalError());
-    return i;
+                           std::to_string(dof) +
+                           " is no x-DoF of a particle of this rank"));
+    return node_of_local[l];
   }
 
   Vector

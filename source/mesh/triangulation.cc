@@ -24,13 +24,13 @@ namespace clbc::mesh
         std::to_string(description.coarse_cells.size()) + " coarse cells and " +
         std::to_string(description.coarse_cell_index_to_coarse_cell_id.size()) +
         " coarse cell ids"));
-    auto ids = description.coarse_cell_index_to_coarse_cell_id;
-    // deal.II makes a rank without cells a dummy cell of invalid id
-    if (description.coarse_cell_vertices.empty())
-      ids.assign(1, numbers::invalid_coarse_cell_id);
+    const auto &ids = description.coarse_cell_index_to_coarse_cell_id;
     by_id.resize(ids.size());
     for (unsigned int i = 0; i < ids.size(); ++i)
       by_id[i] = {ids[i], i};
+    // deal.II makes a rank without cells a dummy cell of invalid id
+    if (description.coarse_cell_vertices.empty())
+      by_id.assign(1, {numbers::invalid_coarse_cell_id, 0});
     // our descriptions list the coarse cells by increasing id already
     if (!std::is_sorted(by_id.begin(), by_id.end()))
       std::sort(by_id.begin(), by_id.end());
